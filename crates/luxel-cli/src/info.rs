@@ -1,0 +1,83 @@
+//! `luxel info`: what a scene contains, every parameter resolved.
+
+use crate::{load_scene, Failure};
+use clap::Args;
+use luxel::geometry::Shape;
+use luxel::lights::{ConeCurve, LightKind};
+use luxel::math::Vec3;
+use luxel::scene::Scene;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct InfoArgs {
+    /// Scene file (TOML or .json); the built-in scene when omitted.
+    scene: Option<PathBuf>,
+}
+
+pub fn run(args: &InfoArgs) -> Result<(), Failure> {
+    let scene = load_scene(args.scene.as_deref())?;
+    print!("{}", describe(&scene));
+    Ok(())
+}
+
+fn v(v: Vec3) -> String {
+    format!("[{}, {}, {}]", v.x, v.y, v.z)
+}
+
+/// The report `luxel info` prints.
+pub fn describe(scene: &Scene) -> String {
+    let mut s = String::new();
+    let r = &scene.render;
+    let _ = writeln!(s, "scene: {}", scene.source);
+    let _ = writeln!(
+        s,
+        "render: {}×{} pixels, {} spp, seed {}, integrator {}, filter {}, background {}, exposure {} stops, tonemap {}",
+        r.width, r.height, r.spp, r.seed, r.integrator.name(), r.filter.name(), v(r.background), r.exposure, r.tonemap.name()
+    );
+    let c = &scene.camera;
+    let projection = match c.projection {
+        luxel::camera::Projection::Perspective { fov } => format!("perspective, vertical fov {}°", fov.to_degrees()),
+        luxel::camera::Projection::Orthographic { height } => format!("orthographic, {height} m high"),
+    };
+    let _ = writeln!(s, "camera: {projection}, position {}, look_at {}, up {}", v(c.position), v(c.look_at), v(c.up));
+    let _ = writeln!(s, "materials ({}):", scene.materials.len());
+    for m in &scene.materials {
+        let _ = writeln!(
+            s,
+            "  {}: ambient {}, diffuse {}, specular {}, shininess {}, specular_model {}, two_sided {}",
+            m.name, v(m.ambient), v(m.diffuse), v(m.specular), m.shininess, m.specular_model.name(), m.two_sided
+        );
+    }
+    let _ = writeln!(s, "objects ({}):", scene.objects.len());
+    for (i, o) in scene.objects.iter().enumerate() {
+        let shape = match &o.shape {
+            Shape::Sphere(x) => format!("center {}, radius {}", v(x.center), x.radius),
+            Shape::Plane(x) => format!("point {}, normal {}", v(x.point), v(x.normal)),
+            Shape::Quad(x) => format!("origin {}, edge_u {}, edge_v {}", v(x.origin), v(x.edge_u), v(x.edge_v)),
+            Shape::Triangle(x) => format!("a {}, b {}, c {}", v(x.a), v(x.b), v(x.c)),
+            Shape::Cuboid(x) => format!("min {}, max {}", v(x.min), v(x.max)),
+        };
+        let placed = if o.transform.is_some() { ", transformed" } else { "" };
+        let _ = writeln!(s, "  [{i}] {} ({}): {shape}, material {}{placed}", o.name, o.shape.kind(), scene.materials[o.material].name);
+    }
+    let _ = writeln!(s, "lights ({}):", scene.lights.len());
+    for (i, l) in scene.lights.iter().enumerate() {
+        let detail = match &l.kind {
+            LightKind::Ambient(_) => "no direction, no shadows".to_string(),
+            LightKind::Directional(d) => format!("direction {} (W/m²)", v(d.direction)),
+            LightKind::Point(p) => format!("position {}, falloff {} (W/sr)", v(p.position), p.falloff.describe()),
+            LightKind::Spot(sp) => {
+                let cone = match sp.cone {
+                    ConeCurve::Gltf => format!("glTF cone, inner {}°, outer {}°", sp.inner_angle.to_degrees(), sp.outer_angle.to_degrees()),
+                    ConeCurve::Smoothstep => format!("smoothstep cone, inner {}°, outer {}°", sp.inner_angle.to_degrees(), sp.outer_angle.to_degrees()),
+                    ConeCurve::Exponent(e) => format!("OpenGL cone, exponent {e}, cutoff {}°", sp.outer_angle.to_degrees()),
+                };
+                format!("position {}, direction {}, {cone}, falloff {} (W/sr)", v(sp.position), v(sp.direction), sp.falloff.describe())
+            }
+        };
+        let shadows = if matches!(l.kind, LightKind::Ambient(_)) { "" } else if l.shadows { ", shadows" } else { ", no shadows" };
+        let _ = writeln!(s, "  [{i}] {} ({}): color {}, intensity {}, {detail}{shadows}", l.name, l.kind_name(), v(l.color), l.intensity);
+    }
+    s
+}

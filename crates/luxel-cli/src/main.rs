@@ -1,0 +1,61 @@
+//! `luxel`: render scenes with the lecture's lighting models, and inspect them.
+//!
+//! Exit status: 0 on success, 2 on bad input (a scene error, a bad option),
+//! 1 when a render or its output fails.
+
+mod info;
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Luxel: the Phong reflection model and its lights, exact and fast.
+#[derive(Parser)]
+#[command(name = "luxel", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene (the built-in one when no file is given) to an image.
+    Render(render::RenderArgs),
+    /// Print what a scene contains, with every parameter resolved, or its errors.
+    Info(info::InfoArgs),
+}
+
+/// A failure with the exit status it deserves.
+pub enum Failure {
+    /// Bad input: exit 2.
+    Input(String),
+    /// The work itself failed: exit 1.
+    Run(String),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render::run(&args),
+        Command::Info(args) => info::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(message)) => {
+            eprintln!("{message}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Loads a scene file, or the built-in scene when `path` is `None`.
+fn load_scene(path: Option<&std::path::Path>) -> Result<luxel::scene::Scene, Failure> {
+    match path {
+        None => Ok(luxel::scene::default_scene()),
+        Some(p) => luxel::scene::load(p).map_err(|e| Failure::Input(e.to_string())),
+    }
+}

@@ -1,0 +1,92 @@
+//! Geometry: the shapes of a scene and ray intersection with them.
+//!
+//! Each shape lives in its own file and answers one question: where does a
+//! ray first meet it, and what is the surface normal there? [`Shape`] is a
+//! closed enum, so the hot loop dispatches with a `match`, not a vtable.
+//! An [`Object`] is a shape placed in the world (an optional [`Transform`])
+//! with a material.
+
+mod cuboid;
+mod object;
+mod plane;
+mod quad;
+mod sphere;
+mod transform;
+mod triangle;
+
+pub use cuboid::Cuboid;
+pub use object::Object;
+pub use plane::Plane;
+pub use quad::Quad;
+pub use sphere::Sphere;
+pub use transform::Transform;
+pub use triangle::Triangle;
+
+use crate::math::{Ray, Vec3};
+
+/// Where a ray meets a shape, in the shape's own coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeHit {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// The shape's outward normal at the hit (not necessarily unit length).
+    pub normal: Vec3,
+}
+
+/// Everything shading needs to know about the first surface a ray meets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// The hit point, world space.
+    pub point: Vec3,
+    /// The unit outward geometric normal (as the shape defines "outward":
+    /// a quad's normal is `edge_u × edge_v`).
+    pub normal: Vec3,
+    /// Whether the ray arrived from the side the normal points to.
+    pub front_face: bool,
+    /// Index of the object in [`crate::scene::Scene::objects`].
+    pub object: usize,
+}
+
+/// A closed set of analytic shapes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A ball's surface.
+    Sphere(Sphere),
+    /// An infinite plane.
+    Plane(Plane),
+    /// A parallelogram.
+    Quad(Quad),
+    /// A single triangle.
+    Triangle(Triangle),
+    /// An axis-aligned box (oriented by its object's transform).
+    Cuboid(Cuboid),
+}
+
+impl Shape {
+    /// The nearest hit with `t_min < t < t_max`, if any.
+    #[inline]
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
+        match self {
+            Shape::Sphere(s) => s.intersect(ray, t_min, t_max),
+            Shape::Plane(s) => s.intersect(ray, t_min, t_max),
+            Shape::Quad(s) => s.intersect(ray, t_min, t_max),
+            Shape::Triangle(s) => s.intersect(ray, t_min, t_max),
+            Shape::Cuboid(s) => s.intersect(ray, t_min, t_max),
+        }
+    }
+
+    /// The scene-file name of the shape's kind.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Sphere(_) => "sphere",
+            Shape::Plane(_) => "plane",
+            Shape::Quad(_) => "quad",
+            Shape::Triangle(_) => "triangle",
+            Shape::Cuboid(_) => "box",
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! Integrators: how the light arriving along a camera ray is computed.
+//!
+//! | `integrator` | model | module |
+//! |--------------|-------|--------|
+//! | `"phong"`    | the lecture's local model, ambient + Σ (diffuse + specular), shadow rays | [`phong`] |
+
+pub mod phong;
+
+use crate::color::Color;
+use crate::math::Ray;
+use crate::scene::{IntegratorKind, Scene};
+
+/// Counters an integrator keeps while it works.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayCount {
+    /// Camera rays traced.
+    pub primary: u64,
+    /// Shadow rays traced.
+    pub shadow: u64,
+}
+
+impl RayCount {
+    /// All rays.
+    #[must_use]
+    pub fn total(&self) -> u64 {
+        self.primary + self.shadow
+    }
+
+    /// Adds another count to this one.
+    pub fn add(&mut self, other: RayCount) {
+        self.primary += other.primary;
+        self.shadow += other.shadow;
+    }
+}
+
+/// The radiance arriving at the camera along `ray`, by the scene's integrator.
+#[inline]
+#[must_use]
+pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
+    match kind {
+        IntegratorKind::Phong => phong::radiance(scene, ray, rays),
+    }
+}

@@ -1,0 +1,72 @@
+//! # Luxel — the lighting models of a first graphics course, exact and fast
+//!
+//! Luxel takes a scene (camera, shapes, materials, lights) and computes the
+//! light that reaches the eye. This crate is the engine; the `luxel`
+//! command (crate `luxel-cli`) drives it.
+//!
+//! ## Where each lighting concept lives
+//!
+//! | concept (as the lecture names it) | module |
+//! |---|---|
+//! | the Phong reflection model: ambient + Lambertian diffuse + specular `max(0, v·r)^α` | [`materials::phong`] |
+//! | Blinn-Phong's half-vector highlight `max(0, n·h)^α` | [`materials::blinn_phong`] |
+//! | material coefficients `ka`, `kd`, `ks`, shininess `α` | [`materials`] |
+//! | ambient light `Ia` | [`lights::AmbientLight`] |
+//! | directional light (the sun) | [`lights::DirectionalLight`] |
+//! | point light, distance falloff (1/d², none, OpenGL's polynomial, glTF range) | [`lights::PointLight`], [`lights::DistanceFalloff`] |
+//! | spot light and its cone (glTF, smoothstep, OpenGL exponent) | [`lights::SpotLight`], [`lights::ConeCurve`] |
+//! | shadows (shadow rays) | [`scene::Scene::occluder`], [`integrators::phong`] |
+//! | `reflect(−l, n)`, `clamp`, `smoothstep` with GLSL semantics | [`math`] |
+//! | the per-pixel local model with shadows | [`integrators::phong`] |
+//! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
+//! | pinhole and orthographic cameras | [`camera`] |
+//! | linear RGB, sRGB, `#rrggbb` | [`color`] |
+//! | stratified pixel samples, determinism | [`sampling`], [`render`] |
+//! | pixel filters, exposure, tone maps, PNG / EXR / PFM | [`film`] |
+//! | the scene file (TOML or JSON) and its errors | [`scene`] |
+//!
+//! ## Conventions
+//!
+//! Right-handed, +Y up, cameras look down −Z; metres; degrees in files,
+//! radians in code; linear RGB inside, sRGB only in PNG files and
+//! `"#rrggbb"` strings. `n`, `l`, `v`, `r`, `h` are the lecture's unit
+//! vectors: normal, toward the light, toward the viewer, mirrored light,
+//! half vector.
+//!
+//! ## Example
+//!
+//! ```
+//! use luxel::prelude::*;
+//!
+//! let mut scene = scene::default_scene();
+//! scene.render.width = 32;
+//! scene.render.height = 18;
+//! scene.render.spp = 1;
+//! let (film, stats) = render::render(&scene, &RenderOptions::default()).unwrap();
+//! assert_eq!(film.width(), 32);
+//! assert!(stats.rays.primary == 32 * 18);
+//! ```
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod camera;
+pub mod color;
+pub mod film;
+pub mod geometry;
+pub mod integrators;
+pub mod lights;
+pub mod materials;
+pub mod math;
+pub mod render;
+pub mod sampling;
+pub mod scene;
+
+/// The names most programs need.
+pub mod prelude {
+    pub use crate::color::Color;
+    pub use crate::film::{write_image, Film, OutputOptions, Tonemap};
+    pub use crate::math::{Ray, Vec3};
+    pub use crate::render::{self, RenderOptions};
+    pub use crate::scene::{self, Scene};
+}

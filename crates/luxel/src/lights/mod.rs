@@ -1,0 +1,122 @@
+//! Light sources: ambient, directional, point and spot.
+//!
+//! Every light has a `color` (linear RGB, default white) and an `intensity`
+//! (default 1); the light's strength is their product. Lights with a
+//! position or direction cast shadows unless `shadows = false`.
+//!
+//! | key         | type                       | unit           | default     |
+//! |-------------|----------------------------|----------------|-------------|
+//! | `type`      | `"ambient"`, `"directional"`, `"point"`, `"spot"` | — | required |
+//! | `name`      | string                     | —              | `"<type> #<index>"` |
+//! | `color`     | `[r, g, b]` or `"#rrggbb"` | linear RGB     | `[1, 1, 1]` |
+//! | `intensity` | number ≥ 0                 | see each light | `1`         |
+//! | `shadows`   | bool                       | —              | `true`      |
+//!
+//! [`Light`] is a struct of the common keys around a closed enum,
+//! [`LightKind`]; the integrators `match` on it (static dispatch).
+
+mod ambient;
+mod directional;
+mod falloff;
+mod point;
+mod spot;
+
+pub use ambient::AmbientLight;
+pub use directional::DirectionalLight;
+pub use falloff::{DistanceFalloff, FalloffCurve};
+pub use point::PointLight;
+pub use spot::{ConeCurve, SpotLight};
+
+use crate::color::Color;
+use crate::math::Vec3;
+
+/// One `[[lights]]` entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    /// Display name.
+    pub name: String,
+    /// Linear RGB colour.
+    pub color: Color,
+    /// Scalar strength; its unit depends on the kind.
+    pub intensity: f64,
+    /// Whether surfaces between a point and the light block it.
+    pub shadows: bool,
+    /// What kind of light, with its own parameters.
+    pub kind: LightKind,
+}
+
+/// The closed set of light kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LightKind {
+    /// Constant light from no particular direction.
+    Ambient(AmbientLight),
+    /// Parallel light from infinitely far away.
+    Directional(DirectionalLight),
+    /// Light from a point, equally in all directions.
+    Point(PointLight),
+    /// Light from a point, within a cone.
+    Spot(SpotLight),
+}
+
+/// Light arriving at a surface point from one light (the lecture's `l` and `I`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Incident {
+    /// Unit vector from the point toward the light.
+    pub l: Vec3,
+    /// Distance to the light, metres (`∞` for directional light).
+    pub distance: f64,
+    /// Distance falloff factor (1 where the light has none).
+    pub falloff: f64,
+    /// Cone factor (1 for all but spot lights).
+    pub cone: f64,
+    /// `I = color × intensity × falloff × cone`.
+    pub intensity: Color,
+}
+
+impl Light {
+    /// `color × intensity`: the light's strength before falloff and cone.
+    #[inline]
+    #[must_use]
+    pub fn strength(&self) -> Color {
+        self.color * self.intensity
+    }
+
+    /// The light reaching point `p` (ignoring occlusion), or `None` for the
+    /// ambient light, which has no direction.
+    #[inline]
+    #[must_use]
+    pub fn incident(&self, p: Vec3) -> Option<Incident> {
+        let (l, distance, falloff, cone) = match &self.kind {
+            LightKind::Ambient(_) => return None,
+            LightKind::Directional(d) => (-d.direction, f64::INFINITY, 1.0, 1.0),
+            LightKind::Point(pt) => {
+                let (l, d) = pt.toward(p);
+                (l, d, pt.falloff.factor(d), 1.0)
+            }
+            LightKind::Spot(s) => {
+                let (l, d) = s.toward(p);
+                (l, d, s.falloff.factor(d), s.cone_factor(-l))
+            }
+        };
+        Some(Incident { l, distance, falloff, cone, intensity: self.strength() * (falloff * cone) })
+    }
+
+    /// The scene-file name of the light's kind.
+    #[must_use]
+    pub fn kind_name(&self) -> &'static str {
+        match self.kind {
+            LightKind::Ambient(_) => "ambient",
+            LightKind::Directional(_) => "directional",
+            LightKind::Point(_) => "point",
+            LightKind::Spot(_) => "spot",
+        }
+    }
+}
+
+/// The unit vector from `p` toward `position`, and the distance.
+#[inline]
+fn toward(position: Vec3, p: Vec3) -> (Vec3, f64) {
+    let d = position - p;
+    let dist = d.length();
+    (d / dist, dist)
+}

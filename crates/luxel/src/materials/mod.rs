@@ -1,0 +1,120 @@
+//! Materials: how a surface reflects light.
+//!
+//! A [`Material`] carries the lecture's Phong coefficients. The `phong`
+//! integrator evaluates them with the classic local model
+//! ([`phong`], [`blinn_phong`]).
+//!
+//! | key              | type                       | unit       | default            |
+//! |------------------|----------------------------|------------|--------------------|
+//! | `ambient`        | `[r, g, b]`, `"#rrggbb"` or a grey number | linear reflectance `ka` | `0.2` |
+//! | `diffuse`        | as `ambient`               | `kd`       | `0.8`              |
+//! | `specular`       | as `ambient`               | `ks`       | `0`                |
+//! | `shininess`      | number ≥ 0                 | α (exponent) | `32`             |
+//! | `specular_model` | `"phong"` or `"blinn-phong"` | —        | `"phong"`          |
+//! | `two_sided`      | bool                       | —          | `true`             |
+//!
+//! The colour defaults are OpenGL 1.x's `glMaterial` defaults. With
+//! `two_sided = true` the normal is turned toward the viewer before
+//! shading, so both sides of a surface are lit alike; with `false` the back
+//! side of a surface is lit only by the ambient term.
+//!
+//! ```toml
+//! [materials.teal]
+//! ambient = 0.2
+//! diffuse = [0, 1, 1]
+//! specular = 0.7
+//! shininess = 64
+//! specular_model = "phong"
+//! ```
+
+pub mod blinn_phong;
+pub mod phong;
+
+use crate::color::Color;
+use crate::math::Vec3;
+
+/// Which specular lobe a material uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpecularModel {
+    /// `max(0, v·r)^α` with `r = reflect(−l, n)`.
+    Phong,
+    /// `max(0, n·h)^α` with `h = normalize(l + v)`.
+    BlinnPhong,
+}
+
+impl SpecularModel {
+    /// The scene-file spelling.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            SpecularModel::Phong => "phong",
+            SpecularModel::BlinnPhong => "blinn-phong",
+        }
+    }
+}
+
+/// A `[materials.NAME]` entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// The name objects refer to it by.
+    pub name: String,
+    /// `ka`, the ambient reflectance.
+    pub ambient: Color,
+    /// `kd`, the diffuse reflectance.
+    pub diffuse: Color,
+    /// `ks`, the specular reflectance.
+    pub specular: Color,
+    /// `α`, the shininess exponent (≥ 0).
+    pub shininess: f64,
+    /// Phong or Blinn-Phong highlight.
+    pub specular_model: SpecularModel,
+    /// Whether the back side is shaded like the front.
+    pub two_sided: bool,
+}
+
+impl Default for Material {
+    /// OpenGL 1.x's default material, with shininess 32.
+    fn default() -> Self {
+        Self {
+            name: "default".into(),
+            ambient: Color::splat(0.2),
+            diffuse: Color::splat(0.8),
+            specular: Color::ZERO,
+            shininess: 32.0,
+            specular_model: SpecularModel::Phong,
+            two_sided: true,
+        }
+    }
+}
+
+/// The two geometric factors of the local model for one light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reflection {
+    /// `n·l` (unclamped; the light contributes only where it is > 0).
+    pub n_dot_l: f64,
+    /// `r` for Phong, `h` for Blinn-Phong.
+    pub lobe_axis: Vec3,
+    /// `v·r` for Phong, `n·h` for Blinn-Phong (unclamped).
+    pub lobe_cos: f64,
+    /// `max(0, lobe_cos)^α`.
+    pub specular_factor: f64,
+}
+
+impl Material {
+    /// The geometric factors for unit vectors `n` (normal), `l` (toward the
+    /// light) and `v` (toward the viewer).
+    #[inline]
+    #[must_use]
+    pub fn reflection(&self, n: Vec3, l: Vec3, v: Vec3) -> Reflection {
+        let (lobe_axis, lobe_cos) = match self.specular_model {
+            SpecularModel::Phong => phong::lobe(n, l, v),
+            SpecularModel::BlinnPhong => blinn_phong::lobe(n, l, v),
+        };
+        Reflection {
+            n_dot_l: n.dot(l),
+            lobe_axis,
+            lobe_cos,
+            specular_factor: phong::specular_power(lobe_cos, self.shininess),
+        }
+    }
+}

@@ -1,0 +1,100 @@
+//! Vectors, rays and the two vector operations of the lecture: GLSL's
+//! `reflect` and `normalize`.
+//!
+//! Luxel computes in `f64` (glam's `DVec3`): the closed-form tests hold to
+//! 1e-5 even at shininess 64, where `pow` magnifies every rounding error.
+//! Film pixels are stored as `f32`.
+
+pub use glam::{DMat3 as Mat3, DMat4 as Mat4, DVec2 as Vec2, DVec3 as Vec3, DVec4 as Vec4};
+
+/// A half-line `origin + t·dir`, `t ≥ 0`. `dir` need not be unit length
+/// (instanced shapes see it transformed), but camera and shadow rays are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts, in metres.
+    pub origin: Vec3,
+    /// The direction it travels.
+    pub dir: Vec3,
+}
+
+impl Ray {
+    /// A ray from `origin` along `dir`.
+    #[inline]
+    #[must_use]
+    pub const fn new(origin: Vec3, dir: Vec3) -> Self {
+        Self { origin, dir }
+    }
+
+    /// The point at parameter `t`.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, t: f64) -> Vec3 {
+        self.origin + t * self.dir
+    }
+}
+
+/// GLSL `reflect(i, n) = i − 2·dot(n, i)·n`: the incident vector `i`
+/// mirrored about the plane with unit normal `n`.
+///
+/// The lecture's `r = reflect(−l, n)` is the direction light from `l`
+/// leaves in after a perfect mirror bounce.
+#[inline]
+#[must_use]
+pub fn reflect(i: Vec3, n: Vec3) -> Vec3 {
+    debug_assert!(n.is_normalized(), "reflect needs a unit normal");
+    i - 2.0 * n.dot(i) * n
+}
+
+/// GLSL `clamp(x, 0, 1)`.
+#[inline]
+#[must_use]
+pub fn saturate(x: f64) -> f64 {
+    x.clamp(0.0, 1.0)
+}
+
+/// GLSL `smoothstep(e0, e1, x)`: `t²(3 − 2t)` with `t = clamp((x − e0)/(e1 − e0), 0, 1)`;
+/// a step at `e0` when the edges coincide.
+#[inline]
+#[must_use]
+pub fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
+    if e1 == e0 {
+        return if x < e0 { 0.0 } else { 1.0 };
+    }
+    let t = saturate((x - e0) / (e1 - e0));
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// The offset that moves a ray origin off a surface at `p` so that the new
+/// ray does not hit the surface it leaves (shadow acne), scaled to the
+/// magnitude of `p` because `f64` rounding error grows with it.
+#[inline]
+#[must_use]
+pub fn surface_epsilon(p: Vec3) -> f64 {
+    1e-7 * (1.0 + p.abs().max_element())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reflect_matches_glsl_definition() {
+        // GLSL: reflect(I, N) = I - 2 dot(N, I) N.
+        let n = Vec3::Y;
+        let i = Vec3::new(1.0, -1.0, 0.0);
+        assert_eq!(reflect(i, n), Vec3::new(1.0, 1.0, 0.0));
+        // r = reflect(-l, n) with l at 45° gives the mirror direction.
+        let l = Vec3::new(-1.0, 1.0, 0.0).normalize();
+        let r = reflect(-l, n);
+        assert!((r - Vec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-15);
+    }
+
+    #[test]
+    fn smoothstep_edges() {
+        assert_eq!(smoothstep(0.0, 1.0, -1.0), 0.0);
+        assert_eq!(smoothstep(0.0, 1.0, 2.0), 1.0);
+        assert_eq!(smoothstep(0.0, 1.0, 0.5), 0.5);
+        assert_eq!(smoothstep(0.3, 0.3, 0.2), 0.0);
+        assert_eq!(smoothstep(0.3, 0.3, 0.3), 1.0);
+    }
+}

@@ -1,0 +1,137 @@
+//! Rendering: every pixel's samples through the integrator, rows spread over
+//! threads, with progress and statistics.
+//!
+//! Each pixel is a pure function of the scene, its coordinates and the seed
+//! (its samples are placed by [`crate::sampling::cmj`] with a per-pixel
+//! pattern), so the image is bit-identical on any number of threads.
+
+use crate::color::Color;
+use crate::film::{Film, FilmAllocError};
+use crate::integrators::{radiance, RayCount};
+use crate::sampling::{cmj, pixel_pattern};
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, AtomicU32, Ordering};
+use std::time::Instant;
+
+/// Called with (rows finished, total rows) as rows complete.
+pub type Progress<'a> = &'a (dyn Fn(u32, u32) + Sync);
+
+/// How to run a render (what the scene does not say).
+#[derive(Clone, Copy, Default)]
+pub struct RenderOptions<'a> {
+    /// Worker threads; `None` uses every core.
+    pub threads: Option<usize>,
+    /// Progress callback.
+    pub progress: Option<Progress<'a>>,
+}
+
+/// What a render did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderStats {
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Samples taken (pixels × spp).
+    pub samples: u64,
+    /// Rays traced.
+    pub rays: RayCount,
+    /// Threads used.
+    pub threads: usize,
+}
+
+impl RenderStats {
+    /// Millions of rays per second.
+    #[must_use]
+    pub fn mrays_per_second(&self) -> f64 {
+        self.rays.total() as f64 / self.seconds.max(1e-9) / 1e6
+    }
+}
+
+/// A render could not run.
+#[derive(Debug)]
+pub enum RenderError {
+    /// Not enough memory for the film.
+    Film(FilmAllocError),
+    /// The thread pool could not start.
+    Threads(String),
+}
+
+impl std::fmt::Display for RenderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RenderError::Film(e) => e.fmt(f),
+            RenderError::Threads(e) => write!(f, "cannot start the render threads: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// The film coordinates of sample `s` of pixel (x, y): the exact pixel
+/// centre when there is one sample, else stratified (correlated
+/// multi-jittered) and shaped by the pixel filter.
+#[inline]
+#[must_use]
+pub fn sample_position(scene: &Scene, x: u32, y: u32, s: u32) -> (f64, f64) {
+    let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+    let spp = scene.render.spp;
+    if spp <= 1 {
+        return (cx, cy);
+    }
+    let (u, v) = cmj(s, spp, pixel_pattern(scene.render.seed, x, y));
+    let (dx, dy) = scene.render.filter.offset(u, v);
+    (cx + dx, cy + dy)
+}
+
+/// The value of pixel (x, y): the mean of its samples' radiance.
+#[must_use]
+pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color {
+    let (w, h) = (scene.render.width, scene.render.height);
+    let spp = scene.render.spp.max(1);
+    let mut sum = Color::ZERO;
+    for s in 0..spp {
+        let (fx, fy) = sample_position(scene, x, y, s);
+        sum += radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays);
+    }
+    sum / f64::from(spp)
+}
+
+/// Renders the scene at its `[render]` settings.
+///
+/// # Errors
+/// [`RenderError`] when the film or the threads cannot be had.
+pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, RenderStats), RenderError> {
+    let (w, h) = (scene.render.width, scene.render.height);
+    let mut film = Film::new(w, h).map_err(RenderError::Film)?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = options.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    let pool = builder.build().map_err(|e| RenderError::Threads(e.to_string()))?;
+    let start = Instant::now();
+    let primary = AtomicU64::new(0);
+    let shadow = AtomicU64::new(0);
+    let rows_done = AtomicU32::new(0);
+    pool.install(|| {
+        film.pixels_mut().par_chunks_mut(w as usize).enumerate().for_each(|(y, row)| {
+            let mut rays = RayCount::default();
+            for (x, px) in row.iter_mut().enumerate() {
+                let c = render_pixel(scene, x as u32, y as u32, &mut rays);
+                *px = [c.x as f32, c.y as f32, c.z as f32];
+            }
+            primary.fetch_add(rays.primary, Ordering::Relaxed);
+            shadow.fetch_add(rays.shadow, Ordering::Relaxed);
+            let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(progress) = options.progress {
+                progress(done, h);
+            }
+        });
+    });
+    let stats = RenderStats {
+        seconds: start.elapsed().as_secs_f64(),
+        samples: u64::from(w) * u64::from(h) * u64::from(scene.render.spp.max(1)),
+        rays: RayCount { primary: primary.into_inner(), shadow: shadow.into_inner() },
+        threads: pool.current_num_threads(),
+    };
+    Ok((film, stats))
+}

@@ -1,0 +1,810 @@
+//! The scene file reader: a [`Node`] tree to a validated [`Scene`].
+//!
+//! Every problem is collected (not only the first), each pointing at its
+//! line and column, saying what is wrong and what would be right.
+//! docs/scene-format.md is the user's reference for every key read here.
+
+use super::diagnostic::{Diagnostic, SceneError};
+use super::json::parse_json;
+use super::value::{parse_toml, Entry, Node, Value};
+use super::{IntegratorKind, RenderSettings, Scene};
+use crate::camera::{Camera, Projection};
+use crate::color::{parse_hex, Color};
+use crate::film::{PixelFilter, Tonemap};
+use crate::geometry::{Cuboid, Object, Plane, Quad, Shape, Sphere, Transform, Triangle};
+use crate::lights::{
+    AmbientLight, ConeCurve, DirectionalLight, DistanceFalloff, FalloffCurve, Light, LightKind, PointLight, SpotLight,
+};
+use crate::materials::{Material, SpecularModel};
+use crate::math::{Mat4, Vec3};
+use std::ops::Range;
+use std::path::Path;
+
+/// The largest image side accepted, pixels.
+pub const MAX_SIDE: u32 = 65_535;
+/// The largest image accepted, pixels (3 GiB of film at 12 bytes a pixel).
+pub const MAX_PIXELS: u64 = 1 << 28;
+/// The most samples per pixel accepted.
+pub const MAX_SPP: u32 = 1 << 20;
+
+/// The syntax a scene file is written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SourceFormat {
+    /// TOML (the usual).
+    Toml,
+    /// JSON with the same structure.
+    Json,
+}
+
+/// Reads and validates a scene file; `.json` files are read as JSON,
+/// everything else as TOML.
+///
+/// # Errors
+/// [`SceneError`] with every problem found, or the I/O error.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let file = path.display().to_string();
+    let fail = |message: String, help: Option<String>| SceneError {
+        file: file.clone(),
+        diagnostics: vec![Diagnostic::general(message, help)],
+    };
+    let bytes = std::fs::read(path).map_err(|e| {
+        let help = (e.kind() == std::io::ErrorKind::NotFound)
+            .then(|| "check the path; `luxel render` with no file renders the built-in scene".to_string());
+        fail(format!("cannot read the scene file: {e}"), help)
+    })?;
+    let src = String::from_utf8(bytes).map_err(|e| {
+        fail(format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()), Some("save the scene file as UTF-8".into()))
+    })?;
+    let is_json = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    parse(&src, &file, if is_json { SourceFormat::Json } else { SourceFormat::Toml })
+}
+
+/// Reads and validates scene text; `file` names it in messages.
+///
+/// # Errors
+/// [`SceneError`] with every problem found.
+pub fn parse(src: &str, file: &str, format: SourceFormat) -> Result<Scene, SceneError> {
+    let root = match format {
+        SourceFormat::Toml => parse_toml(src),
+        SourceFormat::Json => parse_json(src),
+    };
+    let mut r = Reader { src, diags: Vec::new() };
+    let scene = match root {
+        Ok(root) => r.scene(&root, file),
+        Err((span, message)) => {
+            let what = if format == SourceFormat::Json { "JSON" } else { "TOML" };
+            r.err(&span, format!("{what} syntax error: {message}"), None);
+            None
+        }
+    };
+    match scene {
+        Some(scene) if r.diags.is_empty() => Ok(scene),
+        _ => Err(SceneError { file: file.to_string(), diagnostics: r.diags }),
+    }
+}
+
+/// Checks an image size against [`MAX_SIDE`] and [`MAX_PIXELS`].
+///
+/// # Errors
+/// What is wrong, as a sentence.
+pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
+    if width == 0 || height == 0 {
+        return Err(format!("the image size {width}×{height} is empty; width and height must be at least 1"));
+    }
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(format!("the image size {width}×{height} is too large; each side must be at most {MAX_SIDE}"));
+    }
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > MAX_PIXELS {
+        return Err(format!(
+            "the image {width}×{height} has {pixels} pixels and would need {} GiB; at most {MAX_PIXELS} pixels fit",
+            (pixels * 12) >> 30
+        ));
+    }
+    Ok(())
+}
+
+const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
+const RENDER_KEYS: &[&str] =
+    &["width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap"];
+const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
+const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
+const MATERIAL_KEYS: &[&str] = &["ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided"];
+const OBJECT_KEYS: &[&str] = &["type", "name", "material", "transform"];
+const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
+const LIGHT_KEYS: &[&str] = &["type", "name", "color", "intensity", "shadows"];
+const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
+const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
+const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box"];
+const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot"];
+const LATER_INTEGRATORS: &[&str] = &["whitted", "path", "raster"];
+
+fn shape_keys(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "sphere" => &["center", "radius"],
+        "plane" => &["point", "normal"],
+        "quad" => &["origin", "edge_u", "edge_v"],
+        "triangle" => &["a", "b", "c"],
+        "box" => &["min", "max"],
+        _ => &[],
+    }
+}
+
+fn light_keys(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "directional" => &["direction"],
+        "point" => POINT_KEYS,
+        "spot" => SPOT_KEYS,
+        _ => &[],
+    }
+}
+
+/// A table being read: its entries and how messages name it.
+struct Fields<'n> {
+    entries: &'n [Entry],
+    span: Range<usize>,
+    what: String,
+}
+
+impl<'n> Fields<'n> {
+    fn get(&self, key: &str) -> Option<&'n Node> {
+        self.entries.iter().find(|e| e.key == key).map(|e| &e.node)
+    }
+}
+
+struct Reader<'s> {
+    src: &'s str,
+    diags: Vec<Diagnostic>,
+}
+
+impl Reader<'_> {
+    fn err(&mut self, span: &Range<usize>, message: String, help: Option<String>) {
+        self.diags.push(Diagnostic::at(self.src, span.clone(), message, help));
+    }
+
+    /// Opens `node` as a table whose keys must be among `allowed`;
+    /// `elsewhere` lists keys that are valid in a sibling kind (for a
+    /// clearer message than "unknown").
+    fn table<'n>(&mut self, node: &'n Node, what: &str, allowed: &[&str], elsewhere: &[(&str, &str)]) -> Option<Fields<'n>> {
+        let Value::Table(entries) = &node.value else {
+            self.err(&node.span, format!("{what} must be a table, found {}", node.value.type_name()), None);
+            return None;
+        };
+        for e in entries {
+            if allowed.contains(&e.key.as_str()) {
+                continue;
+            }
+            if let Some((_, owner)) = elsewhere.iter().find(|(k, _)| *k == e.key) {
+                self.err(&e.key_span, format!("key `{}` does not apply to {what}", e.key), Some(format!("`{}` belongs to {owner}", e.key)));
+                continue;
+            }
+            let help = match closest(&e.key, allowed) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => format!("the keys of {what} are: {}", allowed.join(", ")),
+            };
+            self.err(&e.key_span, format!("unknown key `{}` in {what}", e.key), Some(help));
+        }
+        Some(Fields { entries, span: node.span.clone(), what: what.to_string() })
+    }
+
+    fn type_error(&mut self, node: &Node, key: &str, f: &Fields<'_>, want: &str, example: &str) {
+        self.err(
+            &node.span,
+            format!("`{key}` of {} must be {want}, found {}", f.what, node.value.type_name()),
+            Some(format!("for example `{key} = {example}`")),
+        );
+    }
+
+    fn finite(&mut self, node: &Node, key: &str, f: &Fields<'_>) -> Option<f64> {
+        let v = match node.value {
+            Value::Int(i) => i as f64,
+            Value::Float(x) => x,
+            _ => return None,
+        };
+        if v.is_finite() {
+            Some(v)
+        } else {
+            self.err(&node.span, format!("`{key}` of {} must be a finite number, found {v}", f.what), None);
+            None
+        }
+    }
+
+    fn number(&mut self, f: &Fields<'_>, key: &str) -> Option<f64> {
+        let node = f.get(key)?;
+        if !matches!(node.value, Value::Int(_) | Value::Float(_)) {
+            self.type_error(node, key, f, "a number", "1.0");
+            return None;
+        }
+        self.finite(node, key, f)
+    }
+
+    /// A number satisfying `ok`, described as `rule` in the message.
+    fn number_where(&mut self, f: &Fields<'_>, key: &str, ok: impl Fn(f64) -> bool, rule: &str) -> Option<f64> {
+        let v = self.number(f, key)?;
+        if ok(v) {
+            Some(v)
+        } else {
+            let span = f.get(key).map(|n| n.span.clone()).unwrap_or_default();
+            self.err(&span, format!("`{key}` of {} must be {rule}, got {v}", f.what), None);
+            None
+        }
+    }
+
+    fn integer(&mut self, f: &Fields<'_>, key: &str, min: i64, max: i64) -> Option<i64> {
+        let node = f.get(key)?;
+        match node.value {
+            Value::Int(i) if (min..=max).contains(&i) => Some(i),
+            Value::Int(i) => {
+                self.err(&node.span, format!("`{key}` of {} must be between {min} and {max}, got {i}", f.what), None);
+                None
+            }
+            Value::Float(x) => {
+                self.err(
+                    &node.span,
+                    format!("`{key}` of {} must be a whole number, found {}", f.what, node.value.type_name()),
+                    x.is_finite().then(|| format!("write `{key} = {}`", x.round())),
+                );
+                None
+            }
+            _ => {
+                self.type_error(node, key, f, "an integer", "16");
+                None
+            }
+        }
+    }
+
+    fn boolean(&mut self, f: &Fields<'_>, key: &str) -> Option<bool> {
+        let node = f.get(key)?;
+        match node.value {
+            Value::Bool(b) => Some(b),
+            _ => {
+                self.type_error(node, key, f, "true or false", "true");
+                None
+            }
+        }
+    }
+
+    fn string<'n>(&mut self, f: &Fields<'n>, key: &str) -> Option<&'n str> {
+        let node = f.get(key)?;
+        match &node.value {
+            Value::Str(s) => Some(s),
+            _ => {
+                self.type_error(node, key, f, "a string", "\"name\"");
+                None
+            }
+        }
+    }
+
+    /// A string that must be one of `choices`.
+    fn choice<'n>(&mut self, f: &Fields<'n>, key: &str, choices: &[&str]) -> Option<&'n str> {
+        let s = self.string(f, key)?;
+        if choices.contains(&s) {
+            return Some(s);
+        }
+        let span = f.get(key).map(|n| n.span.clone()).unwrap_or_default();
+        let list = choices.iter().map(|c| format!("\"{c}\"")).collect::<Vec<_>>().join(", ");
+        let help = match closest(s, choices) {
+            Some(c) => format!("did you mean \"{c}\"? (one of {list})"),
+            None => format!("use one of {list}"),
+        };
+        self.err(&span, format!("`{key}` of {} cannot be \"{s}\"", f.what), Some(help));
+        None
+    }
+
+    fn numbers(&mut self, node: &Node, key: &str, f: &Fields<'_>, n: usize, want: &str, example: &str) -> Option<Vec<f64>> {
+        let Value::Array(items) = &node.value else {
+            self.type_error(node, key, f, want, example);
+            return None;
+        };
+        if items.len() != n || !items.iter().all(|i| matches!(i.value, Value::Int(_) | Value::Float(_))) {
+            self.err(
+                &node.span,
+                format!("`{key}` of {} must be {want}, found {} element(s)", f.what, items.len()),
+                Some(format!("for example `{key} = {example}`")),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(n);
+        for item in items {
+            out.push(self.finite(item, key, f)?);
+        }
+        Some(out)
+    }
+
+    fn vec3(&mut self, f: &Fields<'_>, key: &str) -> Option<Vec3> {
+        let node = f.get(key)?;
+        let v = self.numbers(node, key, f, 3, "an array of 3 numbers [x, y, z]", "[0, 1, 0]")?;
+        Some(Vec3::new(v[0], v[1], v[2]))
+    }
+
+    /// A vector that must not be zero; returned normalised.
+    fn direction(&mut self, f: &Fields<'_>, key: &str) -> Option<Vec3> {
+        let v = self.vec3(f, key)?;
+        match v.try_normalize() {
+            Some(d) => Some(d),
+            None => {
+                let span = f.get(key).map(|n| n.span.clone()).unwrap_or_default();
+                self.err(&span, format!("`{key}` of {} must not be the zero vector", f.what), Some("give a direction such as [0, -1, 0]".into()));
+                None
+            }
+        }
+    }
+
+    /// A colour: `[r, g, b]` (linear, each ≥ 0), `"#rrggbb"` (sRGB) or a grey number.
+    fn color(&mut self, f: &Fields<'_>, key: &str) -> Option<Color> {
+        let node = f.get(key)?;
+        let want = "a colour: [r, g, b] (linear), \"#rrggbb\" (sRGB) or a grey level";
+        let c = match &node.value {
+            Value::Str(s) => match parse_hex(s) {
+                Some(c) => c,
+                None => {
+                    self.err(&node.span, format!("`{key}` of {} is not a \"#rrggbb\" colour: \"{s}\"", f.what), Some("write six hex digits, e.g. \"#33ccff\", or linear [r, g, b]".into()));
+                    return None;
+                }
+            },
+            Value::Int(_) | Value::Float(_) => Color::splat(self.finite(node, key, f)?),
+            Value::Array(_) => {
+                let v = self.numbers(node, key, f, 3, want, "[0.8, 0.8, 0.8]")?;
+                Color::new(v[0], v[1], v[2])
+            }
+            _ => {
+                self.type_error(node, key, f, want, "[0.8, 0.8, 0.8]");
+                return None;
+            }
+        };
+        if c.min_element() < 0.0 {
+            self.err(&node.span, format!("`{key}` of {} must not be negative", f.what), Some("colour components are ≥ 0".into()));
+            return None;
+        }
+        Some(c)
+    }
+
+    fn missing(&mut self, f: &Fields<'_>, key: &str, example: &str) {
+        self.err(&f.span, format!("{} needs `{key}`", f.what), Some(format!("add `{key} = {example}`")));
+    }
+
+    fn required_vec3(&mut self, f: &Fields<'_>, key: &str) -> Option<Vec3> {
+        if f.get(key).is_none() {
+            self.missing(f, key, "[x, y, z]");
+            return None;
+        }
+        self.vec3(f, key)
+    }
+
+    // ---- the sections ----
+
+    fn scene(&mut self, root: &Node, file: &str) -> Option<Scene> {
+        let top = self.table(root, "the scene file", TOP_KEYS, &[])?;
+        let render = match top.get("render") {
+            Some(n) => self.render(n),
+            None => Some(RenderSettings::default()),
+        };
+        let camera = match top.get("camera") {
+            Some(n) => self.camera(n),
+            None => Camera::new(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { fov: 45f64.to_radians() }),
+        };
+        let mut materials = match top.get("materials") {
+            Some(n) => self.materials(n),
+            None => Vec::new(),
+        };
+        let objects = match top.get("objects") {
+            Some(n) => self.list(n, "objects", |r, item, i| r.object(item, i, &mut materials)),
+            None => Vec::new(),
+        };
+        let lights = match top.get("lights") {
+            Some(n) => self.list(n, "lights", Reader::light),
+            None => Vec::new(),
+        };
+        Some(Scene { source: file.to_string(), render: render?, camera: camera?, materials, objects, lights })
+    }
+
+    /// An array of tables (`[[objects]]`), each read by `read`.
+    fn list<T>(&mut self, node: &Node, what: &str, mut read: impl FnMut(&mut Self, &Node, usize) -> Option<T>) -> Vec<T> {
+        let Value::Array(items) = &node.value else {
+            self.err(&node.span, format!("`{what}` must be an array of tables, found {}", node.value.type_name()), Some(format!("write each entry under a [[{what}]] header")));
+            return Vec::new();
+        };
+        items.iter().enumerate().filter_map(|(i, item)| read(self, item, i)).collect()
+    }
+
+    fn render(&mut self, node: &Node) -> Option<RenderSettings> {
+        let f = self.table(node, "[render]", RENDER_KEYS, &[])?;
+        let d = RenderSettings::default();
+        let max_side = i64::from(MAX_SIDE);
+        let width = self.integer(&f, "width", 1, max_side).map_or(d.width, |v| v as u32);
+        let height = self.integer(&f, "height", 1, max_side).map_or(d.height, |v| v as u32);
+        if let Err(message) = check_image_size(width, height) {
+            self.err(&f.get("height").map_or(f.span.clone(), |n| n.span.clone()), message, Some("lower width or height".into()));
+        }
+        let integrator = match f.get("integrator").and_then(|n| match &n.value {
+            Value::Str(s) => Some((s.as_str(), n.span.clone())),
+            _ => None,
+        }) {
+            Some((name, span)) if LATER_INTEGRATORS.contains(&name) => {
+                self.err(&span, format!("the `{name}` integrator is not available in this version of Luxel"), Some("use integrator = \"phong\"".into()));
+                None
+            }
+            _ => self.choice(&f, "integrator", &["phong"]).map(|_| IntegratorKind::Phong),
+        };
+        let filter = self.choice(&f, "filter", &["box", "tent"]).map(|s| if s == "tent" { PixelFilter::Tent } else { PixelFilter::Box });
+        let tonemap = self.choice(&f, "tonemap", &["clamp", "reinhard", "aces"]).map(|s| match s {
+            "reinhard" => Tonemap::Reinhard,
+            "aces" => Tonemap::Aces,
+            _ => Tonemap::Clamp,
+        });
+        Some(RenderSettings {
+            width,
+            height,
+            spp: self.integer(&f, "spp", 1, i64::from(MAX_SPP)).map_or(d.spp, |v| v as u32),
+            seed: self.integer(&f, "seed", 0, i64::MAX).map_or(d.seed, |v| v as u64),
+            integrator: integrator.unwrap_or(d.integrator),
+            background: self.color(&f, "background").unwrap_or(d.background),
+            filter: filter.unwrap_or(d.filter),
+            exposure: self.number(&f, "exposure").unwrap_or(d.exposure),
+            tonemap: tonemap.unwrap_or(d.tonemap),
+        })
+    }
+
+    fn camera(&mut self, node: &Node) -> Option<Camera> {
+        let kind = match node.value {
+            Value::Table(ref t) => t.iter().find(|e| e.key == "type").map(|e| &e.node),
+            _ => None,
+        };
+        let kind = match kind.map(|n| &n.value) {
+            Some(Value::Str(s)) if s == "orthographic" => "orthographic",
+            _ => "perspective",
+        };
+        let (allowed, elsewhere): (&[&str], &[(&str, &str)]) = if kind == "orthographic" {
+            (ORTHOGRAPHIC_KEYS, &[("fov", "perspective cameras")])
+        } else {
+            (PERSPECTIVE_KEYS, &[("height", "orthographic cameras (the image height is [render] height)")])
+        };
+        let f = self.table(node, &format!("[camera] ({kind})"), allowed, elsewhere)?;
+        self.choice(&f, "type", &["perspective", "orthographic"]);
+        let position = self.vec3(&f, "position").unwrap_or(Vec3::new(0.0, 0.0, 5.0));
+        let look_at = self.vec3(&f, "look_at").unwrap_or(Vec3::ZERO);
+        let up = self.direction(&f, "up").unwrap_or(Vec3::Y);
+        let projection = if kind == "orthographic" {
+            Projection::Orthographic { height: self.number_where(&f, "height", |h| h > 0.0, "> 0 (metres seen vertically)").unwrap_or(2.0) }
+        } else {
+            let fov = self.number_where(&f, "fov", |v| v > 0.0 && v < 180.0, "between 0 and 180 degrees (exclusive)").unwrap_or(45.0);
+            Projection::Perspective { fov: fov.to_radians() }
+        };
+        let camera = Camera::new(position, look_at, up, projection);
+        if camera.is_none() {
+            let (message, help) = if (look_at - position).length_squared() == 0.0 {
+                ("`look_at` equals `position`: the camera has no viewing direction", "move `look_at` away from `position`")
+            } else {
+                ("`up` is parallel to the viewing direction", "choose an `up` that is not along look_at − position, e.g. [0, 1, 0] or [0, 0, -1]")
+            };
+            self.err(&f.span, format!("{message} in {}", f.what), Some(help.into()));
+        }
+        camera
+    }
+
+    fn materials(&mut self, node: &Node) -> Vec<Material> {
+        let Value::Table(entries) = &node.value else {
+            self.err(&node.span, format!("`materials` must be a table of named materials, found {}", node.value.type_name()), Some("write each as [materials.NAME]".into()));
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for e in entries {
+            let what = format!("[materials.{}]", e.key);
+            let Some(f) = self.table(&e.node, &what, MATERIAL_KEYS, &[]) else { continue };
+            let d = Material::default();
+            let model = self.choice(&f, "specular_model", &["phong", "blinn-phong"]).map(|s| {
+                if s == "phong" { SpecularModel::Phong } else { SpecularModel::BlinnPhong }
+            });
+            out.push(Material {
+                name: e.key.clone(),
+                ambient: self.color(&f, "ambient").unwrap_or(d.ambient),
+                diffuse: self.color(&f, "diffuse").unwrap_or(d.diffuse),
+                specular: self.color(&f, "specular").unwrap_or(d.specular),
+                shininess: self.number_where(&f, "shininess", |s| s >= 0.0, "≥ 0").unwrap_or(d.shininess),
+                specular_model: model.unwrap_or(d.specular_model),
+                two_sided: self.boolean(&f, "two_sided").unwrap_or(d.two_sided),
+            });
+        }
+        out
+    }
+
+    /// The `type` of an `[[objects]]` or `[[lights]]` entry.
+    fn kind<'n>(&mut self, node: &'n Node, what: &str, kinds: &[&str]) -> Option<&'n str> {
+        let Value::Table(entries) = &node.value else {
+            self.err(&node.span, format!("{what} must be a table, found {}", node.value.type_name()), None);
+            return None;
+        };
+        if !entries.iter().any(|e| e.key == "type") {
+            let list = kinds.iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(", ");
+            self.err(&node.span, format!("{what} needs a `type`"), Some(format!("add `type = ` one of {list}")));
+            return None;
+        }
+        let f = Fields { entries, span: node.span.clone(), what: what.to_string() };
+        self.choice(&f, "type", kinds)
+    }
+
+    fn object(&mut self, node: &Node, index: usize, materials: &mut Vec<Material>) -> Option<Object> {
+        let kind = self.kind(node, &format!("objects[{index}]"), SHAPE_TYPES)?;
+        let mut allowed = OBJECT_KEYS.to_vec();
+        allowed.extend_from_slice(shape_keys(kind));
+        let elsewhere: Vec<(&str, &str)> = SHAPE_TYPES
+            .iter()
+            .filter(|k| **k != kind)
+            .flat_map(|k| shape_keys(k).iter().map(move |key| (*key, *k)))
+            .filter(|(key, _)| !allowed.contains(key))
+            .map(|(key, k)| (key, match k { "sphere" => "spheres", "plane" => "planes", "quad" => "quads", "triangle" => "triangles", _ => "boxes" }))
+            .collect();
+        let what = format!("objects[{index}] ({kind})");
+        let f = self.table(node, &what, &allowed, &elsewhere)?;
+        let shape = self.shape(&f, kind);
+        let material = self.material_ref(&f, materials);
+        let transform = match f.get("transform") {
+            Some(n) => self.transform(n, &what).map(Some),
+            None => Some(None),
+        };
+        let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
+        Some(Object { name, shape: shape?, material: material?, transform: transform? })
+    }
+
+    fn shape(&mut self, f: &Fields<'_>, kind: &str) -> Option<Shape> {
+        let span = f.span.clone();
+        match kind {
+            "sphere" => {
+                let center = self.vec3(f, "center").unwrap_or(Vec3::ZERO);
+                let radius = self.number_where(f, "radius", |r| r > 0.0, "> 0 (metres)")?;
+                Some(Shape::Sphere(Sphere { center, radius }))
+            }
+            "plane" => {
+                let point = self.vec3(f, "point").unwrap_or(Vec3::ZERO);
+                let normal = if f.get("normal").is_some() { self.direction(f, "normal")? } else { Vec3::Y };
+                Some(Shape::Plane(Plane { point, normal }))
+            }
+            "quad" => {
+                let origin = self.required_vec3(f, "origin");
+                let edge_u = self.required_vec3(f, "edge_u");
+                let edge_v = self.required_vec3(f, "edge_v");
+                let (origin, edge_u, edge_v) = (origin?, edge_u?, edge_v?);
+                if edge_u.cross(edge_v).length_squared() == 0.0 {
+                    self.err(&span, format!("{}: `edge_u` and `edge_v` are parallel (or zero), so the quad has no area", f.what), Some("give two edges that span a parallelogram".into()));
+                    return None;
+                }
+                Some(Shape::Quad(Quad { origin, edge_u, edge_v }))
+            }
+            "triangle" => {
+                let a = self.required_vec3(f, "a");
+                let b = self.required_vec3(f, "b");
+                let c = self.required_vec3(f, "c");
+                let (a, b, c) = (a?, b?, c?);
+                if (b - a).cross(c - a).length_squared() == 0.0 {
+                    self.err(&span, format!("{}: the corners are collinear, so the triangle has no area", f.what), None);
+                    return None;
+                }
+                Some(Shape::Triangle(Triangle { a, b, c }))
+            }
+            _ => {
+                let min = self.required_vec3(f, "min");
+                let max = self.required_vec3(f, "max");
+                let (min, max) = (min?, max?);
+                if !min.cmplt(max).all() {
+                    let at = f.get("max").map_or(span, |n| n.span.clone());
+                    self.err(&at, format!("{}: every component of `max` must exceed `min`'s, got min {min} and max {max}", f.what), None);
+                    return None;
+                }
+                Some(Shape::Cuboid(Cuboid { min, max }))
+            }
+        }
+    }
+
+    /// The material an object names, by index; objects without one get
+    /// the default material (added once).
+    fn material_ref(&mut self, f: &Fields<'_>, materials: &mut Vec<Material>) -> Option<usize> {
+        let Some(node) = f.get("material") else {
+            if let Some(i) = materials.iter().position(|m| m.name == "default") {
+                return Some(i);
+            }
+            materials.push(Material::default());
+            return Some(materials.len() - 1);
+        };
+        let name = self.string(f, "material")?;
+        if let Some(i) = materials.iter().position(|m| m.name == name) {
+            return Some(i);
+        }
+        let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+        let help = match closest(name, &names) {
+            Some(s) => format!("did you mean \"{s}\"?"),
+            None if names.is_empty() => format!("no materials are defined; add a [materials.{name}] table"),
+            None => format!("the materials defined are: {}", names.join(", ")),
+        };
+        self.err(&node.span, format!("unknown material \"{name}\" in {}", f.what), Some(help));
+        None
+    }
+
+    fn transform(&mut self, node: &Node, owner: &str) -> Option<Transform> {
+        let f = self.table(node, &format!("the transform of {owner}"), TRANSFORM_KEYS, &[])?;
+        if let Some(m) = f.get("matrix") {
+            if let Some(other) = ["translate", "rotate", "scale"].iter().find(|k| f.get(k).is_some()) {
+                self.err(&m.span, format!("{}: `matrix` cannot be combined with `{other}`", f.what), Some("give either a 4×4 matrix or translate/rotate/scale".into()));
+                return None;
+            }
+            let rows = self.matrix_rows(m, &f)?;
+            let mat = Mat4::from_cols_array_2d(&rows).transpose();
+            if mat.row(3) != crate::math::Vec4::new(0.0, 0.0, 0.0, 1.0) {
+                self.err(&m.span, format!("{}: the last row of `matrix` must be [0, 0, 0, 1] (an affine transform)", f.what), None);
+                return None;
+            }
+            let t = Transform::from_matrix(mat);
+            if t.is_none() {
+                self.err(&m.span, format!("{}: `matrix` is singular (not invertible)", f.what), None);
+            }
+            return t;
+        }
+        let scale = match f.get("scale").map(|n| &n.value) {
+            Some(Value::Int(_) | Value::Float(_)) => self.number(&f, "scale").map(Vec3::splat),
+            Some(_) => self.vec3(&f, "scale"),
+            None => Some(Vec3::ONE),
+        };
+        let rotate = self.vec3(&f, "rotate").unwrap_or(Vec3::ZERO);
+        let translate = self.vec3(&f, "translate").unwrap_or(Vec3::ZERO);
+        let scale = scale?;
+        let t = Transform::from_srt(scale, rotate, translate);
+        if t.is_none() {
+            let span = f.get("scale").map_or(f.span.clone(), |n| n.span.clone());
+            self.err(&span, format!("{}: a zero scale flattens the object", f.what), Some("every scale component must be non-zero".into()));
+        }
+        t
+    }
+
+    fn matrix_rows(&mut self, m: &Node, f: &Fields<'_>) -> Option<[[f64; 4]; 4]> {
+        let want = "4 rows of 4 numbers";
+        let Value::Array(rows) = &m.value else {
+            self.type_error(m, "matrix", f, want, "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]");
+            return None;
+        };
+        if rows.len() != 4 {
+            self.err(&m.span, format!("`matrix` of {} must have 4 rows, found {}", f.what, rows.len()), None);
+            return None;
+        }
+        let mut out = [[0.0; 4]; 4];
+        for (i, row) in rows.iter().enumerate() {
+            let v = self.numbers(row, "matrix", f, 4, "a row of 4 numbers", "[1, 0, 0, 0]")?;
+            out[i].copy_from_slice(&v);
+        }
+        Some(out)
+    }
+
+    fn light(&mut self, node: &Node, index: usize) -> Option<Light> {
+        let kind = self.kind(node, &format!("lights[{index}]"), LIGHT_TYPES)?;
+        let mut allowed = LIGHT_KEYS.to_vec();
+        allowed.extend_from_slice(light_keys(kind));
+        let elsewhere: Vec<(&str, &str)> = SPOT_KEYS
+            .iter()
+            .chain(["direction"].iter())
+            .filter(|k| !allowed.contains(k))
+            .map(|k| (*k, if POINT_KEYS.contains(k) { "point and spot lights" } else if *k == "direction" { "directional and spot lights" } else { "spot lights" }))
+            .collect();
+        let what = format!("lights[{index}] ({kind})");
+        let f = self.table(node, &what, &allowed, &elsewhere)?;
+        let color = self.color(&f, "color").unwrap_or(Color::ONE);
+        let intensity = self.number_where(&f, "intensity", |i| i >= 0.0, "≥ 0").unwrap_or(1.0);
+        let shadows = self.boolean(&f, "shadows").unwrap_or(true);
+        let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
+        let light_kind = match kind {
+            "ambient" => Some(LightKind::Ambient(AmbientLight)),
+            "directional" => {
+                let direction = if f.get("direction").is_some() { self.direction(&f, "direction") } else { Some(Vec3::NEG_Y) };
+                direction.map(|direction| LightKind::Directional(DirectionalLight { direction }))
+            }
+            "point" => {
+                let position = self.vec3(&f, "position").unwrap_or(Vec3::ZERO);
+                self.falloff(&f).map(|falloff| LightKind::Point(PointLight { position, falloff }))
+            }
+            _ => self.spot(&f),
+        };
+        Some(Light { name, color, intensity, shadows, kind: light_kind? })
+    }
+
+    fn falloff(&mut self, f: &Fields<'_>) -> Option<DistanceFalloff> {
+        let range = match f.get("range") {
+            Some(_) => Some(self.number_where(f, "range", |r| r > 0.0, "> 0 (metres)")?),
+            None => None,
+        };
+        let curve = match f.get("falloff") {
+            None => FalloffCurve::InverseSquare,
+            Some(node) if matches!(node.value, Value::Array(_)) => {
+                let want = "[constant, linear, quadratic]";
+                let v = self.numbers(node, "falloff", f, 3, want, "[1, 0.09, 0.032]")?;
+                if v.iter().any(|&c| c < 0.0) || v.iter().all(|&c| c == 0.0) {
+                    self.err(&node.span, format!("`falloff` of {} must have coefficients ≥ 0, not all zero", f.what), Some("OpenGL's default is [1, 0, 0]".into()));
+                    return None;
+                }
+                FalloffCurve::Polynomial { constant: v[0], linear: v[1], quadratic: v[2] }
+            }
+            Some(_) => match self.choice(f, "falloff", &["inverse-square", "none"])? {
+                "none" => FalloffCurve::None,
+                _ => FalloffCurve::InverseSquare,
+            },
+        };
+        Some(DistanceFalloff { curve, range })
+    }
+
+    fn spot(&mut self, f: &Fields<'_>) -> Option<LightKind> {
+        let position = self.vec3(f, "position").unwrap_or(Vec3::ZERO);
+        let direction = if f.get("direction").is_some() { self.direction(f, "direction") } else { Some(Vec3::NEG_Y) };
+        let falloff = self.falloff(f);
+        let cone = match f.get("cone") {
+            None => Some(ConeCurve::Gltf),
+            Some(node) if matches!(node.value, Value::Table(_)) => {
+                let c = self.table(node, &format!("the cone of {}", f.what), &["exponent"], &[])?;
+                if c.get("exponent").is_none() {
+                    self.missing(&c, "exponent", "10");
+                    return None;
+                }
+                self.number_where(&c, "exponent", |e| e >= 0.0, "≥ 0").map(ConeCurve::Exponent)
+            }
+            Some(_) => self.choice(f, "cone", &["gltf", "smoothstep"]).map(|s| if s == "gltf" { ConeCurve::Gltf } else { ConeCurve::Smoothstep }),
+        };
+        let outer = self.number_where(f, "outer_angle", |a| a > 0.0 && a <= 90.0, "in (0, 90] degrees (a half-angle)");
+        let inner = self.number_where(f, "inner_angle", |a| a >= 0.0, "≥ 0 degrees");
+        if f.get("outer_angle").is_some() && outer.is_none() || f.get("inner_angle").is_some() && inner.is_none() {
+            return None;
+        }
+        let (outer, inner) = (outer.unwrap_or(45.0), inner.unwrap_or(0.0));
+        if let (Some(ConeCurve::Exponent(_)), Some(node)) = (cone, f.get("inner_angle")) {
+            self.err(&node.span, format!("`inner_angle` of {} has no effect with an exponent cone", f.what), Some("remove it (OpenGL's spot has only a cutoff, `outer_angle`), or use cone = \"gltf\" or \"smoothstep\"".into()));
+            return None;
+        }
+        if !matches!(cone, Some(ConeCurve::Exponent(_))) && outer <= inner {
+            let at = f.get("outer_angle").or(f.get("inner_angle")).map_or(f.span.clone(), |n| n.span.clone());
+            self.err(&at, format!("`outer_angle` ({outer}°) of {} must be greater than `inner_angle` ({inner}°)", f.what), Some("the light fades from the inner to the outer half-angle".into()));
+            return None;
+        }
+        Some(LightKind::Spot(SpotLight::new(position, direction?, inner.to_radians(), outer.to_radians(), cone?, falloff?)))
+    }
+}
+
+/// The candidate closest to `word` by edit distance, if it is close enough
+/// to be a likely typo.
+fn closest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).clamp(1, 3);
+    candidates
+        .iter()
+        .map(|c| (levenshtein(&word.to_lowercase(), &c.to_lowercase()), *c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(closest("shinyness", MATERIAL_KEYS), Some("shininess"));
+        assert_eq!(closest("difuse", MATERIAL_KEYS), Some("diffuse"));
+        assert_eq!(closest("zzz", MATERIAL_KEYS), None);
+        assert_eq!(levenshtein("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn image_size_limits() {
+        assert!(check_image_size(1, 1).is_ok());
+        assert!(check_image_size(0, 10).is_err());
+        assert!(check_image_size(65_536, 1).is_err());
+        assert!(check_image_size(65_535, 65_535).is_err());
+        assert!(check_image_size(16_384, 16_384).is_ok());
+    }
+}
