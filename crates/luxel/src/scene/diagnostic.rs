@@ -59,7 +59,7 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for (i, d) in self.diagnostics.iter().enumerate() {
             if i > 0 {
-                writeln!(f)?;
+                write!(f, "\n\n")?;
             }
             match d.position {
                 Some((line, col)) => write!(f, "error: {}:{line}:{col}: {}", self.file, d.message)?,
