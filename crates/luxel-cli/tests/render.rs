@@ -82,7 +82,7 @@ fn default_command_renders_the_built_in_scene_to_luxel_png() {
     // Three teal spheres: the centre column of each shows teal (G, B ≫ R).
     for x in [480u32 - 252, 480, 480 + 252] {
         let p = img.get_pixel(x, 300);
-        assert!(p[1] > 100 && p[2] > 100 && p[0] < p[1] / 2, "sphere at x={x}: {p:?}");
+        assert!(p[1] > 100 && p[1] == p[2] && i32::from(p[1]) > i32::from(p[0]) + 40, "sphere at x={x}: {p:?}");
     }
     // No temporary file is left.
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
