@@ -12,7 +12,7 @@ fn anchors() -> Option<String> {
 
 /// A number as printed, and the tolerance its printed precision implies.
 fn value(cell: &str) -> (f64, f64) {
-    let token = cell.trim().split_whitespace().next().unwrap();
+    let token = cell.split_whitespace().next().unwrap();
     let decimals = token.split('.').nth(1).map_or(0, str::len);
     (token.parse().unwrap_or_else(|_| panic!("not a number: {cell:?}")), 0.5 * 10f64.powi(-(decimals as i32)) + 1e-12)
 }
