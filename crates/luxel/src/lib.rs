@@ -53,6 +53,7 @@
 pub mod camera;
 pub mod color;
 pub mod film;
+pub mod inspect;
 pub mod geometry;
 pub mod integrators;
 pub mod lights;

@@ -101,8 +101,31 @@ pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color
 /// # Errors
 /// [`RenderError`] when the film or the threads cannot be had.
 pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, RenderStats), RenderError> {
+    let w = scene.render.width;
+    let mut film = Film::new(w, scene.render.height).map_err(RenderError::Film)?;
+    let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |y, row, rays| {
+        for (x, px) in row.iter_mut().enumerate() {
+            let c = render_pixel(scene, x as u32, y, rays);
+            *px = [c.x as f32, c.y as f32, c.z as f32];
+        }
+    })?;
+    Ok((film, stats))
+}
+
+/// Runs `work(y, row, rays)` for every image row of `buffer` (rows of
+/// `row_len` elements, one per image row) on the render's thread pool,
+/// reporting progress, and returns the statistics.
+///
+/// # Errors
+/// [`RenderError::Threads`] when the pool cannot start.
+pub fn for_each_row<T: Send>(
+    scene: &Scene,
+    buffer: &mut [T],
+    row_len: usize,
+    options: &RenderOptions<'_>,
+    work: impl Fn(u32, &mut [T], &mut RayCount) + Sync,
+) -> Result<RenderStats, RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
-    let mut film = Film::new(w, h).map_err(RenderError::Film)?;
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = options.threads {
         builder = builder.num_threads(n.max(1));
@@ -113,12 +136,9 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
     let shadow = AtomicU64::new(0);
     let rows_done = AtomicU32::new(0);
     pool.install(|| {
-        film.pixels_mut().par_chunks_mut(w as usize).enumerate().for_each(|(y, row)| {
+        buffer.par_chunks_mut(row_len).enumerate().for_each(|(y, row)| {
             let mut rays = RayCount::default();
-            for (x, px) in row.iter_mut().enumerate() {
-                let c = render_pixel(scene, x as u32, y as u32, &mut rays);
-                *px = [c.x as f32, c.y as f32, c.z as f32];
-            }
+            work(y as u32, row, &mut rays);
             primary.fetch_add(rays.primary, Ordering::Relaxed);
             shadow.fetch_add(rays.shadow, Ordering::Relaxed);
             let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -127,11 +147,10 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
             }
         });
     });
-    let stats = RenderStats {
+    Ok(RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: u64::from(w) * u64::from(h) * u64::from(scene.render.spp.max(1)),
         rays: RayCount { primary: primary.into_inner(), shadow: shadow.into_inner() },
         threads: pool.current_num_threads(),
-    };
-    Ok((film, stats))
+    })
 }

@@ -9,7 +9,7 @@ mod output;
 mod tonemap;
 
 pub use filter::PixelFilter;
-pub use output::{write_image, ExrPrecision, ImageFormat, OutputError, OutputOptions};
+pub use output::{to_srgb8, write_atomically, write_image, write_png_rgb8, ExrPrecision, ImageFormat, OutputError, OutputOptions};
 pub use tonemap::Tonemap;
 
 use crate::color::Color;

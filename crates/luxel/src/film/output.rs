@@ -102,17 +102,43 @@ fn encode8(v: f64) -> u8 {
 /// left at `path` (nor a temporary one beside it) in either case.
 pub fn write_image(film: &Film, path: &Path, options: &OutputOptions) -> Result<(), OutputError> {
     let format = ImageFormat::from_path(path).ok_or_else(|| OutputError::UnknownFormat(path.into()))?;
+    write_atomically(path, |tmp| match format {
+        ImageFormat::Png => write_png(film, tmp, options),
+        ImageFormat::Exr => write_exr(film, tmp, options.exr_precision),
+        ImageFormat::Pfm => write_pfm(film, tmp),
+    })
+}
+
+/// Runs `write` on a temporary file beside `path`, then renames it to
+/// `path`; on any failure the temporary file is removed and `path` is
+/// untouched.
+///
+/// # Errors
+/// [`OutputError::Io`] with the writer's or the rename's message.
+pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), OutputError> {
     let tmp = temporary_name(path);
-    let result = match format {
-        ImageFormat::Png => write_png(film, &tmp, options),
-        ImageFormat::Exr => write_exr(film, &tmp, options.exr_precision),
-        ImageFormat::Pfm => write_pfm(film, &tmp),
-    }
-    .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    result.map_err(|e| {
+    write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string())).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         OutputError::Io(path.into(), e)
     })
+}
+
+/// Writes 8-bit RGB pixels (top row first) as a PNG file, atomically.
+///
+/// # Errors
+/// [`OutputError::Io`] when the file cannot be written.
+pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), OutputError> {
+    write_atomically(path, |tmp| encode_png(tmp, width, height, rgb))
+}
+
+fn encode_png(tmp: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
+    use image::ImageEncoder;
+    let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+    let mut out = std::io::BufWriter::new(file);
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    out.flush().map_err(|e| e.to_string())
 }
 
 /// `dir/.name.luxel-<pid>.tmp`, beside the target so the rename is atomic.
@@ -122,14 +148,7 @@ fn temporary_name(path: &Path) -> PathBuf {
 }
 
 fn write_png(film: &Film, tmp: &Path, options: &OutputOptions) -> Result<(), String> {
-    use image::ImageEncoder;
-    let bytes = to_srgb8(film, options);
-    let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-    let mut out = std::io::BufWriter::new(file);
-    image::codecs::png::PngEncoder::new(&mut out)
-        .write_image(&bytes, film.width(), film.height(), image::ExtendedColorType::Rgb8)
-        .map_err(|e| e.to_string())?;
-    out.flush().map_err(|e| e.to_string())
+    encode_png(tmp, film.width(), film.height(), &to_srgb8(film, options))
 }
 
 fn write_exr(film: &Film, tmp: &Path, precision: ExrPrecision) -> Result<(), String> {

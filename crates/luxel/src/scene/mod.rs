@@ -7,13 +7,15 @@
 
 mod builtin;
 mod diagnostic;
+mod document;
 mod json;
 mod reader;
 mod value;
 
 pub use builtin::{default_scene, DEFAULT_SCENE_TOML};
 pub use diagnostic::{Diagnostic, SceneError};
-pub use reader::{check_image_size, load, parse, SourceFormat, MAX_PIXELS, MAX_SIDE, MAX_SPP};
+pub use document::Document;
+pub use reader::{check_image_size, format_of, load, parse, SourceFormat, MAX_PIXELS, MAX_SIDE, MAX_SPP};
 
 use crate::camera::Camera;
 use crate::color::Color;

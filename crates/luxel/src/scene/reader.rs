@@ -42,6 +42,56 @@ pub enum SourceFormat {
 /// # Errors
 /// [`SceneError`] with every problem found, or the I/O error.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    parse(&read_source(path)?, &path.display().to_string(), format_of(path))
+}
+
+/// Reads and validates scene text; `file` names it in messages.
+///
+/// # Errors
+/// [`SceneError`] with every problem found.
+pub fn parse(src: &str, file: &str, format: SourceFormat) -> Result<Scene, SceneError> {
+    read_tree(src, file, &parse_tree(src, file, format)?)
+}
+
+/// Parses scene text into its spanned value tree (syntax only).
+///
+/// # Errors
+/// [`SceneError`] with the syntax error.
+pub(crate) fn parse_tree(src: &str, file: &str, format: SourceFormat) -> Result<Node, SceneError> {
+    let root = match format {
+        SourceFormat::Toml => parse_toml(src),
+        SourceFormat::Json => parse_json(src),
+    };
+    root.map_err(|(span, message)| {
+        let what = if format == SourceFormat::Json { "JSON" } else { "TOML" };
+        SceneError { file: file.to_string(), diagnostics: vec![Diagnostic::at(src, span, format!("{what} syntax error: {message}"), None)] }
+    })
+}
+
+/// Validates a value tree read from `src` into a scene.
+///
+/// # Errors
+/// [`SceneError`] with every problem found.
+pub(crate) fn read_tree(src: &str, file: &str, root: &Node) -> Result<Scene, SceneError> {
+    let mut r = Reader { src, diags: Vec::new() };
+    match r.scene(root, file) {
+        Some(scene) if r.diags.is_empty() => Ok(scene),
+        _ => Err(SceneError { file: file.to_string(), diagnostics: r.diags }),
+    }
+}
+
+/// The syntax of a file, by its extension: `.json` is JSON, anything else TOML.
+#[must_use]
+pub fn format_of(path: &Path) -> SourceFormat {
+    let is_json = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if is_json { SourceFormat::Json } else { SourceFormat::Toml }
+}
+
+/// Reads a scene file's text, with a clear error for a missing or non-UTF-8 file.
+///
+/// # Errors
+/// [`SceneError`] naming the file.
+pub(crate) fn read_source(path: &Path) -> Result<String, SceneError> {
     let file = path.display().to_string();
     let fail = |message: String, help: Option<String>| SceneError {
         file: file.clone(),
@@ -52,35 +102,9 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
             .then(|| "check the path; `luxel render` with no file renders the built-in scene".to_string());
         fail(format!("cannot read the scene file: {e}"), help)
     })?;
-    let src = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         fail(format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()), Some("save the scene file as UTF-8".into()))
-    })?;
-    let is_json = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    parse(&src, &file, if is_json { SourceFormat::Json } else { SourceFormat::Toml })
-}
-
-/// Reads and validates scene text; `file` names it in messages.
-///
-/// # Errors
-/// [`SceneError`] with every problem found.
-pub fn parse(src: &str, file: &str, format: SourceFormat) -> Result<Scene, SceneError> {
-    let root = match format {
-        SourceFormat::Toml => parse_toml(src),
-        SourceFormat::Json => parse_json(src),
-    };
-    let mut r = Reader { src, diags: Vec::new() };
-    let scene = match root {
-        Ok(root) => r.scene(&root, file),
-        Err((span, message)) => {
-            let what = if format == SourceFormat::Json { "JSON" } else { "TOML" };
-            r.err(&span, format!("{what} syntax error: {message}"), None);
-            None
-        }
-    };
-    match scene {
-        Some(scene) if r.diags.is_empty() => Ok(scene),
-        _ => Err(SceneError { file: file.to_string(), diagnostics: r.diags }),
-    }
+    })
 }
 
 /// Checks an image size against [`MAX_SIDE`] and [`MAX_PIXELS`].

@@ -1,0 +1,165 @@
+//! `luxel sweep`: render a scene once per value (or combination of values)
+//! of some scene keys, and lay the images out as a labelled contact sheet.
+//!
+//! `--set KEY=V1,V2,V3` names a value by its dot path in the scene file
+//! (`materials.teal.shininess`, `lights.1.outer_angle`, `camera.fov`) and
+//! the values to try, each written as a TOML value; commas inside brackets
+//! or quotes do not split (`objects.0.center=[0,1,0],[1,1,0]`). With one
+//! key the sheet is one row; with two, the first varies along the rows and
+//! the second down the columns; with more, the combinations follow in rows
+//! of the first key's values.
+
+use super::contact_sheet::{layout, Cell};
+use crate::film::{to_srgb8, OutputOptions};
+use crate::render::{render, RenderError, RenderOptions};
+use crate::scene::{Document, Scene, SceneError};
+
+/// One `--set KEY=V1,V2,...`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Sweep {
+    /// The key path.
+    pub key: String,
+    /// The values, as written.
+    pub values: Vec<String>,
+}
+
+impl std::str::FromStr for Sweep {
+    type Err = String;
+
+    /// Parses `KEY=V1,V2,...`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (key, values) = s.split_once('=').ok_or_else(|| format!("`{s}` is not KEY=V1,V2,...; e.g. materials.teal.shininess=2,16,64"))?;
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(format!("`{s}` has no key before `=`"));
+        }
+        let values = split_top_level(values);
+        if values.iter().any(String::is_empty) {
+            return Err(format!("`{s}` has an empty value; separate values with single commas"));
+        }
+        Ok(Self { key: key.to_string(), values })
+    }
+}
+
+/// Splits at commas outside brackets, braces and quotes.
+fn split_top_level(s: &str) -> Vec<String> {
+    let (mut out, mut cur, mut depth, mut quote) = (Vec::new(), String::new(), 0i32, None);
+    for c in s.chars() {
+        match (c, quote) {
+            ('"' | '\'', None) => quote = Some(c),
+            (q, Some(open)) if q == open => quote = None,
+            ('[' | '{', None) => depth += 1,
+            (']' | '}', None) => depth -= 1,
+            (',', None) if depth == 0 => {
+                out.push(cur.trim().to_string());
+                cur.clear();
+                continue;
+            }
+            _ => {}
+        }
+        cur.push(c);
+    }
+    out.push(cur.trim().to_string());
+    out
+}
+
+/// Why a sweep failed.
+#[derive(Debug)]
+pub enum SweepError {
+    /// A key path could not be set.
+    Key(String),
+    /// A combination made an invalid scene (with the settings that did it).
+    Scene(String, SceneError),
+    /// A render failed.
+    Render(RenderError),
+}
+
+impl std::fmt::Display for SweepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SweepError::Key(m) => write!(f, "error: --set: {m}"),
+            SweepError::Scene(label, e) => write!(f, "{e}\n  note: with --set {label}"),
+            SweepError::Render(e) => write!(f, "error: {e}"),
+        }
+    }
+}
+
+/// Every combination of the sweeps' values, the first key varying fastest.
+#[must_use]
+pub fn combinations(sweeps: &[Sweep]) -> Vec<Vec<(String, String)>> {
+    let total: usize = sweeps.iter().map(|s| s.values.len()).product();
+    (0..total)
+        .map(|mut i| {
+            sweeps
+                .iter()
+                .map(|s| {
+                    let v = s.values[i % s.values.len()].clone();
+                    i /= s.values.len();
+                    (s.key.clone(), v)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Builds every combination's scene (checking them all before any render).
+///
+/// # Errors
+/// [`SweepError`] for the first bad key or invalid combination.
+pub fn scenes(doc: &Document, sweeps: &[Sweep], adjust: impl Fn(&mut Scene)) -> Result<Vec<(String, Scene)>, SweepError> {
+    combinations(sweeps)
+        .into_iter()
+        .map(|combo| {
+            let mut d = doc.clone();
+            for (k, v) in &combo {
+                d.set(k, v).map_err(SweepError::Key)?;
+            }
+            let label = combo.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ");
+            let mut scene = d.scene().map_err(|e| SweepError::Scene(label.replace(" = ", "="), e))?;
+            adjust(&mut scene);
+            Ok((label, scene))
+        })
+        .collect()
+}
+
+/// Renders the scenes and lays them out, `columns` to a row; returns
+/// `(width, height, rgb)` of the sheet.
+///
+/// # Errors
+/// [`SweepError::Render`] when a render fails.
+pub fn contact_sheet(scenes: &[(String, Scene)], columns: usize, options: &RenderOptions<'_>) -> Result<(u32, u32, Vec<u8>), SweepError> {
+    let mut cells = Vec::with_capacity(scenes.len());
+    for (label, scene) in scenes {
+        let (film, _) = render(scene, options).map_err(SweepError::Render)?;
+        let out = OutputOptions { exposure: scene.render.exposure, tonemap: scene.render.tonemap, ..OutputOptions::default() };
+        cells.push(Cell { width: film.width(), height: film.height(), rgb: to_srgb8(&film, &out), label: label.clone() });
+    }
+    Ok(layout(&cells, columns))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_sets() {
+        let s: Sweep = "materials.teal.shininess=2,16,64".parse().unwrap();
+        assert_eq!(s.values, vec!["2", "16", "64"]);
+        let s: Sweep = "objects.0.center=[0, 1, 0],[1,1,0]".parse().unwrap();
+        assert_eq!(s.values, vec!["[0, 1, 0]", "[1,1,0]"]);
+        let s: Sweep = "materials.m.specular_model=\"phong\",blinn-phong".parse().unwrap();
+        assert_eq!(s.values, vec!["\"phong\"", "blinn-phong"]);
+        assert!("nokey".parse::<Sweep>().is_err());
+        assert!("=1,2".parse::<Sweep>().is_err());
+        assert!("a=1,,2".parse::<Sweep>().is_err());
+    }
+
+    #[test]
+    fn first_key_varies_fastest() {
+        let a = Sweep { key: "a".into(), values: vec!["1".into(), "2".into(), "3".into()] };
+        let b = Sweep { key: "b".into(), values: vec!["x".into(), "y".into()] };
+        let combos = combinations(&[a, b]);
+        let flat: Vec<String> = combos.iter().map(|c| format!("{}{}", c[0].1, c[1].1)).collect();
+        assert_eq!(flat, vec!["1x", "2x", "3x", "1y", "2y", "3y"]);
+    }
+}
