@@ -3,8 +3,12 @@
 //! Exit status: 0 on success, 2 on bad input (a scene error, a bad option),
 //! 1 when a render or its output fails.
 
+mod explain;
 mod info;
+mod overrides;
+mod plot;
 mod render;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +27,12 @@ enum Command {
     Render(render::RenderArgs),
     /// Print what a scene contains, with every parameter resolved, or its errors.
     Info(info::InfoArgs),
+    /// Explain one pixel: every term of the lighting equation there.
+    Explain(explain::ExplainArgs),
+    /// Render once per value of some scene keys, as a labelled contact sheet.
+    Sweep(sweep::SweepArgs),
+    /// Plot a material's BRDF lobes or a light's falloff and cone.
+    Plot(plot::PlotArgs),
 }
 
 /// A failure with the exit status it deserves.
@@ -38,6 +48,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Info(args) => info::run(&args),
+        Command::Explain(args) => explain::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
+        Command::Plot(args) => plot::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -58,4 +71,14 @@ fn load_scene(path: Option<&std::path::Path>) -> Result<luxel::scene::Scene, Fai
         None => Ok(luxel::scene::default_scene()),
         Some(p) => luxel::scene::load(p).map_err(|e| Failure::Input(e.to_string())),
     }
+}
+
+/// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
+fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(Some(len), indicatif::ProgressDrawTarget::stderr());
+    let template = format!("{{spinner}} {what} [{{bar:40}}] {{percent}}% {{pos}}/{{len}} ETA {{eta}}");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
 }

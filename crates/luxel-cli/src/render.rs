@@ -1,11 +1,12 @@
 //! `luxel render`.
 
-use crate::{load_scene, Failure};
+use crate::overrides::Overrides;
+use crate::{load_scene, progress_bar, Failure};
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use luxel::film::{write_image, ExrPrecision, ImageFormat, OutputOptions, Tonemap};
-use luxel::render::{render, RenderOptions};
-use luxel::scene::{check_image_size, IntegratorKind, MAX_SPP};
+use luxel::film::{write_image, ExrPrecision, ImageFormat, OutputOptions};
+use luxel::inspect::components::render_components;
+use luxel::render::{render, RenderOptions, RenderStats};
+use luxel::scene::Scene;
 use std::path::{Path, PathBuf};
 
 #[derive(Args)]
@@ -15,49 +16,18 @@ pub struct RenderArgs {
     /// Output image: .png (8-bit sRGB), .exr (linear) or .pfm (linear float).
     #[arg(short, long, default_value = "luxel.png")]
     output: PathBuf,
-    /// Image width in pixels (overrides [render] width).
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height in pixels (overrides [render] height).
-    #[arg(long)]
-    height: Option<u32>,
-    /// Samples per pixel (overrides [render] spp).
-    #[arg(long)]
-    spp: Option<u32>,
-    /// Seed of all random choices (overrides [render] seed).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Worker threads (default: all cores). The image does not depend on it.
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Integrator (overrides [render] integrator).
-    #[arg(long, value_enum)]
-    integrator: Option<IntegratorArg>,
-    /// Exposure in stops for PNG output (overrides [render] exposure).
-    #[arg(long, allow_hyphen_values = true)]
-    exposure: Option<f64>,
-    /// Tone map for PNG output (overrides [render] tonemap).
-    #[arg(long, value_enum)]
-    tonemap: Option<TonemapArg>,
+    #[command(flatten)]
+    overrides: Overrides,
     /// Channel precision of EXR output.
     #[arg(long, value_enum, default_value = "float")]
     exr_precision: ExrPrecisionArg,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum IntegratorArg {
-    /// The lecture's Phong model with shadow rays.
-    Phong,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum TonemapArg {
-    /// clamp(x, 0, 1), as a GLSL shader writing 8 bits.
-    Clamp,
-    /// x / (1 + x).
-    Reinhard,
-    /// Narkowicz's ACES filmic fit.
-    Aces,
+    /// Also write the ambient, diffuse, specular and background terms, one
+    /// image per light, and the normal, depth and albedo into this folder.
+    #[arg(long, value_name = "DIR")]
+    components: Option<PathBuf>,
+    /// Format of the component images: exr keeps linear values, png is a preview.
+    #[arg(long, value_enum, default_value = "exr")]
+    components_format: ComponentsFormat,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -68,46 +38,24 @@ enum ExrPrecisionArg {
     Float,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum ComponentsFormat {
+    /// Linear OpenEXR.
+    Exr,
+    /// 8-bit sRGB PNG (exposure and tone map applied).
+    Png,
+}
+
 pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     check_output_path(&args.output)?;
+    if let Some(dir) = &args.components {
+        if dir.exists() && !dir.is_dir() {
+            return Err(Failure::Input(format!("error: --components {}: not a folder", dir.display())));
+        }
+    }
+    args.overrides.check()?;
     let mut scene = load_scene(args.scene.as_deref())?;
-    let settings = &mut scene.render;
-    settings.width = args.width.unwrap_or(settings.width);
-    settings.height = args.height.unwrap_or(settings.height);
-    check_image_size(settings.width, settings.height).map_err(|m| Failure::Input(format!("error: --width/--height: {m}")))?;
-    if let Some(spp) = args.spp {
-        if spp == 0 || spp > MAX_SPP {
-            return Err(Failure::Input(format!("error: --spp must be between 1 and {MAX_SPP}, got {spp}")));
-        }
-        settings.spp = spp;
-    }
-    settings.seed = args.seed.unwrap_or(settings.seed);
-    if let Some(IntegratorArg::Phong) = args.integrator {
-        settings.integrator = IntegratorKind::Phong;
-    }
-    if let Some(e) = args.exposure {
-        if !e.is_finite() {
-            return Err(Failure::Input(format!("error: --exposure must be a finite number of stops, got {e}")));
-        }
-        settings.exposure = e;
-    }
-    if let Some(t) = args.tonemap {
-        settings.tonemap = match t {
-            TonemapArg::Clamp => Tonemap::Clamp,
-            TonemapArg::Reinhard => Tonemap::Reinhard,
-            TonemapArg::Aces => Tonemap::Aces,
-        };
-    }
-    if args.threads == Some(0) {
-        return Err(Failure::Input("error: --threads must be at least 1".into()));
-    }
-
-    let bar = progress_bar(u64::from(scene.render.height));
-    let progress = |done: u32, _total: u32| bar.set_position(u64::from(done));
-    let options = RenderOptions { threads: args.threads, progress: Some(&progress) };
-    let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
-    bar.finish_and_clear();
-
+    args.overrides.apply(&mut scene)?;
     let output = OutputOptions {
         exposure: scene.render.exposure,
         tonemap: scene.render.tonemap,
@@ -116,30 +64,59 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
             ExrPrecisionArg::Float => ExrPrecision::Float,
         },
     };
+
+    let bar = progress_bar(u64::from(scene.render.height), "rendering");
+    let progress = |done: u32, _total: u32| bar.set_position(u64::from(done));
+    let options = RenderOptions { threads: args.overrides.threads, progress: Some(&progress) };
+    let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
+    bar.finish_and_clear();
     write_image(&film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
+    report(&scene, &stats, &args.output.display().to_string());
+
+    if let Some(dir) = &args.components {
+        let bar = progress_bar(u64::from(scene.render.height), "components");
+        let progress = |done: u32, _total: u32| bar.set_position(u64::from(done));
+        let options = RenderOptions { threads: args.overrides.threads, progress: Some(&progress) };
+        let (components, stats) = render_components(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
+        bar.finish_and_clear();
+        let ext = match args.components_format {
+            ComponentsFormat::Exr => "exr",
+            ComponentsFormat::Png => "png",
+        };
+        let paths = components.write(&scene, dir, ext, &output).map_err(|e| Failure::Run(e.to_string()))?;
+        report(&scene, &stats, &format!("{} component images in {}", paths.len(), dir.display()));
+    }
+    Ok(())
+}
+
+/// The last line: resolution, samples, seconds, rays per second.
+fn report(scene: &Scene, stats: &RenderStats, target: &str) {
     eprintln!(
-        "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {} threads) → {}",
-        film.width(),
-        film.height(),
+        "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {} threads) → {target}",
+        scene.render.width,
+        scene.render.height,
         scene.render.spp,
         stats.seconds,
         stats.mrays_per_second(),
         stats.rays.primary,
         stats.rays.shadow,
         stats.threads,
-        args.output.display()
     );
-    Ok(())
 }
 
 /// Refuses, before any work, an output the render could never write.
-fn check_output_path(path: &Path) -> Result<(), Failure> {
+pub fn check_output_path(path: &Path) -> Result<(), Failure> {
     if ImageFormat::from_path(path).is_none() {
         return Err(Failure::Input(format!(
             "error: {}: unknown image format; the output name must end in .png, .exr or .pfm",
             path.display()
         )));
     }
+    check_folder(path)
+}
+
+/// The output's folder must exist and the output must not be a folder.
+pub fn check_folder(path: &Path) -> Result<(), Failure> {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !dir.is_dir() {
         return Err(Failure::Input(format!("error: {}: the folder {} does not exist", path.display(), dir.display())));
@@ -148,13 +125,4 @@ fn check_output_path(path: &Path) -> Result<(), Failure> {
         return Err(Failure::Input(format!("error: {}: is a folder; give a file name", path.display())));
     }
     Ok(())
-}
-
-/// A row counter on stderr; indicatif draws nothing when stderr is not a terminal.
-fn progress_bar(rows: u64) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(rows), ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template("{spinner} rendering [{bar:40}] {percent}% rows {pos}/{len} ETA {eta}") {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
 }

@@ -64,7 +64,7 @@ impl Lobe {
 /// The three panels side by side for material `m`.
 #[must_use]
 pub fn plot(m: &Material) -> Canvas {
-    let (pw, h) = (420.0f32, 470.0f32);
+    let (pw, h) = (420.0f32, 340.0f32);
     let mut c = Canvas::new((pw * 3.0) as u32, h as u32, [255, 255, 255]);
     c.text(pw * 1.5, 24.0, &format!("reflected lobes of material \"{}\" in the plane of incidence (kd = {:.3}, ks = {:.3} as luminance, α = {})", m.name, luminance(m.diffuse), luminance(m.specular), m.shininess), 14.0, [0, 0, 0], Anchor::Middle);
     for (k, lobe) in [Lobe::Phong, Lobe::BlinnPhong, Lobe::NormalisedPhong].into_iter().enumerate() {
@@ -80,7 +80,7 @@ pub fn plot(m: &Material) -> Canvas {
 }
 
 fn panel(c: &mut Canvas, m: &Material, lobe: Lobe, x0: f32, w: f32, h: f32) {
-    let (cx, cy, radius) = (x0 + w / 2.0, h - 70.0, w / 2.0 - 30.0);
+    let (cx, cy, radius) = (x0 + w / 2.0, h - 58.0, w / 2.0 - 40.0);
     let steps = 721;
     let curves: Vec<Vec<(f64, f64)>> = INCIDENT_ANGLES
         .iter()
@@ -94,7 +94,7 @@ fn panel(c: &mut Canvas, m: &Material, lobe: Lobe, x0: f32, w: f32, h: f32) {
         })
         .collect();
     let max = curves.iter().flatten().map(|p| p.1).fold(0.0f64, f64::max).max(1e-12);
-    c.text(cx, 52.0, lobe.title(), 13.0, [0, 0, 0], Anchor::Middle);
+    c.text(cx, 50.0, lobe.title(), 13.0, [0, 0, 0], Anchor::Middle);
     // Rings with their values, the surface and the normal.
     for k in 1..=4 {
         let r = radius * k as f32 / 4.0;

@@ -33,15 +33,15 @@ pub fn plot(light: &Light) -> Option<Canvas> {
         LightKind::Spot(s) => (s.falloff, Some(s)),
         _ => return None,
     };
-    let (w, h) = (1100u32, 440u32);
+    let (w, h) = (1100u32, 470u32);
     let mut c = Canvas::new(w, h, [255, 255, 255]);
     c.text(w as f32 / 2.0, 22.0, &format!("light \"{}\" ({}): falloff {}", light.name, light.kind_name(), falloff.describe()), 14.0, [0, 0, 0], Anchor::Middle);
     let d_max = falloff.range.unwrap_or(10.0);
-    panel(&mut c, 60.0, 50.0, 440.0, 320.0, "distance falloff", "distance d (m)", "factor", d_max, 1.2, &falloff_series(&falloff, d_max));
+    panel(&mut c, 60.0, 50.0, 440.0, 300.0, "distance falloff (clipped at 1.2)", "distance d (m)", "factor", d_max, 1.2, &falloff_series(&falloff, d_max));
     match spot {
         Some(s) => {
-            let t_max = (s.outer_angle.to_degrees() * 1.3).min(90.0);
-            panel(&mut c, 610.0, 50.0, 440.0, 320.0, "cone factor", "angle off the axis θ (°)", "factor", t_max, 1.05, &cone_series(s, t_max));
+            let t_max = ((s.outer_angle.to_degrees() * 1.3 / 5.0).ceil() * 5.0).min(90.0);
+            panel(&mut c, 610.0, 50.0, 440.0, 300.0, "cone factor", "angle off the axis θ (°)", "factor", t_max, 1.05, &cone_series(s, t_max));
         }
         None => {
             c.text(830.0, 200.0, "a point light has no cone: its factor is 1 in every direction", 13.0, [80, 80, 80], Anchor::Middle);

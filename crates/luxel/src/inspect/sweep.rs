@@ -70,6 +70,8 @@ pub enum SweepError {
     Key(String),
     /// A combination made an invalid scene (with the settings that did it).
     Scene(String, SceneError),
+    /// The caller's adjustment of a scene refused it.
+    Options(String),
     /// A render failed.
     Render(RenderError),
 }
@@ -79,6 +81,7 @@ impl std::fmt::Display for SweepError {
         match self {
             SweepError::Key(m) => write!(f, "error: --set: {m}"),
             SweepError::Scene(label, e) => write!(f, "{e}\n  note: with --set {label}"),
+            SweepError::Options(m) => f.write_str(m),
             SweepError::Render(e) => write!(f, "error: {e}"),
         }
     }
@@ -102,11 +105,16 @@ pub fn combinations(sweeps: &[Sweep]) -> Vec<Vec<(String, String)>> {
         .collect()
 }
 
-/// Builds every combination's scene (checking them all before any render).
+/// Builds every combination's scene (checking them all before any render);
+/// `adjust` applies further settings (command-line overrides) to each.
 ///
 /// # Errors
 /// [`SweepError`] for the first bad key or invalid combination.
-pub fn scenes(doc: &Document, sweeps: &[Sweep], adjust: impl Fn(&mut Scene)) -> Result<Vec<(String, Scene)>, SweepError> {
+pub fn scenes(
+    doc: &Document,
+    sweeps: &[Sweep],
+    mut adjust: impl FnMut(&mut Scene) -> Result<(), String>,
+) -> Result<Vec<(String, Scene)>, SweepError> {
     combinations(sweeps)
         .into_iter()
         .map(|combo| {
@@ -114,25 +122,47 @@ pub fn scenes(doc: &Document, sweeps: &[Sweep], adjust: impl Fn(&mut Scene)) -> 
             for (k, v) in &combo {
                 d.set(k, v).map_err(SweepError::Key)?;
             }
-            let label = combo.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ");
-            let mut scene = d.scene().map_err(|e| SweepError::Scene(label.replace(" = ", "="), e))?;
-            adjust(&mut scene);
+            let label = label(&combo);
+            let setting = combo.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" --set ");
+            let mut scene = d.scene().map_err(|e| SweepError::Scene(setting, e))?;
+            adjust(&mut scene).map_err(SweepError::Options)?;
             Ok((label, scene))
         })
         .collect()
 }
 
+/// A cell's caption: each key by its last segment (the whole path where
+/// two keys end alike) and its value.
+fn label(combo: &[(String, String)]) -> String {
+    let last = |k: &str| k.rsplit('.').next().unwrap_or(k).to_string();
+    combo
+        .iter()
+        .map(|(k, v)| {
+            let short = last(k);
+            let clash = combo.iter().filter(|(o, _)| last(o) == short).count() > 1;
+            format!("{} = {v}", if clash { k.clone() } else { short })
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Renders the scenes and lays them out, `columns` to a row; returns
-/// `(width, height, rgb)` of the sheet.
+/// `(width, height, rgb)` of the sheet. `done(n)` is called after each render.
 ///
 /// # Errors
 /// [`SweepError::Render`] when a render fails.
-pub fn contact_sheet(scenes: &[(String, Scene)], columns: usize, options: &RenderOptions<'_>) -> Result<(u32, u32, Vec<u8>), SweepError> {
+pub fn contact_sheet(
+    scenes: &[(String, Scene)],
+    columns: usize,
+    options: &RenderOptions<'_>,
+    mut done: impl FnMut(usize),
+) -> Result<(u32, u32, Vec<u8>), SweepError> {
     let mut cells = Vec::with_capacity(scenes.len());
     for (label, scene) in scenes {
         let (film, _) = render(scene, options).map_err(SweepError::Render)?;
         let out = OutputOptions { exposure: scene.render.exposure, tonemap: scene.render.tonemap, ..OutputOptions::default() };
         cells.push(Cell { width: film.width(), height: film.height(), rgb: to_srgb8(&film, &out), label: label.clone() });
+        done(cells.len());
     }
     Ok(layout(&cells, columns))
 }
@@ -161,5 +191,15 @@ mod tests {
         let combos = combinations(&[a, b]);
         let flat: Vec<String> = combos.iter().map(|c| format!("{}{}", c[0].1, c[1].1)).collect();
         assert_eq!(flat, vec!["1x", "2x", "3x", "1y", "2y", "3y"]);
+    }
+
+    #[test]
+    fn labels_are_short_unless_ambiguous() {
+        let pair = |k: &str, v: &str| (k.to_string(), v.to_string());
+        assert_eq!(label(&[pair("materials.teal.shininess", "2")]), "shininess = 2");
+        assert_eq!(
+            label(&[pair("materials.a.shininess", "2"), pair("materials.b.shininess", "3"), pair("camera.fov", "30")]),
+            "materials.a.shininess = 2, materials.b.shininess = 3, fov = 30"
+        );
     }
 }
