@@ -24,6 +24,10 @@
 //! | stratified pixel samples, determinism | [`sampling`], [`render`] |
 //! | pixel filters, exposure, tone maps, PNG / EXR / PFM | [`film`] |
 //! | the scene file (TOML or JSON) and its errors | [`scene`] |
+//! | one pixel explained term by term | [`inspect::explain`] |
+//! | component images (ambient, diffuse, specular, per light, normal, depth, albedo) | [`inspect::components`] |
+//! | parameter sweeps and contact sheets | [`inspect::sweep`] |
+//! | BRDF lobes, falloff and cone curves | [`inspect::plot_brdf`], [`inspect::plot_light`] |
 //!
 //! ## Conventions
 //!
