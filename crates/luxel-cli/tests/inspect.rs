@@ -153,7 +153,7 @@ fn plots_in_svg_and_png() {
     }
     let svg = std::fs::read_to_string(dir.join("lobe.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("Phong: kd·cosθi") && svg.contains("Blinn-Phong") && svg.contains("normalised"));
-    assert_eq!(svg.matches("<polyline").count() >= 3 * 3 * 2, true, "three lobes and three incident rays per panel");
+    assert!(svg.matches("<polyline").count() >= 3 * 3 * 2, "three lobes and three incident rays per panel");
     assert!(svg.contains("θi = 15°") && svg.contains("θi = 70°"), "legend");
     let spot = std::fs::read_to_string(dir.join("spot.svg")).unwrap();
     for want in ["this light: glTF", "smoothstep (three.js, pbrt, Blender)", "OpenGL cos^10", "Mitsuba 3", "inverse-square", "angle off the axis"] {

@@ -59,7 +59,8 @@ fn falloff_series(own: &DistanceFalloff, d_max: f64) -> Vec<Series> {
     let curve = |curve| DistanceFalloff { curve, range: None };
     let three = move |d: f64| (1.0 - (d / r).powi(4)).clamp(0.0, 1.0).powi(2) / (d * d).max(0.01);
     let mut out = vec![Series { label: format!("this light: {}", own.describe()), color: [0, 0, 0], points: sample(d_max, |d| own.factor(d)), own: true }];
-    let others: Vec<(String, Box<dyn Fn(f64) -> f64>)> = vec![
+    type Curve = Box<dyn Fn(f64) -> f64>;
+    let others: Vec<(String, Curve)> = vec![
         ("inverse-square 1/d²".into(), Box::new(move |d| curve(FalloffCurve::InverseSquare).factor(d))),
         ("none".into(), Box::new(move |d| curve(FalloffCurve::None).factor(d))),
         ("OpenGL 1/(1 + 0.09d + 0.032d²)".into(), Box::new(move |d| curve(FalloffCurve::Polynomial { constant: 1.0, linear: 0.09, quadratic: 0.032 }).factor(d))),
@@ -109,7 +110,7 @@ fn panel(c: &mut Canvas, x0: f32, y0: f32, w: f32, h: f32, title: &str, xlabel: 
     for k in 0..=5 {
         let x = x_max * f64::from(k) / 5.0;
         c.line((px(x), y0 + h), (px(x), y0 + h + 4.0), [0, 0, 0], 1.0);
-        c.text(px(x), y0 + h + 16.0, &format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string(), 10.0, [0, 0, 0], Anchor::Middle);
+        c.text(px(x), y0 + h + 16.0, format!("{x:.3}").trim_end_matches('0').trim_end_matches('.'), 10.0, [0, 0, 0], Anchor::Middle);
         let y = y_max * f64::from(k) / 5.0;
         c.line((x0 - 4.0, py(y)), (x0, py(y)), [0, 0, 0], 1.0);
         c.line((x0, py(y)), (x0 + w, py(y)), [230, 230, 230], 1.0);
