@@ -57,6 +57,7 @@ pub fn describe(scene: &Scene) -> String {
             Shape::Quad(x) => format!("origin {}, edge_u {}, edge_v {}", v(x.origin), v(x.edge_u), v(x.edge_v)),
             Shape::Triangle(x) => format!("a {}, b {}, c {}", v(x.a), v(x.b), v(x.c)),
             Shape::Cuboid(x) => format!("min {}, max {}", v(x.min), v(x.max)),
+            Shape::Mesh(m) => format!("{} triangles, {} vertices, {} shading", m.count, m.vertices, if m.smooth { "smooth" } else { "flat" }),
         };
         let placed = if o.transform.is_some() { ", transformed" } else { "" };
         let _ = writeln!(s, "  [{i}] {} ({}): {shape}, material {}{placed}", o.name, o.shape.kind(), scene.materials[o.material].name);

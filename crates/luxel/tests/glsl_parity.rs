@@ -97,7 +97,7 @@ fn integrator_equals_the_lecture_shader_for_the_same_vectors() {
         // along l, the eye along v.
         let p = n;
         let scene = lecture_scene(p + 3.0 * l);
-        let hit = Hit { t: 1.0, point: p, normal: n, front_face: true, object: 0 };
+        let hit = Hit { t: 1.0, point: p, normal: n, shading_normal: n, uv: [0.0; 2], front_face: true, object: 0 };
         let point = ShadingPoint { hit, n, v };
         let material = &scene.materials[0];
         let got = shade(&scene, &point, material, &mut RayCount::default(), |_| {});

@@ -6,7 +6,10 @@
 //! An [`Object`] is a shape placed in the world (an optional [`Transform`])
 //! with a material.
 
+mod aabb;
+pub mod bvh;
 mod cuboid;
+mod mesh;
 mod object;
 mod plane;
 mod quad;
@@ -14,13 +17,16 @@ mod sphere;
 mod transform;
 mod triangle;
 
+pub use aabb::Aabb;
+pub use bvh::Bvh;
 pub use cuboid::Cuboid;
+pub use mesh::{MeshRange, Meshes, TriangleMesh};
 pub use object::Object;
 pub use plane::Plane;
 pub use quad::Quad;
 pub use sphere::Sphere;
 pub use transform::Transform;
-pub use triangle::Triangle;
+pub use triangle::{RayFrame, Triangle, TriangleHit};
 
 use crate::math::{Ray, Vec3};
 
@@ -41,8 +47,14 @@ pub struct Hit {
     /// The hit point, world space.
     pub point: Vec3,
     /// The unit outward geometric normal (as the shape defines "outward":
-    /// a quad's normal is `edge_u × edge_v`).
+    /// a quad's normal is `edge_u × edge_v`; a mesh triangle's agrees with
+    /// its vertex normals).
     pub normal: Vec3,
+    /// The unit shading normal: interpolated vertex normals on smooth
+    /// meshes, else the geometric normal.
+    pub shading_normal: Vec3,
+    /// Texture coordinates (zero where the surface has none).
+    pub uv: [f64; 2],
     /// Whether the ray arrived from the side the normal points to.
     pub front_face: bool,
     /// Index of the object in [`crate::scene::Scene::objects`].
@@ -62,6 +74,9 @@ pub enum Shape {
     Triangle(Triangle),
     /// An axis-aligned box (oriented by its object's transform).
     Cuboid(Cuboid),
+    /// A triangle mesh, stored in the scene's [`Meshes`] and intersected
+    /// through its BVH.
+    Mesh(MeshRange),
 }
 
 impl Shape {
@@ -75,6 +90,7 @@ impl Shape {
             Shape::Quad(s) => s.intersect(ray, t_min, t_max),
             Shape::Triangle(s) => s.intersect(ray, t_min, t_max),
             Shape::Cuboid(s) => s.intersect(ray, t_min, t_max),
+            Shape::Mesh(_) => None,
         }
     }
 
@@ -87,6 +103,28 @@ impl Shape {
             Shape::Quad(_) => "quad",
             Shape::Triangle(_) => "triangle",
             Shape::Cuboid(_) => "box",
+            Shape::Mesh(_) => "mesh",
         }
+    }
+
+    /// World-space bounds, or `None` for unbounded shapes (planes) and
+    /// meshes (whose triangles are bounded one by one).
+    #[must_use]
+    pub fn bounds(&self, transform: Option<&Transform>) -> Option<Aabb> {
+        let (lo, hi) = match self {
+            Shape::Sphere(s) => (s.center - s.radius, s.center + s.radius),
+            Shape::Plane(_) | Shape::Mesh(_) => return None,
+            Shape::Quad(q) => {
+                let pts = [q.origin, q.origin + q.edge_u, q.origin + q.edge_v, q.origin + q.edge_u + q.edge_v];
+                (pts.iter().fold(pts[0], |a, p| a.min(*p)), pts.iter().fold(pts[0], |a, p| a.max(*p)))
+            }
+            Shape::Triangle(t) => (t.a.min(t.b).min(t.c), t.a.max(t.b).max(t.c)),
+            Shape::Cuboid(c) => (c.min, c.max),
+        };
+        let corners: Vec<Vec3> = (0..8)
+            .map(|i| Vec3::new(if i & 1 == 0 { lo.x } else { hi.x }, if i & 2 == 0 { lo.y } else { hi.y }, if i & 4 == 0 { lo.z } else { hi.z }))
+            .map(|p| transform.map_or(p, |t| t.point_to_world(p)))
+            .collect();
+        Some(Aabb::from_points(&corners))
     }
 }

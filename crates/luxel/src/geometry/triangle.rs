@@ -13,6 +13,10 @@
 //! c = [0, 1, 0]
 //! material = "red"
 //! ```
+//!
+//! Every triangle, alone or in a mesh, is intersected by the watertight
+//! test of Woop, Benthin and Wald (*JCGT* 2013): a ray aimed exactly at an
+//! edge or vertex shared by two triangles hits at least one of them.
 
 use super::ShapeHit;
 use crate::math::{Ray, Vec3};
@@ -29,30 +33,75 @@ pub struct Triangle {
 }
 
 impl Triangle {
-    /// Nearest hit in `(t_min, t_max)` (Möller–Trumbore; edges inclusive).
+    /// Nearest hit in `(t_min, t_max)`.
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
-        let e1 = self.b - self.a;
-        let e2 = self.c - self.a;
-        let p = ray.dir.cross(e2);
-        let det = e1.dot(p);
+        let hit = RayFrame::new(ray).intersect(self.a, self.b, self.c, t_min, t_max)?;
+        Some(ShapeHit { t: hit.t, normal: (self.b - self.a).cross(self.c - self.a) })
+    }
+}
+
+/// A watertight triangle hit: distance and barycentric weights of `a, b, c`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleHit {
+    /// Ray parameter.
+    pub t: f64,
+    /// Weights of the corners (sum to 1).
+    pub bary: [f64; 3],
+}
+
+/// Per-ray constants of the watertight test: the ray's dominant axis and
+/// the shear that maps its direction to +z.
+#[derive(Clone, Copy, Debug)]
+pub struct RayFrame {
+    origin: Vec3,
+    k: [usize; 3],
+    shear: [f64; 3],
+}
+
+impl RayFrame {
+    /// Prepares `ray` (any non-zero direction).
+    #[inline]
+    #[must_use]
+    pub fn new(ray: &Ray) -> Self {
+        let d = ray.dir;
+        let a = d.abs();
+        let kz = if a.x >= a.y && a.x >= a.z { 0 } else if a.y >= a.z { 1 } else { 2 };
+        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        Self { origin: ray.origin, k: [kx, ky, kz], shear: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]] }
+    }
+
+    /// The hit with triangle `(a, b, c)` in `(t_min, t_max)`, both sides.
+    #[inline]
+    #[must_use]
+    pub fn intersect(&self, a: Vec3, b: Vec3, c: Vec3, t_min: f64, t_max: f64) -> Option<TriangleHit> {
+        let [kx, ky, kz] = self.k;
+        let [sx, sy, sz] = self.shear;
+        let (a, b, c) = (a - self.origin, b - self.origin, c - self.origin);
+        let (ax, ay) = (a[kx] - sx * a[kz], a[ky] - sy * a[kz]);
+        let (bx, by) = (b[kx] - sx * b[kz], b[ky] - sy * b[kz]);
+        let (cx, cy) = (c[kx] - sx * c[kz], c[ky] - sy * c[kz]);
+        let u = cx * by - cy * bx;
+        let v = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
         if det == 0.0 {
             return None;
         }
+        let t_scaled = u * (sz * a[kz]) + v * (sz * b[kz]) + w * (sz * c[kz]);
+        let t = t_scaled / det;
+        if !(t > t_min && t < t_max) {
+            return None;
+        }
         let inv = 1.0 / det;
-        let s = ray.origin - self.a;
-        let u = s.dot(p) * inv;
-        if !(0.0..=1.0).contains(&u) {
-            return None;
-        }
-        let q = s.cross(e1);
-        let v = ray.dir.dot(q) * inv;
-        if v < 0.0 || u + v > 1.0 {
-            return None;
-        }
-        let t = e2.dot(q) * inv;
-        (t > t_min && t < t_max).then(|| ShapeHit { t, normal: e1.cross(e2) })
+        Some(TriangleHit { t, bary: [u * inv, v * inv, w * inv] })
     }
 }
 
@@ -70,5 +119,15 @@ mod tests {
         assert!(tri.intersect(&Ray::new(Vec3::new(-0.1, 0.2, 1.0), Vec3::NEG_Z), 0.0, 1e9).is_none());
         // Back side hits too (culling is a shading decision, not geometry's).
         assert!(tri.intersect(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), 0.0, 1e9).is_some());
+    }
+
+    #[test]
+    fn barycentrics_reconstruct_the_point() {
+        let (a, b, c) = (Vec3::new(0.3, -1.0, 2.0), Vec3::new(2.0, 0.5, 1.0), Vec3::new(-1.0, 1.5, 0.0));
+        let ray = Ray::new(Vec3::new(0.2, 0.1, 6.0), Vec3::new(0.05, 0.02, -1.0).normalize());
+        let h = RayFrame::new(&ray).intersect(a, b, c, 0.0, 1e9).unwrap();
+        let p = a * h.bary[0] + b * h.bary[1] + c * h.bary[2];
+        assert!((p - ray.at(h.t)).length() < 1e-12);
+        assert!((h.bary.iter().sum::<f64>() - 1.0).abs() < 1e-15);
     }
 }

@@ -59,7 +59,7 @@ impl ShadingPoint {
     #[must_use]
     pub fn new(hit: Hit, ray: &Ray, material: &Material) -> Self {
         let v = -ray.dir.normalize();
-        let n = if material.two_sided && !hit.front_face { -hit.normal } else { hit.normal };
+        let n = if material.two_sided && !hit.front_face { -hit.shading_normal } else { hit.shading_normal };
         Self { hit, n, v }
     }
 }

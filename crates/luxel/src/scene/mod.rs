@@ -20,7 +20,7 @@ pub use reader::{check_image_size, format_of, load, parse, SourceFormat, MAX_PIX
 use crate::camera::Camera;
 use crate::color::Color;
 use crate::film::{PixelFilter, Tonemap};
-use crate::geometry::{Hit, Object};
+use crate::geometry::{Bvh, Hit, Meshes, Object, RayFrame, Shape};
 use crate::lights::{Light, LightKind};
 use crate::materials::Material;
 use crate::math::{surface_epsilon, Ray, Vec3};
@@ -93,26 +93,131 @@ pub struct Scene {
     pub camera: Camera,
     /// Materials, in file order; objects refer to them by index.
     pub materials: Vec<Material>,
-    /// Objects, in file order.
+    /// Objects, in file order (a mesh file may add several).
     pub objects: Vec<Object>,
     /// Lights, in file order.
     pub lights: Vec<Light>,
+    /// Every mesh object's triangles, world space.
+    meshes: Meshes,
+    /// The BVH over triangles and bounded objects.
+    bvh: Bvh,
+    /// Objects without bounds (planes), tested one by one.
+    unbounded: Vec<u32>,
 }
 
 impl Scene {
+    /// A scene, with its BVH built over every triangle and bounded object.
+    #[must_use]
+    pub fn new(
+        source: String,
+        render: RenderSettings,
+        camera: Camera,
+        materials: Vec<Material>,
+        objects: Vec<Object>,
+        lights: Vec<Light>,
+        meshes: Meshes,
+    ) -> Self {
+        let n_tri = meshes.triangles.len() as u32;
+        let mut unbounded = Vec::new();
+        let mut prims: Vec<(u32, crate::geometry::Aabb)> = Vec::with_capacity(n_tri as usize + objects.len());
+        prims.extend((0..n_tri).map(|t| (t, meshes.triangle_bounds(t))));
+        for (i, o) in objects.iter().enumerate() {
+            match o.shape {
+                Shape::Mesh(_) => {}
+                _ => match o.shape.bounds(o.transform.as_ref()) {
+                    Some(b) => prims.push((n_tri + i as u32, b)),
+                    None => unbounded.push(i as u32),
+                },
+            }
+        }
+        let bvh = Bvh::build(prims);
+        Self { source, render, camera, materials, objects, lights, meshes, bvh, unbounded }
+    }
+
+    /// The scene's triangles.
+    #[must_use]
+    pub fn meshes(&self) -> &Meshes {
+        &self.meshes
+    }
+
+    /// The scene's BVH.
+    #[must_use]
+    pub fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+
     /// The nearest surface hit by `ray` with `t_min < t < t_max`.
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        let mut closest = t_max;
-        let mut best = None;
-        for (i, object) in self.objects.iter().enumerate() {
-            if let Some(hit) = object.intersect(ray, t_min, closest, i) {
-                closest = hit.t;
-                best = Some(hit);
+        let n_tri = self.meshes.triangles.len() as u32;
+        let frame = RayFrame::new(ray);
+        let mut best_tri = None;
+        let mut best_obj: Option<Hit> = None;
+        let mut closest = self.bvh.closest(ray, t_min, t_max, |id, t_max| {
+            if id < n_tri {
+                let [a, b, c] = self.meshes.corners(id);
+                let h = frame.intersect(a, b, c, t_min, t_max)?;
+                best_tri = Some((id, h));
+                best_obj = None;
+                Some(h.t)
+            } else {
+                let i = (id - n_tri) as usize;
+                let h = self.objects[i].intersect(ray, t_min, t_max, i)?;
+                best_obj = Some(h);
+                best_tri = None;
+                Some(h.t)
+            }
+        })
+        .unwrap_or(t_max);
+        for &i in &self.unbounded {
+            if let Some(h) = self.objects[i as usize].intersect(ray, t_min, closest, i as usize) {
+                closest = h.t;
+                best_obj = Some(h);
+                best_tri = None;
             }
         }
-        best
+        match (best_obj, best_tri) {
+            (Some(h), _) => Some(h),
+            (None, Some((t, h))) => Some(self.triangle_hit(ray, t, h)),
+            (None, None) => None,
+        }
+    }
+
+    /// The full hit record for a mesh triangle.
+    fn triangle_hit(&self, ray: &Ray, t: u32, h: crate::geometry::TriangleHit) -> Hit {
+        let [a, b, c] = self.meshes.corners(t);
+        let point = a * h.bary[0] + b * h.bary[1] + c * h.bary[2];
+        let object = self.meshes.owner(t) as usize;
+        let mut normal = (b - a).cross(c - a).normalize();
+        let smooth = matches!(self.objects[object].shape, Shape::Mesh(m) if m.smooth);
+        let shading_normal = if smooth {
+            match self.meshes.normal_at(t, h.bary).try_normalize() {
+                Some(n) => {
+                    // The geometric normal faces the side the vertex normals say is outside.
+                    if n.dot(normal) < 0.0 {
+                        normal = -normal;
+                    }
+                    n
+                }
+                None => normal,
+            }
+        } else {
+            normal
+        };
+        let uv = if self.meshes.uvs.is_empty() {
+            [0.0; 2]
+        } else {
+            let tri = self.meshes.triangles[t as usize];
+            let mut uv = [0.0; 2];
+            for k in 0..3 {
+                let w = self.meshes.uvs[tri[k] as usize];
+                uv[0] += f64::from(w[0]) * h.bary[k];
+                uv[1] += f64::from(w[1]) * h.bary[k];
+            }
+            uv
+        };
+        Hit { t: h.t, point, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object }
     }
 
     /// The first object found between `from` (a surface point with
@@ -126,7 +231,22 @@ impl Scene {
         let origin = from + normal * (eps * normal.dot(l).signum());
         let ray = Ray::new(origin, l);
         let t_max = if distance.is_finite() { distance * (1.0 - 1e-9) - eps } else { f64::INFINITY };
-        self.objects.iter().enumerate().find_map(|(i, o)| o.intersect(&ray, 0.0, t_max, i).map(|_| i))
+        let n_tri = self.meshes.triangles.len() as u32;
+        let frame = RayFrame::new(&ray);
+        let hit = self.bvh.any(&ray, 0.0, t_max, |id| {
+            if id < n_tri {
+                let [a, b, c] = self.meshes.corners(id);
+                frame.intersect(a, b, c, 0.0, t_max).is_some()
+            } else {
+                let i = (id - n_tri) as usize;
+                self.objects[i].intersect(&ray, 0.0, t_max, i).is_some()
+            }
+        });
+        match hit {
+            Some(id) if id < n_tri => Some(self.meshes.owner(id) as usize),
+            Some(id) => Some((id - n_tri) as usize),
+            None => self.unbounded.iter().find(|&&i| self.objects[i as usize].intersect(&ray, 0.0, t_max, i as usize).is_some()).map(|&i| i as usize),
+        }
     }
 
     /// The total ambient light `Σ color × intensity` of the ambient lights.

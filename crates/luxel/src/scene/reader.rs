@@ -419,7 +419,7 @@ impl Reader<'_> {
             Some(n) => self.list(n, "lights", Reader::light),
             None => Vec::new(),
         };
-        Some(Scene { source: file.to_string(), render: render?, camera: camera?, materials, objects, lights })
+        Some(Scene::new(file.to_string(), render?, camera?, materials, objects, lights, crate::geometry::Meshes::default()))
     }
 
     /// An array of tables (`[[objects]]`), each read by `read`.

@@ -1,0 +1,193 @@
+//! Triangle meshes: what importers produce, and how a scene stores all of
+//! its triangles for the BVH.
+//!
+//! | key        | type   | meaning | default |
+//! |------------|--------|---------|---------|
+//! | `file`     | path, relative to the scene file | `.obj`, `.ply`, `.gltf` or `.glb` | required |
+//! | `material` | name   | overrides the file's own materials | the file's |
+//! | `transform`| table  | object-to-world placement (baked into the vertices) | none |
+//!
+//! ```toml
+//! [[objects]]
+//! type = "mesh"
+//! file = "models/bunny.ply"
+//! transform = { scale = 10, translate = [0, -0.3, 0] }
+//! ```
+//!
+//! Vertex normals, where the file has them, are interpolated across each
+//! triangle (the shading normal); without them shading is flat. The
+//! geometric normal offsets secondary rays, so there is no shadow acne and
+//! no light leaks through thin walls.
+
+use super::{Aabb, Transform};
+use crate::math::Vec3;
+
+/// One mesh in object space, as a file gives it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriangleMesh {
+    /// A name (the file's object, group or mesh name).
+    pub name: String,
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Vertex normals: empty, or one per position.
+    pub normals: Vec<[f32; 3]>,
+    /// Texture coordinates: empty, or one per position.
+    pub uvs: Vec<[f32; 2]>,
+    /// Corner indices into the vertex arrays.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    /// Checks indices, array lengths and that every number is finite.
+    ///
+    /// # Errors
+    /// What is wrong, as a sentence.
+    pub fn validate(&self) -> Result<(), String> {
+        let n = self.positions.len();
+        if !self.normals.is_empty() && self.normals.len() != n {
+            return Err(format!("{} normals for {n} positions", self.normals.len()));
+        }
+        if !self.uvs.is_empty() && self.uvs.len() != n {
+            return Err(format!("{} texture coordinates for {n} positions", self.uvs.len()));
+        }
+        if let Some(i) = self.positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(format!("vertex {i} has a non-finite coordinate {:?}", self.positions[i]));
+        }
+        if let Some(i) = self.normals.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(format!("normal {i} is not finite: {:?}", self.normals[i]));
+        }
+        if let Some((t, tri)) = self.triangles.iter().enumerate().find(|(_, t)| t.iter().any(|&i| i as usize >= n)) {
+            return Err(format!("triangle {t} uses vertex {} but there are only {n} vertices", tri.iter().max().unwrap_or(&0)));
+        }
+        Ok(())
+    }
+
+    /// The mesh with `transform` applied to positions and normals.
+    #[must_use]
+    pub fn transformed(mut self, transform: &Transform) -> Self {
+        for p in &mut self.positions {
+            let w = transform.point_to_world(Vec3::new(p[0].into(), p[1].into(), p[2].into()));
+            *p = [w.x as f32, w.y as f32, w.z as f32];
+        }
+        for n in &mut self.normals {
+            let w = transform.normal_to_world(Vec3::new(n[0].into(), n[1].into(), n[2].into()));
+            *n = if w.is_finite() { [w.x as f32, w.y as f32, w.z as f32] } else { [0.0; 3] };
+        }
+        // A mirroring transform turns the winding around; keep normals outward.
+        if transform.world_from_object.determinant() < 0.0 {
+            for t in &mut self.triangles {
+                t.swap(1, 2);
+            }
+        }
+        self
+    }
+
+    /// The bounds of the vertices used by triangles.
+    #[must_use]
+    pub fn bounds(&self) -> Aabb {
+        self.positions.iter().fold(Aabb::EMPTY, |b, p| b.with_point(*p))
+    }
+}
+
+/// Where one mesh object's triangles lie in the scene's [`Meshes`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MeshRange {
+    /// Index of the first triangle.
+    pub first: u32,
+    /// Number of triangles.
+    pub count: u32,
+    /// Whether the mesh has vertex normals.
+    pub smooth: bool,
+    /// Number of vertices.
+    pub vertices: u32,
+}
+
+/// All the scene's triangles, in world space, in shared arrays.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Meshes {
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Vertex normals: empty until a mesh has them, then one per vertex
+    /// (zero for meshes without them).
+    pub normals: Vec<[f32; 3]>,
+    /// Texture coordinates, stored like `normals`.
+    pub uvs: Vec<[f32; 2]>,
+    /// Triangles as global vertex indices.
+    pub triangles: Vec<[u32; 3]>,
+    /// `(first triangle, object index)` of each mesh object, ascending.
+    pub owners: Vec<(u32, u32)>,
+}
+
+impl Meshes {
+    /// Appends a (validated, world-space) mesh owned by object `object`.
+    ///
+    /// # Errors
+    /// When the scene would exceed 2³² − 1 vertices or triangles.
+    pub fn add(&mut self, mesh: &TriangleMesh, object: u32) -> Result<MeshRange, String> {
+        let base = u32::try_from(self.positions.len()).map_err(|_| "too many vertices".to_string())?;
+        let first = u32::try_from(self.triangles.len()).map_err(|_| "too many triangles".to_string())?;
+        if u64::from(base) + mesh.positions.len() as u64 >= u64::from(u32::MAX) || u64::from(first) + mesh.triangles.len() as u64 >= u64::from(u32::MAX) {
+            return Err("the scene has more than 4 billion vertices or triangles".into());
+        }
+        // Normals and UVs are stored only once some mesh has them; earlier
+        // meshes' entries are then zero-filled.
+        if !mesh.normals.is_empty() {
+            self.normals.resize(base as usize, [0.0; 3]);
+            self.normals.extend_from_slice(&mesh.normals);
+        } else if !self.normals.is_empty() {
+            self.normals.resize(base as usize + mesh.positions.len(), [0.0; 3]);
+        }
+        if !mesh.uvs.is_empty() {
+            self.uvs.resize(base as usize, [0.0; 2]);
+            self.uvs.extend_from_slice(&mesh.uvs);
+        } else if !self.uvs.is_empty() {
+            self.uvs.resize(base as usize + mesh.positions.len(), [0.0; 2]);
+        }
+        self.positions.extend_from_slice(&mesh.positions);
+        self.triangles.extend(mesh.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        self.owners.push((first, object));
+        Ok(MeshRange { first, count: mesh.triangles.len() as u32, smooth: !mesh.normals.is_empty(), vertices: mesh.positions.len() as u32 })
+    }
+
+    /// The object that owns triangle `t`.
+    #[inline]
+    #[must_use]
+    pub fn owner(&self, t: u32) -> u32 {
+        let i = self.owners.partition_point(|&(first, _)| first <= t);
+        self.owners[i.saturating_sub(1)].1
+    }
+
+    /// The corners of triangle `t` in `f64`.
+    #[inline]
+    #[must_use]
+    pub fn corners(&self, t: u32) -> [Vec3; 3] {
+        self.triangles[t as usize].map(|i| {
+            let p = self.positions[i as usize];
+            Vec3::new(p[0].into(), p[1].into(), p[2].into())
+        })
+    }
+
+    /// The bounds of triangle `t`.
+    #[inline]
+    #[must_use]
+    pub fn triangle_bounds(&self, t: u32) -> Aabb {
+        self.triangles[t as usize].iter().fold(Aabb::EMPTY, |b, &i| b.with_point(self.positions[i as usize]))
+    }
+
+    /// The interpolated vertex normal at barycentrics `bary` (not normalised).
+    #[inline]
+    #[must_use]
+    pub fn normal_at(&self, t: u32, bary: [f64; 3]) -> Vec3 {
+        let tri = self.triangles[t as usize];
+        (0..3).fold(Vec3::ZERO, |acc, k| {
+            let n = self.normals[tri[k] as usize];
+            acc + Vec3::new(n[0].into(), n[1].into(), n[2].into()) * bary[k]
+        })
+    }
+
+    /// Bytes held.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.positions.len() * 12 + self.normals.len() * 12 + self.uvs.len() * 8 + self.triangles.len() * 12 + self.owners.len() * 8
+    }
+}
