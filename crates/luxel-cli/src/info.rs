@@ -45,8 +45,8 @@ pub fn describe(scene: &Scene) -> String {
     for m in &scene.materials {
         let _ = writeln!(
             s,
-            "  {}: ambient {}, diffuse {}, specular {}, shininess {}, specular_model {}, two_sided {}",
-            m.name, v(m.ambient), v(m.diffuse), v(m.specular), m.shininess, m.specular_model.name(), m.two_sided
+            "  {}: ambient {}, diffuse {}, specular {}, shininess {}, specular_model {}, two_sided {}, emission {}",
+            m.name, v(m.ambient), v(m.diffuse), v(m.specular), m.shininess, m.specular_model.name(), m.two_sided, v(m.emission)
         );
     }
     let _ = writeln!(s, "objects ({}):", scene.objects.len());

@@ -69,7 +69,13 @@ fn main() -> ExitCode {
 fn load_scene(path: Option<&std::path::Path>) -> Result<luxel::scene::Scene, Failure> {
     match path {
         None => Ok(luxel::scene::default_scene()),
-        Some(p) => luxel::scene::load(p).map_err(|e| Failure::Input(e.to_string())),
+        Some(p) => {
+            let scene = luxel::scene::load(p).map_err(|e| Failure::Input(e.to_string()))?;
+            for w in &scene.warnings {
+                eprintln!("warning: {w}");
+            }
+            Ok(scene)
+        }
     }
 }
 

@@ -87,7 +87,7 @@ fn components_are_written_as_linear_exr() {
     assert_eq!(code, Some(0), "{err}");
     let mut names: Vec<String> = std::fs::read_dir(dir.join("parts")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     names.sort();
-    assert_eq!(names, ["albedo.exr", "ambient.exr", "background.exr", "depth.exr", "diffuse.exr", "light-1-sun.exr", "light-2-bulb.exr", "light-3-spot.exr", "normal.exr", "specular.exr"]);
+    assert_eq!(names, ["albedo.exr", "ambient.exr", "background.exr", "depth.exr", "diffuse.exr", "emission.exr", "light-1-sun.exr", "light-2-bulb.exr", "light-3-spot.exr", "normal.exr", "specular.exr"]);
     let read = |p: PathBuf| {
         exr::prelude::read_first_rgba_layer_from_file(
             p,
@@ -100,7 +100,7 @@ fn components_are_written_as_linear_exr() {
         .pixels
     };
     let picture = read(dir.join("p.exr"));
-    let parts: Vec<Vec<[f32; 3]>> = ["ambient", "diffuse", "specular", "background"].iter().map(|n| read(dir.join("parts").join(format!("{n}.exr")))).collect();
+    let parts: Vec<Vec<[f32; 3]>> = ["emission", "ambient", "diffuse", "specular", "background"].iter().map(|n| read(dir.join("parts").join(format!("{n}.exr")))).collect();
     for (i, px) in picture.iter().enumerate() {
         for c in 0..3 {
             let sum: f32 = parts.iter().map(|p| p[i][c]).sum();

@@ -30,7 +30,7 @@ fn explanation_sum_equals_the_spp1_render() {
                 Some(s) => {
                     surfaces += 1;
                     // The explanation's parts add up to its total.
-                    let parts = s.ambient + s.lights.iter().map(|t| t.diffuse + t.specular).sum::<luxel::color::Color>();
+                    let parts = s.emission + s.ambient + s.lights.iter().map(|t| t.diffuse + t.specular).sum::<luxel::color::Color>();
                     assert!((parts - e.total).abs().max_element() < 1e-12);
                     shadowed += usize::from(s.lights.iter().any(|t| t.occluder.is_some()));
                 }
@@ -49,8 +49,8 @@ fn components_add_up_to_the_picture() {
         assert_eq!(c.lights.len(), scene.lights.len());
         let mut lit = [0usize; 4];
         for (i, px) in film.pixels().iter().enumerate() {
-            let by_term = [&c.ambient, &c.diffuse, &c.specular, &c.background].iter().map(|f| f.pixels()[i]).fold([0.0f32; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
-            let by_light = c.lights.iter().map(|f| f.pixels()[i]).chain([c.ambient.pixels()[i], c.background.pixels()[i]]).fold([0.0f32; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
+            let by_term = [&c.emission, &c.ambient, &c.diffuse, &c.specular, &c.background].iter().map(|f| f.pixels()[i]).fold([0.0f32; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
+            let by_light = c.lights.iter().map(|f| f.pixels()[i]).chain([c.emission.pixels()[i], c.ambient.pixels()[i], c.background.pixels()[i]]).fold([0.0f32; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
             for ch in 0..3 {
                 assert!((by_term[ch] - px[ch]).abs() < 2e-6, "spp {spp} pixel {i}: terms {by_term:?} vs {px:?}");
                 assert!((by_light[ch] - px[ch]).abs() < 2e-6, "spp {spp} pixel {i}: lights {by_light:?} vs {px:?}");

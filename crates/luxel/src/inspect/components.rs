@@ -7,14 +7,15 @@
 //! | `diffuse` | `Σ kd·I·max(0, n·l)` | 0 |
 //! | `specular` | `Σ ks·I·max(0, v·r)^α` | 0 |
 //! | `background` | the background colour | `[render] background` |
+//! | `emission` | the material's own light | 0 |
 //! | `light-N-NAME` | light N's diffuse + specular | 0 |
 //! | `normal` | the shading normal `n` (world space, components in [−1, 1]) | 0 |
 //! | `depth` | distance along the camera's viewing axis, metres (all channels) | 0 |
 //! | `albedo` | the diffuse colour `kd` | 0 |
 //!
 //! Every image is the average over the pixel's samples, so
-//! `ambient + diffuse + specular + background` equals the picture, and so
-//! does `ambient + background + Σ light-N`.
+//! `emission + ambient + diffuse + specular + background` equals the
+//! picture, and so does `emission + ambient + background + Σ light-N`.
 
 use crate::color::Color;
 use crate::film::{write_image, Film, OutputError, OutputOptions};
@@ -37,6 +38,8 @@ pub struct Components {
     pub specular: Film,
     /// The background where rays escape.
     pub background: Film,
+    /// The materials' own light.
+    pub emission: Film,
     /// One image per light (diffuse + specular), indexed like `Scene::lights`;
     /// ambient lights' images are black (their share is in `ambient`).
     pub lights: Vec<Film>,
@@ -56,7 +59,8 @@ const BACKGROUND: usize = 3;
 const NORMAL: usize = 4;
 const DEPTH: usize = 5;
 const ALBEDO: usize = 6;
-const LIGHTS: usize = 7;
+const EMISSION: usize = 7;
+const LIGHTS: usize = 8;
 
 /// Renders the scene's component images (the `phong` integrator's terms).
 ///
@@ -106,6 +110,7 @@ pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(
         normal: next(),
         depth: next(),
         albedo: next(),
+        emission: next(),
         lights,
     };
     Ok((components, stats))
@@ -122,6 +127,7 @@ fn accumulate(scene: &Scene, fx: f64, fy: f64, acc: &mut [Color], rays: &mut Ray
     let material = &scene.materials[scene.objects[hit.object].material];
     let point = ShadingPoint::new(hit, &ray, material);
     acc[AMBIENT] += ambient_term(scene, material);
+    acc[EMISSION] += material.emission;
     let (mut diffuse, mut specular) = (Color::ZERO, Color::ZERO);
     shade(scene, &point, material, rays, |term| {
         diffuse += term.diffuse;
@@ -144,6 +150,7 @@ impl Components {
             ("diffuse".to_string(), &self.diffuse),
             ("specular".to_string(), &self.specular),
             ("background".to_string(), &self.background),
+            ("emission".to_string(), &self.emission),
         ];
         for (i, (light, film)) in scene.lights.iter().zip(&self.lights).enumerate() {
             if !matches!(light.kind, LightKind::Ambient(_)) {

@@ -35,6 +35,8 @@ pub struct Surface {
     pub t: f64,
     /// The shading frame: hit point, `n`, `v`.
     pub point: ShadingPoint,
+    /// The material's own light.
+    pub emission: Color,
     /// `Ia`, the sum of the ambient lights.
     pub ambient_light: Color,
     /// `ka·Ia`.
@@ -62,6 +64,7 @@ pub fn explain(scene: &Scene, x: u32, y: u32) -> Explanation {
         object: hit.object,
         t: hit.t,
         point,
+        emission: material.emission,
         ambient_light: scene.ambient_light(),
         ambient: ambient_term(scene, material),
         lights,
@@ -110,6 +113,9 @@ impl Explanation {
         let _ = writeln!(s, "hit point p = {}", v3(surf.point.hit.point));
         let _ = writeln!(s, "normal    n = {}", v3(surf.point.n));
         let _ = writeln!(s, "to eye    v = {}", v3(surf.point.v));
+        if m.emission != crate::color::Color::ZERO {
+            let _ = writeln!(s, "\nemission: {}", v3(m.emission));
+        }
         let _ = writeln!(s, "\nambient: ka·Ia = {} · {} = {}", v3(m.ambient), v3(surf.ambient_light), v3(surf.ambient));
         let phong = m.specular_model == SpecularModel::Phong;
         for term in &surf.lights {
@@ -145,7 +151,7 @@ impl Explanation {
         }
         let ambient_lights = scene.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).count();
         let _ = writeln!(s, "\n({ambient_lights} ambient light(s) make up Ia; they cast no shadow)");
-        let _ = writeln!(s, "sum = ambient + Σ (diffuse + specular) = {}", v3(self.total));
+        let _ = writeln!(s, "sum = {}ambient + Σ (diffuse + specular) = {}", if m.emission == crate::color::Color::ZERO { "" } else { "emission + " }, v3(self.total));
         if scene.render.spp > 1 {
             let _ = writeln!(s, "(this is the pixel's value at spp = 1; the scene renders it with {} samples spread over the pixel)", scene.render.spp);
         }
@@ -203,7 +209,7 @@ impl Explanation {
         doc["object"] = json!({"index": surf.object, "name": object.name, "type": object.shape.kind()});
         doc["material"] = json!({
             "name": m.name, "ambient": j3(m.ambient), "diffuse": j3(m.diffuse), "specular": j3(m.specular),
-            "shininess": m.shininess, "specular_model": m.specular_model.name(), "two_sided": m.two_sided,
+            "shininess": m.shininess, "specular_model": m.specular_model.name(), "two_sided": m.two_sided, "emission": j3(m.emission),
         });
         doc["t"] = json!(surf.t);
         doc["front_face"] = json!(surf.point.hit.front_face);

@@ -3,9 +3,10 @@
 //! has a position or direction.
 //!
 //! ```text
-//! colour = ka·Ia + Σ_lights [ kd·I·max(0, n·l) + ks·I·max(0, v·r)^α ]
+//! colour = emission + ka·Ia + Σ_lights [ kd·I·max(0, n·l) + ks·I·max(0, v·r)^α ]
 //! ```
 //!
+//! - `emission` is the material's own light (zero unless it says so).
 //! - `Ia` is the sum of the ambient lights (`color × intensity`).
 //! - `I` is the light's `color × intensity × falloff × cone`.
 //! - `n` is the unit surface normal, turned toward the viewer on two-sided
@@ -86,7 +87,7 @@ pub fn ambient_term(scene: &Scene, material: &Material) -> Color {
     material.ambient * scene.ambient_light()
 }
 
-/// The colour at a shading point: the ambient term plus every light's
+/// The colour at a shading point: emission, the ambient term and every light's
 /// term, each of which is also handed to `visit` (for `luxel explain`).
 #[inline]
 pub fn shade(
@@ -96,7 +97,7 @@ pub fn shade(
     rays: &mut RayCount,
     mut visit: impl FnMut(&LightTerm),
 ) -> Color {
-    let mut color = ambient_term(scene, material);
+    let mut color = material.emission + ambient_term(scene, material);
     for (index, light) in scene.lights.iter().enumerate() {
         let Some(incident) = light.incident(point.hit.point) else { continue };
         let reflection = material.reflection(point.n, incident.l, point.v);

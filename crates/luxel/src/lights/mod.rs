@@ -101,6 +101,19 @@ impl Light {
         Some(Incident { l, distance, falloff, cone, intensity: self.strength() * (falloff * cone) })
     }
 
+    /// The light placed by `transform` (positions moved, directions turned).
+    #[must_use]
+    pub fn transformed(mut self, transform: &crate::geometry::Transform) -> Self {
+        let turn = |d: Vec3| transform.world_from_object.transform_vector3(d).try_normalize().unwrap_or(d);
+        self.kind = match self.kind {
+            LightKind::Directional(d) => LightKind::Directional(DirectionalLight { direction: turn(d.direction) }),
+            LightKind::Point(p) => LightKind::Point(PointLight { position: transform.point_to_world(p.position), ..p }),
+            LightKind::Spot(s) => LightKind::Spot(SpotLight::new(transform.point_to_world(s.position), turn(s.direction), s.inner_angle, s.outer_angle, s.cone, s.falloff)),
+            other => other,
+        };
+        self
+    }
+
     /// The scene-file name of the light's kind.
     #[must_use]
     pub fn kind_name(&self) -> &'static str {

@@ -12,6 +12,7 @@
 //! | `shininess`      | number ≥ 0                 | α (exponent) | `32`             |
 //! | `specular_model` | `"phong"` or `"blinn-phong"` | —        | `"phong"`          |
 //! | `two_sided`      | bool                       | —          | `true`             |
+//! | `emission`       | as `ambient`               | radiance added as is (`Ke`) | `0` |
 //!
 //! The colour defaults are OpenGL 1.x's `glMaterial` defaults. With
 //! `two_sided = true` the normal is turned toward the viewer before
@@ -70,6 +71,9 @@ pub struct Material {
     pub specular_model: SpecularModel,
     /// Whether the back side is shaded like the front.
     pub two_sided: bool,
+    /// Light the surface gives off itself, added to the local model
+    /// (MTL `Ke`; MTL `illum 0`'s constant colour).
+    pub emission: Color,
 }
 
 impl Default for Material {
@@ -83,6 +87,7 @@ impl Default for Material {
             shininess: 32.0,
             specular_model: SpecularModel::Phong,
             two_sided: true,
+            emission: Color::ZERO,
         }
     }
 }

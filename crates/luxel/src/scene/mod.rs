@@ -6,13 +6,16 @@
 //! key; [`load`] reads a file and [`parse`] a string.
 
 mod builtin;
+mod model_scene;
 mod diagnostic;
 mod document;
 mod json;
+pub mod import;
 mod reader;
 mod value;
 
 pub use builtin::{default_scene, DEFAULT_SCENE_TOML};
+pub use model_scene::scene_for_model;
 pub use diagnostic::{Diagnostic, SceneError};
 pub use document::Document;
 pub use reader::{check_image_size, format_of, load, parse, SourceFormat, MAX_PIXELS, MAX_SIDE, MAX_SPP};
@@ -95,8 +98,10 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// Objects, in file order (a mesh file may add several).
     pub objects: Vec<Object>,
-    /// Lights, in file order.
+    /// Lights, in file order (then those model files bring).
     pub lights: Vec<Light>,
+    /// Things worth telling the user that did not stop the load.
+    pub warnings: Vec<String>,
     /// Every mesh object's triangles, world space.
     meshes: Meshes,
     /// The BVH over triangles and bounded objects.
@@ -131,7 +136,7 @@ impl Scene {
             }
         }
         let bvh = Bvh::build(prims);
-        Self { source, render, camera, materials, objects, lights, meshes, bvh, unbounded }
+        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), meshes, bvh, unbounded }
     }
 
     /// The scene's triangles.

@@ -11,7 +11,7 @@ use super::{IntegratorKind, RenderSettings, Scene};
 use crate::camera::{Camera, Projection};
 use crate::color::{parse_hex, Color};
 use crate::film::{PixelFilter, Tonemap};
-use crate::geometry::{Cuboid, Object, Plane, Quad, Shape, Sphere, Transform, Triangle};
+use crate::geometry::{Cuboid, Meshes, Object, Plane, Quad, Shape, Sphere, Transform, Triangle};
 use crate::lights::{
     AmbientLight, ConeCurve, DirectionalLight, DistanceFalloff, FalloffCurve, Light, LightKind, PointLight, SpotLight,
 };
@@ -42,6 +42,9 @@ pub enum SourceFormat {
 /// # Errors
 /// [`SceneError`] with every problem found, or the I/O error.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    if super::import::is_model_file(path) {
+        return super::scene_for_model(path);
+    }
     parse(&read_source(path)?, &path.display().to_string(), format_of(path))
 }
 
@@ -133,13 +136,14 @@ const RENDER_KEYS: &[&str] =
     &["width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap"];
 const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
-const MATERIAL_KEYS: &[&str] = &["ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided"];
+const MATERIAL_KEYS: &[&str] = &["ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission"];
 const OBJECT_KEYS: &[&str] = &["type", "name", "material", "transform"];
+const MESH_KEYS: &[&str] = &["file"];
 const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
 const LIGHT_KEYS: &[&str] = &["type", "name", "color", "intensity", "shadows"];
 const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
 const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
-const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box"];
+const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box", "mesh"];
 const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot"];
 const LATER_INTEGRATORS: &[&str] = &["whitted", "path", "raster"];
 
@@ -150,6 +154,7 @@ fn shape_keys(kind: &str) -> &'static [&'static str] {
         "quad" => &["origin", "edge_u", "edge_v"],
         "triangle" => &["a", "b", "c"],
         "box" => &["min", "max"],
+        "mesh" => MESH_KEYS,
         _ => &[],
     }
 }
@@ -161,6 +166,15 @@ fn light_keys(kind: &str) -> &'static [&'static str] {
         "spot" => SPOT_KEYS,
         _ => &[],
     }
+}
+
+/// What the objects list builds.
+struct Built {
+    materials: Vec<Material>,
+    objects: Vec<Object>,
+    meshes: Meshes,
+    lights: Vec<Light>,
+    warnings: Vec<String>,
 }
 
 /// A table being read: its entries and how messages name it.
@@ -407,19 +421,33 @@ impl Reader<'_> {
             Some(n) => self.camera(n),
             None => Camera::new(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { fov: 45f64.to_radians() }),
         };
-        let mut materials = match top.get("materials") {
+        let materials = match top.get("materials") {
             Some(n) => self.materials(n),
             None => Vec::new(),
         };
-        let objects = match top.get("objects") {
-            Some(n) => self.list(n, "objects", |r, item, i| r.object(item, i, &mut materials)),
-            None => Vec::new(),
-        };
-        let lights = match top.get("lights") {
+        let mut lights = match top.get("lights") {
             Some(n) => self.list(n, "lights", Reader::light),
             None => Vec::new(),
         };
-        Some(Scene::new(file.to_string(), render?, camera?, materials, objects, lights, crate::geometry::Meshes::default()))
+        let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), lights: Vec::new(), warnings: Vec::new() };
+        let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        if let Some(n) = top.get("objects") {
+            // Lists are read by `list`; objects may expand to several (a mesh file).
+            let items: Vec<Node> = match &n.value {
+                Value::Array(items) => items.clone(),
+                _ => {
+                    self.list(n, "objects", |_, _, _| None::<()>);
+                    Vec::new()
+                }
+            };
+            for (i, item) in items.iter().enumerate() {
+                self.object(item, i, base, &mut out);
+            }
+        }
+        lights.append(&mut out.lights);
+        let mut scene = Scene::new(file.to_string(), render?, camera?, out.materials, out.objects, lights, out.meshes);
+        scene.warnings = out.warnings;
+        Some(scene)
     }
 
     /// An array of tables (`[[objects]]`), each read by `read`.
@@ -527,6 +555,7 @@ impl Reader<'_> {
                 shininess: self.number_where(&f, "shininess", |s| s >= 0.0, "≥ 0").unwrap_or(d.shininess),
                 specular_model: model.unwrap_or(d.specular_model),
                 two_sided: self.boolean(&f, "two_sided").unwrap_or(d.two_sided),
+                emission: self.color(&f, "emission").unwrap_or(d.emission),
             });
         }
         out
@@ -547,7 +576,7 @@ impl Reader<'_> {
         self.choice(&f, "type", kinds)
     }
 
-    fn object(&mut self, node: &Node, index: usize, materials: &mut Vec<Material>) -> Option<Object> {
+    fn object(&mut self, node: &Node, index: usize, base: &Path, out: &mut Built) -> Option<()> {
         let kind = self.kind(node, &format!("objects[{index}]"), SHAPE_TYPES)?;
         let mut allowed = OBJECT_KEYS.to_vec();
         allowed.extend_from_slice(shape_keys(kind));
@@ -556,18 +585,79 @@ impl Reader<'_> {
             .filter(|k| **k != kind)
             .flat_map(|k| shape_keys(k).iter().map(move |key| (*key, *k)))
             .filter(|(key, _)| !allowed.contains(key))
-            .map(|(key, k)| (key, match k { "sphere" => "spheres", "plane" => "planes", "quad" => "quads", "triangle" => "triangles", _ => "boxes" }))
+            .map(|(key, k)| (key, match k { "sphere" => "spheres", "plane" => "planes", "quad" => "quads", "triangle" => "triangles", "mesh" => "meshes", _ => "boxes" }))
             .collect();
         let what = format!("objects[{index}] ({kind})");
         let f = self.table(node, &what, &allowed, &elsewhere)?;
-        let shape = self.shape(&f, kind);
-        let material = self.material_ref(&f, materials);
         let transform = match f.get("transform") {
             Some(n) => self.transform(n, &what).map(Some),
             None => Some(None),
         };
         let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
-        Some(Object { name, shape: shape?, material: material?, transform: transform? })
+        if kind == "mesh" {
+            return self.mesh_object(&f, name, transform?, base, out);
+        }
+        let shape = self.shape(&f, kind);
+        let material = self.material_ref(&f, &mut out.materials);
+        out.objects.push(Object { name, shape: shape?, material: material?, transform: transform? });
+        Some(())
+    }
+
+    /// A `type = "mesh"` entry: one object per part of the model file.
+    fn mesh_object(&mut self, f: &Fields<'_>, name: String, transform: Option<Transform>, base: &Path, out: &mut Built) -> Option<()> {
+        let Some(file_node) = f.get("file") else {
+            self.missing(f, "file", "\"models/bunny.ply\"");
+            return None;
+        };
+        let file = self.string(f, "file")?;
+        let path = base.join(file);
+        let override_material = if f.get("material").is_some() { Some(self.material_ref(f, &mut out.materials)?) } else { None };
+        let model = match super::import::load(&path) {
+            Ok(m) => m,
+            Err(e) => {
+                let at = e.position.map_or(String::new(), |(l, c)| format!(":{l}:{c}"));
+                self.err(&file_node.span, format!("cannot load the mesh file {}{at}: {}", e.file, e.message), (!path.exists()).then(|| "mesh files are found relative to the scene file".to_string()));
+                return None;
+            }
+        };
+        out.warnings.extend(model.warnings.iter().cloned());
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let first_material = out.materials.len();
+        for m in &model.materials {
+            out.materials.push(Material { name: format!("{stem}/{}", m.name), ..m.clone() });
+        }
+        let default = self.default_material(&mut out.materials);
+        for part in model.parts {
+            let material = override_material.unwrap_or_else(|| part.material.map_or(default, |i| first_material + i));
+            let mesh = match &transform {
+                Some(t) => part.mesh.transformed(t),
+                None => part.mesh,
+            };
+            let object = out.objects.len() as u32;
+            let range = match out.meshes.add(&mesh, object) {
+                Ok(r) => r,
+                Err(m) => {
+                    self.err(&file_node.span, m, None);
+                    return None;
+                }
+            };
+            out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Mesh(range), material, transform: None });
+        }
+        for mut light in model.lights {
+            if let Some(t) = &transform {
+                light = light.transformed(t);
+            }
+            out.lights.push(light);
+        }
+        Some(())
+    }
+
+    fn default_material(&mut self, materials: &mut Vec<Material>) -> usize {
+        if let Some(i) = materials.iter().position(|m| m.name == "default") {
+            return i;
+        }
+        materials.push(Material::default());
+        materials.len() - 1
     }
 
     fn shape(&mut self, f: &Fields<'_>, kind: &str) -> Option<Shape> {
@@ -623,11 +713,7 @@ impl Reader<'_> {
     /// the default material (added once).
     fn material_ref(&mut self, f: &Fields<'_>, materials: &mut Vec<Material>) -> Option<usize> {
         let Some(node) = f.get("material") else {
-            if let Some(i) = materials.iter().position(|m| m.name == "default") {
-                return Some(i);
-            }
-            materials.push(Material::default());
-            return Some(materials.len() - 1);
+            return Some(self.default_material(materials));
         };
         let name = self.string(f, "material")?;
         if let Some(i) = materials.iter().position(|m| m.name == name) {

@@ -1,0 +1,84 @@
+//! A model file rendered on its own (`luxel render bunny.ply`): its meshes
+//! and materials, its own camera and lights where it has them, otherwise a
+//! camera that frames its bounds and a default light rig (which the scene's
+//! warnings say).
+
+use super::diagnostic::{Diagnostic, SceneError};
+use super::import::{self, Model};
+use super::{RenderSettings, Scene};
+use crate::camera::{Camera, Projection};
+use crate::color::Color;
+use crate::geometry::{Aabb, Meshes, Object, Shape};
+use crate::lights::{AmbientLight, DirectionalLight, Light, LightKind};
+use crate::materials::Material;
+use crate::math::Vec3;
+use std::path::Path;
+
+/// The scene for a model file.
+///
+/// # Errors
+/// [`SceneError`] carrying the importer's error.
+pub fn scene_for_model(path: &Path) -> Result<Scene, SceneError> {
+    let file = path.display().to_string();
+    let model = import::load(path).map_err(|e| SceneError {
+        file: e.file.clone(),
+        diagnostics: vec![match e.position {
+            Some((l, c)) => Diagnostic::general(format!("line {l}, column {c}: {}", e.message), None),
+            None => Diagnostic::general(e.message, None),
+        }],
+    })?;
+    Ok(build(model, &file))
+}
+
+fn build(model: Model, file: &str) -> Scene {
+    let Model { parts, mut materials, lights, camera, mut warnings } = model;
+    let default = materials.len();
+    materials.push(Material { name: "default".into(), ..Material::default() });
+    let mut meshes = Meshes::default();
+    let mut objects = Vec::new();
+    let mut bounds = Aabb::EMPTY;
+    for part in parts {
+        bounds = bounds.union(&part.mesh.bounds());
+        let object = objects.len() as u32;
+        match meshes.add(&part.mesh, object) {
+            Ok(range) => objects.push(Object { name: part.mesh.name.clone(), shape: Shape::Mesh(range), material: part.material.unwrap_or(default), transform: None }),
+            Err(m) => warnings.push(format!("{file}: {m}; the rest of the model is left out")),
+        }
+    }
+    let render = RenderSettings { width: 800, height: 600, spp: 4, background: Color::splat(0.05), ..RenderSettings::default() };
+    let camera = camera.unwrap_or_else(|| framing_camera(&bounds));
+    let lights = if lights.is_empty() {
+        warnings.push(format!("{file} brings no lights: using the default light rig (ambient 0.15, a key and a fill directional light from the camera's side)"));
+        default_rig(&camera)
+    } else {
+        lights
+    };
+    let mut scene = Scene::new(file.to_string(), render, camera, materials, objects, lights, meshes);
+    scene.warnings = warnings;
+    scene
+}
+
+/// A perspective camera (40° vertical) seeing the whole box from the front, above and to the right.
+#[must_use]
+pub fn framing_camera(bounds: &Aabb) -> Camera {
+    let fov = 40f64.to_radians();
+    let (lo, hi) = if bounds.is_empty() { (Vec3::splat(-1.0), Vec3::splat(1.0)) } else { bounds.corners() };
+    let center = 0.5 * (lo + hi);
+    let radius = (0.5 * (hi - lo).length()).max(1e-3);
+    let dir = Vec3::new(0.45, 0.35, 1.0).normalize();
+    let distance = radius / (0.5 * fov).sin() * 1.05;
+    Camera::new(center + dir * distance, center, Vec3::Y, Projection::Perspective { fov }).unwrap_or_else(|| {
+        Camera::new(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { fov }).expect("a fixed camera is valid")
+    })
+}
+
+fn default_rig(camera: &Camera) -> Vec<Light> {
+    let f = camera.forward();
+    let right = f.cross(Vec3::Y).try_normalize().unwrap_or(Vec3::X);
+    let light = |name: &str, intensity: f64, kind: LightKind| Light { name: name.into(), color: Color::ONE, intensity, shadows: true, kind };
+    vec![
+        light("ambient", 0.15, LightKind::Ambient(AmbientLight)),
+        light("key", 0.85, LightKind::Directional(DirectionalLight { direction: (f - right * 0.6 - Vec3::Y * 0.9).normalize() })),
+        light("fill", 0.3, LightKind::Directional(DirectionalLight { direction: (f + right * 0.8 - Vec3::Y * 0.2).normalize() })),
+    ]
+}
