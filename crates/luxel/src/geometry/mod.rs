@@ -9,6 +9,7 @@
 mod aabb;
 pub mod bvh;
 mod cuboid;
+pub mod geodesic;
 mod mesh;
 mod object;
 mod plane;

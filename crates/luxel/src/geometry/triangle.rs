@@ -85,9 +85,9 @@ impl RayFrame {
         let (ax, ay) = (a[kx] - sx * a[kz], a[ky] - sy * a[kz]);
         let (bx, by) = (b[kx] - sx * b[kz], b[ky] - sy * b[kz]);
         let (cx, cy) = (c[kx] - sx * c[kz], c[ky] - sy * c[kz]);
-        let u = cx * by - cy * bx;
-        let v = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
+        let u = edge(cx, cy, bx, by);
+        let v = edge(ax, ay, cx, cy);
+        let w = edge(bx, by, ax, ay);
         if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
             return None;
         }
@@ -103,6 +103,21 @@ impl RayFrame {
         let inv = 1.0 / det;
         Some(TriangleHit { t, bary: [u * inv, v * inv, w * inv] })
     }
+}
+
+/// The edge function `px·qy − py·qx` with its sign exact: the projected
+/// corners are computed the same way in every triangle that shares them, so
+/// exact signs make neighbours agree on which side of a shared edge (or
+/// vertex) a ray passes — the watertightness of Woop et al. When rounding
+/// could have decided the sign, the products are redone without error (FMA).
+#[inline]
+fn edge(px: f64, py: f64, qx: f64, qy: f64) -> f64 {
+    let (a, b) = (px * qy, py * qx);
+    let d = a - b;
+    if d.abs() > 4.0 * f64::EPSILON * (a.abs() + b.abs()) {
+        return d;
+    }
+    d + (px.mul_add(qy, -a) - py.mul_add(qx, -b))
 }
 
 #[cfg(test)]

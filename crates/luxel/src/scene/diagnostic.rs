@@ -32,6 +32,12 @@ impl Diagnostic {
         Self { position: Some((line_no, column)), message, help, snippet: Some((line, width)) }
     }
 
+    /// A problem at a known line and column, without the source text.
+    #[must_use]
+    pub fn at_line(line: usize, column: usize, message: String, help: Option<String>) -> Self {
+        Self { position: Some((line, column)), message, help, snippet: None }
+    }
+
     /// A problem with no place in the file (a missing file, say).
     #[must_use]
     pub fn general(message: String, help: Option<String>) -> Self {

@@ -23,7 +23,7 @@ pub fn scene_for_model(path: &Path) -> Result<Scene, SceneError> {
     let model = import::load(path).map_err(|e| SceneError {
         file: e.file.clone(),
         diagnostics: vec![match e.position {
-            Some((l, c)) => Diagnostic::general(format!("line {l}, column {c}: {}", e.message), None),
+            Some((l, c)) => Diagnostic::at_line(l, c, e.message, None),
             None => Diagnostic::general(e.message, None),
         }],
     })?;

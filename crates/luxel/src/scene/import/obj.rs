@@ -57,6 +57,8 @@ struct Parser<'a> {
     group: String,
     material: Option<String>,
     libraries: Vec<(String, usize)>,
+    /// The first line whose face refers to normals or UVs when none exist.
+    undefined: Option<usize>,
 }
 
 /// Parses OBJ text; `path` names the file and locates its MTL files.
@@ -75,6 +77,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Model, ImportError> {
         group: stem,
         material: None,
         libraries: Vec::new(),
+        undefined: None,
     };
     let mut logical = String::new();
     let mut first_line = 0;
@@ -171,8 +174,12 @@ impl Parser<'_> {
         for (w, col) in words.by_ref() {
             let mut idx = w.split('/');
             let p = self.index(idx.next().unwrap_or(""), self.positions.len(), no, col, "position")?.ok_or_else(|| self.err(no, col, format!("`{w}` has no position index")))?;
-            let t = self.index(idx.next().unwrap_or(""), self.uvs.len(), no, col, "texture coordinate")?;
-            let n = self.index(idx.next().unwrap_or(""), self.normals.len(), no, col, "normal")?;
+            let (t_text, n_text) = (idx.next().unwrap_or(""), idx.next().unwrap_or(""));
+            // Files that reference normals or texture coordinates but define
+            // none at all load without them (with a warning); an index past
+            // the ones defined is an error.
+            let t = if self.uvs.is_empty() && !t_text.is_empty() { self.undefined.get_or_insert(no); None } else { self.index(t_text, self.uvs.len(), no, col, "texture coordinate")? };
+            let n = if self.normals.is_empty() && !n_text.is_empty() { self.undefined.get_or_insert(no); None } else { self.index(n_text, self.normals.len(), no, col, "normal")? };
             corners.push(self.vertex(p, t, n));
         }
         if corners.len() < 3 {
@@ -226,6 +233,9 @@ impl Parser<'_> {
     fn finish(self) -> Result<Model, ImportError> {
         let dir = self.path.parent().unwrap_or(Path::new(""));
         let mut model = Model::default();
+        if let Some(line) = self.undefined {
+            model.warnings.push(format!("{}:{line}: faces refer to normals or texture coordinates, but the file defines none; they are ignored", self.path.display()));
+        }
         let mut library = mtl::Library::default();
         for (name, line) in &self.libraries {
             library.load(dir, name, self.path, *line, &mut model.warnings);
