@@ -3,6 +3,7 @@
 //! Exit status: 0 on success, 2 on bad input (a scene error, a bad option),
 //! 1 when a render or its output fails.
 
+mod bench;
 mod explain;
 mod info;
 mod overrides;
@@ -33,6 +34,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Plot a material's BRDF lobes or a light's falloff and cone.
     Plot(plot::PlotArgs),
+    /// Measure: rays per second of the BVH, samples per second of a render.
+    Bench(bench::BenchArgs),
 }
 
 /// A failure with the exit status it deserves.
@@ -51,6 +54,7 @@ fn main() -> ExitCode {
         Command::Explain(args) => explain::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Plot(args) => plot::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,7 +15,7 @@ mod reader;
 mod value;
 
 pub use builtin::{default_scene, DEFAULT_SCENE_TOML};
-pub use model_scene::scene_for_model;
+pub use model_scene::{framing_camera, scene_for_model, scene_from_model};
 pub use diagnostic::{Diagnostic, SceneError};
 pub use document::Document;
 pub use reader::{check_image_size, format_of, load, parse, SourceFormat, MAX_PIXELS, MAX_SIDE, MAX_SPP};

@@ -27,10 +27,12 @@ pub fn scene_for_model(path: &Path) -> Result<Scene, SceneError> {
             None => Diagnostic::general(e.message, None),
         }],
     })?;
-    Ok(build(model, &file))
+    Ok(scene_from_model(model, &file))
 }
 
-fn build(model: Model, file: &str) -> Scene {
+/// The scene for an already-imported model (`file` names it); builds the BVH.
+#[must_use]
+pub fn scene_from_model(model: Model, file: &str) -> Scene {
     let Model { parts, mut materials, lights, camera, mut warnings } = model;
     let default = materials.len();
     materials.push(Material { name: "default".into(), ..Material::default() });

@@ -1,0 +1,130 @@
+//! `luxel bench`: rays per second of the BVH, a reproducible test mesh, and
+//! samples per second of whole renders.
+
+use crate::overrides::Overrides;
+use crate::render::check_folder;
+use crate::{load_scene, Failure};
+use clap::{Args, Subcommand};
+use luxel::bench;
+use luxel::film::write_atomically;
+use luxel::geometry::geodesic;
+use luxel::render::{render, RenderOptions};
+use luxel::scene::import;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    what: BenchCommand,
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// BVH build time, memory per triangle, and closest/any-hit Mrays/s on
+    /// 1920×1080 primary rays and 2,000,000 incoherent rays.
+    Rays {
+        /// A model file (.obj, .ply, .gltf, .glb).
+        mesh: PathBuf,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Number of incoherent rays.
+        #[arg(long, default_value_t = 2_000_000)]
+        incoherent: usize,
+    },
+    /// Write the benchmark mesh: a displaced geodesic sphere of about N triangles.
+    Mesh {
+        /// About how many triangles (exactly 20·f² for the nearest f).
+        #[arg(long)]
+        triangles: usize,
+        /// Output PLY file.
+        #[arg(short, long, default_value = "mesh.ply")]
+        output: PathBuf,
+    },
+    /// Samples per second of a whole render.
+    Render {
+        /// Scene or model file; the built-in scene when omitted.
+        scene: Option<PathBuf>,
+        #[command(flatten)]
+        overrides: Overrides,
+    },
+}
+
+pub fn run(args: &BenchArgs) -> Result<(), Failure> {
+    match &args.what {
+        BenchCommand::Mesh { triangles, output } => {
+            if !output.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply")) {
+                return Err(Failure::Input(format!("error: {}: the benchmark mesh is written as .ply", output.display())));
+            }
+            if *triangles == 0 || *triangles > 200_000_000 {
+                return Err(Failure::Input(format!("error: --triangles must be between 1 and 200000000, got {triangles}")));
+            }
+            check_folder(output)?;
+            let mesh = geodesic::displaced_sphere(*triangles);
+            let bytes = import::ply::to_binary(&mesh);
+            write_atomically(output, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string())).map_err(|e| Failure::Run(e.to_string()))?;
+            eprintln!("{}: {} triangles, {} vertices → {}", mesh.name, mesh.triangles.len(), mesh.positions.len(), output.display());
+            Ok(())
+        }
+        BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
+        BenchCommand::Render { scene, overrides } => {
+            let mut scene = load_scene(scene.as_deref())?;
+            overrides.apply(&mut scene)?;
+            let (_, stats) = render(&scene, &RenderOptions { threads: overrides.threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
+            println!(
+                "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads",
+                scene.source,
+                scene.render.width,
+                scene.render.height,
+                scene.render.spp,
+                stats.seconds,
+                stats.samples as f64 / stats.seconds / 1e6,
+                stats.mrays_per_second(),
+                stats.threads
+            );
+            Ok(())
+        }
+    }
+}
+
+fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Result<(), Failure> {
+    if threads == Some(0) {
+        return Err(Failure::Input("error: --threads must be at least 1".into()));
+    }
+    let load_start = Instant::now();
+    let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
+    let load_seconds = load_start.elapsed().as_secs_f64();
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| Failure::Run(e.to_string()))?;
+    let n = pool.current_num_threads();
+    pool.install(|| {
+        let build_start = Instant::now();
+        let scene = luxel::scene::scene_from_model(model, &path.display().to_string());
+        let build = build_start.elapsed().as_secs_f64();
+        let tris = scene.meshes().triangles.len().max(1);
+        let bytes = scene.meshes().bytes() + scene.bvh().bytes();
+        println!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().nodes.len());
+        println!("BVH build: {build:.3} s on {n} thread(s)");
+        println!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, scene.bvh().bytes() as f64 / tris as f64);
+        let primary = bench::primary_rays(&scene, 1920, 1080);
+        let random = bench::incoherent_rays(&scene, incoherent, 1);
+        for (name, set) in [("primary 1920×1080", &primary), ("incoherent", &random)] {
+            let c = bench::closest(&scene, set);
+            let a = bench::any(&scene, set);
+            println!(
+                "{name:>18}: closest-hit {:7.2} Mrays/s ({:.2}/thread), any-hit {:7.2} Mrays/s ({:.2}/thread); {} rays, {:.1}% hit",
+                c.mrays(),
+                c.mrays() / n as f64,
+                a.mrays(),
+                a.mrays() / n as f64,
+                c.rays,
+                100.0 * c.hits as f64 / c.rays.max(1) as f64
+            );
+        }
+    });
+    Ok(())
+}

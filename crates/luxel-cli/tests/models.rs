@@ -1,0 +1,112 @@
+//! Model files on the command line and in scene files, and `luxel bench`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn luxel() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_luxel"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("models-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn output(cmd: &mut Command) -> (Option<i32>, String, String) {
+    let out = cmd.output().unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn bench_mesh_then_render_it_alone_and_in_a_scene() {
+    let dir = temp_dir("bench-mesh");
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--triangles", "2000", "-o", "sphere.ply"]));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("2000 triangles"), "{err}");
+    // Alone: a framing camera and the default light rig, said on stderr.
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "sphere.ply", "--width", "64", "--height", "48", "-o", "alone.png"]));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("brings no lights: using the default light rig"), "{err}");
+    let img = image::open(dir.join("alone.png")).unwrap().to_rgb8();
+    assert!(img.get_pixel(32, 24)[0] > 60, "the mesh fills the centre: {:?}", img.get_pixel(32, 24));
+    // In a scene file, placed and with its material overridden.
+    std::fs::write(
+        dir.join("s.toml"),
+        r#"
+[render]
+width = 40
+height = 30
+[camera]
+position = [0, 0, 6]
+[materials.red]
+ambient = 0
+diffuse = [1, 0, 0]
+[[objects]]
+type = "mesh"
+name = "ball"
+file = "sphere.ply"
+material = "red"
+transform = { translate = [0.5, 0, 0] }
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+"#,
+    )
+    .unwrap();
+    let (code, info, err) = output(luxel().current_dir(&dir).args(["info", "s.toml"]));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(info.contains("ball: sphere (mesh): 2000 triangles") && info.contains("smooth shading, material red"), "{info}");
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "s.toml", "-o", "s.png"]));
+    assert_eq!(code, Some(0), "{err}");
+    let img = image::open(dir.join("s.png")).unwrap().to_rgb8();
+    let (left, right) = (img.get_pixel(8, 15), img.get_pixel(26, 15));
+    assert!(right[0] > 150 && right[1] == 0, "translated right, red: {right:?}");
+    assert_eq!(left[0], 0, "nothing at the far left: {left:?}");
+}
+
+#[test]
+fn mesh_entries_with_bad_files_are_scene_errors() {
+    let dir = temp_dir("bad-mesh");
+    std::fs::write(dir.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap();
+    for (file, want) in [
+        ("missing.obj", "cannot load the mesh file"),
+        ("broken.obj", "broken.obj:3:7: position index 3 is out of range"),
+        ("model.xyz", "unknown model format `.xyz`"),
+    ] {
+        std::fs::write(dir.join("s.toml"), format!("[[objects]]\ntype = \"mesh\"\nfile = \"{file}\"\n")).unwrap();
+        let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "s.toml", "-o", "x.png"]));
+        assert_eq!(code, Some(2), "{file}: {err}");
+        assert!(err.contains("s.toml:3:8") && err.contains(want), "{file}: {err}");
+        assert!(!dir.join("x.png").exists());
+    }
+    std::fs::write(dir.join("s.toml"), "[[objects]]\ntype = \"mesh\"\n").unwrap();
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["info", "s.toml"]));
+    assert_eq!(code, Some(2));
+    assert!(err.contains("needs `file`"), "{err}");
+    // A broken model file given directly.
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "broken.obj", "-o", "x.png"]));
+    assert_eq!(code, Some(2));
+    assert!(err.contains("broken.obj:3:7"), "{err}");
+}
+
+#[test]
+fn bench_rays_and_render_report_their_figures() {
+    let dir = temp_dir("bench-rays");
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--triangles", "5000", "-o", "m.ply"]));
+    assert_eq!(code, Some(0), "{err}");
+    let (code, out, err) = output(luxel().current_dir(&dir).args(["bench", "rays", "m.ply", "--threads", "2", "--incoherent", "20000"]));
+    assert_eq!(code, Some(0), "{err}");
+    for want in ["BVH build:", "bytes/triangle", "primary 1920×1080: closest-hit", "incoherent: closest-hit", "any-hit"] {
+        assert!(out.contains(want), "bench rays lacks {want:?}:\n{out}");
+    }
+    let bytes: f64 = out.split("memory: ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!(bytes < 80.0, "{bytes} bytes per triangle");
+    let (code, out, err) = output(luxel().args(["bench", "render", "--width", "64", "--height", "36", "--spp", "2"]));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("M samples/s"), "{out}");
+    for args in [vec!["bench", "mesh", "--triangles", "0", "-o", "z.ply"], vec!["bench", "mesh", "--triangles", "10", "-o", "z.obj"], vec!["bench", "rays", "nope.ply"]] {
+        assert_eq!(output(luxel().current_dir(&dir).args(&args)).0, Some(2), "{args:?}");
+    }
+}
