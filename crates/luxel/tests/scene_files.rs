@@ -58,6 +58,11 @@ fn documented_snippets_parse() {
         let (toml, json) = (blocks(&text, "toml"), blocks(&text, "json"));
         assert!(!toml.is_empty(), "{doc} has TOML examples");
         for b in toml {
+            if b.contains("type = \"mesh\"") {
+                // Mesh snippets name files the reader would load: check syntax and keys only.
+                luxel::scene::Document::parse(&b, doc, SourceFormat::Toml).unwrap_or_else(|e| panic!("{doc}: {e}\n{b}"));
+                continue;
+            }
             parse(&b, doc, SourceFormat::Toml).unwrap_or_else(|e| panic!("{doc}: {e}\n{b}"));
         }
         for b in json {
