@@ -107,7 +107,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
         let build = build_start.elapsed().as_secs_f64();
         let tris = scene.meshes().triangles.len().max(1);
         let bytes = scene.meshes().bytes() + scene.bvh().bytes();
-        println!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().nodes.len());
+        println!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().node_count());
         println!("BVH build: {build:.3} s on {n} thread(s)");
         println!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, scene.bvh().bytes() as f64 / tris as f64);
         let primary = bench::primary_rays(&scene, 1920, 1080);

@@ -5,10 +5,13 @@
 //! - Build: binned surface-area heuristic (16 bins on the axis of largest
 //!   centroid extent), leaves of at most [`MAX_LEAF`] primitives; the two
 //!   halves of large nodes are built in parallel (rayon).
-//! - Layout: 32-byte nodes in depth-first order (a node's first child
-//!   follows it; the second is at `offset`), boxes in `f32` rounded outward.
-//! - Queries: closest hit (front-to-back by the split axis, shrinking
-//!   `t_max`) and any hit (stops at the first), both without allocation.
+//! - Layout: 32-byte nodes; the two children of a node sit side by side in
+//!   one 64-byte, cache-line-aligned [`NodePair`], so one memory access
+//!   brings both boxes a traversal step tests. Boxes are `f32`, rounded
+//!   outward.
+//! - Queries: closest hit (nearer child first, shrinking `t_max`, leaves
+//!   tested as soon as their box is hit) and any hit (stops at the first),
+//!   both without allocation.
 //!
 //! The BVH knows nothing of what a primitive is: callers hand it a test
 //! closure, which static dispatch inlines into the traversal loop.
@@ -28,32 +31,35 @@ const PARALLEL_THRESHOLD: usize = 16 * 1024;
 pub struct Node {
     /// Bounds, lower corner.
     pub min: [f32; 3],
-    /// Leaf: first primitive in [`Bvh::primitives`]; interior: the second child.
+    /// Leaf: first primitive in [`Bvh::primitives`]; interior: the index of
+    /// the [`NodePair`] holding its children.
     pub offset: u32,
     /// Bounds, upper corner.
     pub max: [f32; 3],
-    /// Leaf: the primitive count (≥ 1) in the low 16 bits; interior: 0 in
-    /// the low 16 bits and the split axis in the high bits.
+    /// Leaf: the primitive count (≥ 1); interior: 0.
     pub meta: u32,
 }
 
 impl Node {
     #[inline]
     fn count(&self) -> u32 {
-        self.meta & 0xffff
+        self.meta
     }
 
-    #[inline]
-    fn axis(&self) -> usize {
-        (self.meta >> 16) as usize
-    }
 }
+
+/// The two children of an interior node, in one cache line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
+pub struct NodePair(pub [Node; 2]);
 
 /// A built hierarchy.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bvh {
-    /// The nodes, root first.
-    pub nodes: Vec<Node>,
+    /// The root node (`None` when there is nothing to hold).
+    pub root: Option<Node>,
+    /// Children pairs; interior nodes point into it.
+    pub pairs: Vec<NodePair>,
     /// Primitive ids in leaf order.
     pub primitives: Vec<u32>,
 }
@@ -122,13 +128,31 @@ impl Bvh {
         }
         let nodes = build_node(&mut items);
         let primitives = items.iter().map(|i| i.id).collect();
-        Self { nodes, primitives }
+        let (root, pairs) = pair_up(&nodes);
+        Self { root: Some(root), pairs, primitives }
     }
 
     /// Bytes used by nodes and primitive ids.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node>() + self.primitives.len() * 4
+        (1 + self.pairs.len()) * std::mem::size_of::<NodePair>() + self.primitives.len() * 4
+    }
+
+    /// The number of nodes.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        usize::from(self.root.is_some()) + 2 * self.pairs.len()
+    }
+
+    /// Every node, root first (for statistics and checks).
+    pub fn nodes(&self) -> impl Iterator<Item = &Node> {
+        self.root.iter().chain(self.pairs.iter().flat_map(|p| p.0.iter()))
+    }
+
+    /// The children of an interior node.
+    #[must_use]
+    pub fn children(&self, n: &Node) -> Option<&[Node; 2]> {
+        (n.count() == 0).then(|| &self.pairs[n.offset as usize].0)
     }
 
     /// The closest hit: `test(id, t_max)` returns a primitive's hit
@@ -136,60 +160,69 @@ impl Bvh {
     /// Returns the nearest distance found.
     #[inline]
     pub fn closest(&self, ray: &Ray, t_min: f64, mut t_max: f64, mut test: impl FnMut(u32, f64) -> Option<f64>) -> Option<f64> {
-        if self.nodes.is_empty() {
-            return None;
-        }
+        let root = self.root.as_ref()?;
         let br = BoxRay::new(ray);
+        let lo = t_min as f32;
+        br.enter(root, lo, t_max as f32)?;
         let mut found = None;
-        let mut stack = [0u32; 64];
-        let mut sp = 0usize;
-        let mut node = 0usize;
-        loop {
-            let n = &self.nodes[node];
-            let count = n.count();
-            if count > 0 {
-                let first = n.offset as usize;
-                for &id in &self.primitives[first..first + count as usize] {
-                    if let Some(t) = test(id, t_max) {
-                        t_max = t;
-                        found = Some(t);
-                    }
-                }
-            } else {
-                let (mut a, mut b) = (node + 1, n.offset as usize);
-                if br.negative[n.axis()] {
-                    std::mem::swap(&mut a, &mut b);
-                }
-                let tmax32 = t_max as f32;
-                let ea = br.enter(&self.nodes[a], t_min as f32, tmax32);
-                let eb = br.enter(&self.nodes[b], t_min as f32, tmax32);
-                match (ea, eb) {
-                    (Some(_), Some(_)) => {
-                        stack[sp] = b as u32;
-                        sp += 1;
-                        node = a;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        node = a;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = b;
-                        continue;
-                    }
-                    (None, None) => {}
+        let mut leaf = |n: &Node, t_max: &mut f64, found: &mut Option<f64>| {
+            let first = n.offset as usize;
+            for &id in &self.primitives[first..first + n.count() as usize] {
+                if let Some(t) = test(id, *t_max) {
+                    *t_max = t;
+                    *found = Some(t);
                 }
             }
-            // Pop the next node still in reach.
+        };
+        if root.count() > 0 {
+            leaf(root, &mut t_max, &mut found);
+            return found;
+        }
+        let mut stack = [(0u32, 0f32); 64];
+        let mut sp = 0usize;
+        let mut pair = root.offset as usize;
+        loop {
+            let [a, b] = &self.pairs[pair].0;
+            let hi = t_max as f32;
+            let (ea, eb) = (br.enter(a, lo, hi), br.enter(b, lo, hi));
+            // Leaves are tested at once; interior children are visited nearer first.
+            let mut next: [(u32, f32); 2] = [(u32::MAX, 0.0); 2];
+            let mut k = 0;
+            for (n, e) in [(a, ea), (b, eb)] {
+                if let Some(t) = e {
+                    if n.count() > 0 {
+                        leaf(n, &mut t_max, &mut found);
+                    } else {
+                        next[k] = (n.offset, t);
+                        k += 1;
+                    }
+                }
+            }
+            match k {
+                2 => {
+                    let (near, far) = if next[0].1 <= next[1].1 { (next[0], next[1]) } else { (next[1], next[0]) };
+                    if sp < stack.len() {
+                        stack[sp] = far;
+                        sp += 1;
+                    }
+                    pair = near.0 as usize;
+                    continue;
+                }
+                1 if next[0].1 <= t_max as f32 => {
+                    pair = next[0].0 as usize;
+                    continue;
+                }
+                _ => {}
+            }
+            // Pop the next pair still in reach.
             loop {
                 if sp == 0 {
                     return found;
                 }
                 sp -= 1;
-                let next = stack[sp] as usize;
-                if br.enter(&self.nodes[next], t_min as f32, t_max as f32).is_some() {
-                    node = next;
+                let (p, t) = stack[sp];
+                if t <= t_max as f32 {
+                    pair = p as usize;
                     break;
                 }
             }
@@ -199,58 +232,86 @@ impl Bvh {
     /// Any hit: the first primitive for which `test(id)` says yes.
     #[inline]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64, mut test: impl FnMut(u32) -> bool) -> Option<u32> {
-        if self.nodes.is_empty() || br_miss(&self.nodes[0], ray, t_min, t_max) {
-            return None;
-        }
+        let root = self.root.as_ref()?;
         let br = BoxRay::new(ray);
         let (lo, hi) = (t_min as f32, t_max as f32);
+        br.enter(root, lo, hi)?;
+        let leaf = |n: &Node, test: &mut dyn FnMut(u32) -> bool| {
+            let first = n.offset as usize;
+            self.primitives[first..first + n.count() as usize].iter().copied().find(|&id| test(id))
+        };
+        if root.count() > 0 {
+            return leaf(root, &mut test);
+        }
         let mut stack = [0u32; 64];
         let mut sp = 0usize;
-        let mut node = 0usize;
+        let mut pair = root.offset as usize;
         loop {
-            let n = &self.nodes[node];
-            let count = n.count();
-            if count > 0 {
-                let first = n.offset as usize;
-                for &id in &self.primitives[first..first + count as usize] {
-                    if test(id) {
-                        return Some(id);
+            let [a, b] = &self.pairs[pair].0;
+            let mut next = [u32::MAX; 2];
+            let mut k = 0;
+            for n in [a, b] {
+                if br.enter(n, lo, hi).is_some() {
+                    if n.count() > 0 {
+                        let first = n.offset as usize;
+                        for &id in &self.primitives[first..first + n.count() as usize] {
+                            if test(id) {
+                                return Some(id);
+                            }
+                        }
+                    } else {
+                        next[k] = n.offset;
+                        k += 1;
                     }
                 }
-            } else {
-                let (a, b) = (node + 1, n.offset as usize);
-                let ea = br.enter(&self.nodes[a], lo, hi).is_some();
-                let eb = br.enter(&self.nodes[b], lo, hi).is_some();
-                if ea && eb {
-                    stack[sp] = b as u32;
-                    sp += 1;
-                    node = a;
-                    continue;
-                } else if ea {
-                    node = a;
-                    continue;
-                } else if eb {
-                    node = b;
-                    continue;
-                }
+            }
+            if k == 2 && sp < stack.len() {
+                stack[sp] = next[1];
+                sp += 1;
+            }
+            if k >= 1 {
+                pair = next[0] as usize;
+                continue;
             }
             if sp == 0 {
                 return None;
             }
             sp -= 1;
-            node = stack[sp] as usize;
+            pair = stack[sp] as usize;
         }
     }
 
     /// The bounds of everything in the hierarchy.
     #[must_use]
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, |n| Aabb { min: n.min, max: n.max })
+        self.root.map_or(Aabb::EMPTY, |n| Aabb { min: n.min, max: n.max })
     }
 }
 
-fn br_miss(root: &Node, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-    BoxRay::new(ray).enter(root, t_min as f32, t_max as f32).is_none()
+/// Re-lays a depth-first node list (second child at `offset`) into the
+/// root and children pairs, depth-first so subtrees stay together in memory.
+fn pair_up(df: &[Node]) -> (Node, Vec<NodePair>) {
+    let mut root = df[0];
+    let mut pairs: Vec<NodePair> = Vec::with_capacity(df.len() / 2);
+    if root.count() > 0 {
+        return (root, pairs);
+    }
+    root.offset = 0;
+    pairs.push(NodePair([df[1]; 2]));
+    let mut work = vec![(0usize, 0usize)]; // (depth-first index of an interior node, its pair)
+    while let Some((i, p)) = work.pop() {
+        let children = [i + 1, df[i].offset as usize];
+        let mut placed = [df[children[0]], df[children[1]]];
+        for (slot, &c) in children.iter().enumerate() {
+            if df[c].count() == 0 {
+                placed[slot].offset = pairs.len() as u32;
+                pairs.push(NodePair([df[c]; 2]));
+                work.push((c, placed[slot].offset as usize));
+            }
+        }
+        pairs[p] = NodePair(placed);
+    }
+    (root, pairs)
 }
 
 /// Builds the subtree over `items` (reordered in place), nodes in
@@ -262,19 +323,19 @@ fn build_node(items: &mut [Item]) -> Vec<Node> {
     if items.len() <= MAX_LEAF {
         return vec![leaf(items)];
     }
-    let Some((axis, mid)) = split(items) else {
+    let Some(mid) = split(items) else {
         if items.len() <= 64 {
             return vec![leaf(items)];
         }
         // All centroids coincide: split in the middle of the list.
         let mid = items.len() / 2;
-        return join(items, mid, 0, &bounds);
+        return join(items, mid, &bounds);
     };
-    join(items, mid, axis, &bounds)
+    join(items, mid, &bounds)
 }
 
 /// Builds the two halves (in parallel when large) and joins them under a node.
-fn join(items: &mut [Item], mid: usize, axis: usize, bounds: &Aabb) -> Vec<Node> {
+fn join(items: &mut [Item], mid: usize, bounds: &Aabb) -> Vec<Node> {
     let len = items.len();
     let (left, right) = items.split_at_mut(mid);
     let (mut l, r) = if len > PARALLEL_THRESHOLD {
@@ -284,7 +345,7 @@ fn join(items: &mut [Item], mid: usize, axis: usize, bounds: &Aabb) -> Vec<Node>
     };
     let right_base = 1 + l.len() as u32;
     let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
-    nodes.push(Node { min: bounds.min, max: bounds.max, offset: right_base, meta: (axis as u32) << 16 });
+    nodes.push(Node { min: bounds.min, max: bounds.max, offset: right_base, meta: 0 });
     // Shift the children's offsets: interior offsets by their node base,
     // leaf offsets by their primitive base.
     for n in &mut l {
@@ -304,9 +365,9 @@ fn join(items: &mut [Item], mid: usize, axis: usize, bounds: &Aabb) -> Vec<Node>
     nodes
 }
 
-/// The best binned-SAH split: `(axis, count on the left)` after
+/// The best binned-SAH split: the count on the left after
 /// partitioning `items`, or `None` when the centroids do not spread.
-fn split(items: &mut [Item]) -> Option<(usize, usize)> {
+fn split(items: &mut [Item]) -> Option<usize> {
     let cb = items.iter().fold(Aabb::EMPTY, |b, i| b.with_point(i.centroid));
     let extent = [cb.max[0] - cb.min[0], cb.max[1] - cb.min[1], cb.max[2] - cb.min[2]];
     let axis = (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0);
@@ -349,7 +410,7 @@ fn split(items: &mut [Item]) -> Option<(usize, usize)> {
         return None;
     }
     let mid = partition(items, |it| bin_of(&it.centroid) < best);
-    (mid > 0 && mid < items.len()).then_some((axis, mid))
+    (mid > 0 && mid < items.len()).then_some(mid)
 }
 
 fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
@@ -384,23 +445,23 @@ mod tests {
         let mut ids = bvh.primitives.clone();
         ids.sort_unstable();
         assert_eq!(ids, (0..50_000).collect::<Vec<_>>());
-        fn check(bvh: &Bvh, i: usize) -> usize {
-            let n = bvh.nodes[i];
-            if n.count() > 0 {
+        fn check(bvh: &Bvh, n: &Node) -> usize {
+            let Some(children) = bvh.children(n) else {
                 assert!(n.count() as usize <= 64);
                 return n.count() as usize;
-            }
-            let (a, b) = (i + 1, n.offset as usize);
-            for c in [a, b] {
-                let m = bvh.nodes[c];
+            };
+            for m in children {
                 for k in 0..3 {
                     assert!(n.min[k] <= m.min[k] && m.max[k] <= n.max[k]);
                 }
             }
-            check(bvh, a) + check(bvh, b)
+            check(bvh, &children[0]) + check(bvh, &children[1])
         }
-        assert_eq!(check(&bvh, 0), 50_000);
+        assert_eq!(check(&bvh, bvh.root.as_ref().unwrap()), 50_000);
+        assert_eq!(bvh.nodes().count(), bvh.node_count());
         assert_eq!(std::mem::size_of::<Node>(), 32);
+        assert_eq!(std::mem::size_of::<NodePair>(), 64);
+        assert_eq!(std::mem::align_of::<NodePair>(), 64);
     }
 
     #[test]

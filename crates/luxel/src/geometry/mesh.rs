@@ -114,8 +114,11 @@ pub struct Meshes {
     pub uvs: Vec<[f32; 2]>,
     /// Triangles as global vertex indices.
     pub triangles: Vec<[u32; 3]>,
-    /// `(first triangle, object index)` of each mesh object, ascending.
+    /// `(first triangle, object index)` of each mesh object as added.
     pub owners: Vec<(u32, u32)>,
+    /// The owning object of each triangle, once [`Meshes::reorder`] has
+    /// mixed objects' triangles (empty while `owners` ranges still apply).
+    pub triangle_owner: Vec<u32>,
 }
 
 impl Meshes {
@@ -153,8 +156,54 @@ impl Meshes {
     #[inline]
     #[must_use]
     pub fn owner(&self, t: u32) -> u32 {
+        if let Some(&o) = self.triangle_owner.get(t as usize) {
+            return o;
+        }
         let i = self.owners.partition_point(|&(first, _)| first <= t);
         self.owners[i.saturating_sub(1)].1
+    }
+
+    /// Puts the triangles in `order` (a permutation of their indices, the
+    /// BVH's leaf order) and renumbers vertices in order of first use, so
+    /// that what a leaf needs lies together in memory.
+    pub fn reorder(&mut self, order: &[u32]) {
+        debug_assert_eq!(order.len(), self.triangles.len());
+        if self.owners.len() > 1 {
+            self.triangle_owner = order.iter().map(|&t| self.owner(t)).collect();
+        }
+        let mut new_index = vec![u32::MAX; self.positions.len()];
+        let mut next = 0u32;
+        let mut triangles = Vec::with_capacity(self.triangles.len());
+        for &t in order {
+            let tri = self.triangles[t as usize].map(|v| {
+                let slot = &mut new_index[v as usize];
+                if *slot == u32::MAX {
+                    *slot = next;
+                    next += 1;
+                }
+                *slot
+            });
+            triangles.push(tri);
+        }
+        self.triangles = triangles;
+        // Vertices no triangle uses keep their data, after the used ones.
+        for slot in new_index.iter_mut().filter(|s| **s == u32::MAX) {
+            *slot = next;
+            next += 1;
+        }
+        fn permute<T: Copy + Default>(v: &mut Vec<T>, new_index: &[u32]) {
+            if v.is_empty() {
+                return;
+            }
+            let mut out = vec![T::default(); v.len()];
+            for (old, &new) in new_index.iter().enumerate() {
+                out[new as usize] = v[old];
+            }
+            *v = out;
+        }
+        permute(&mut self.positions, &new_index);
+        permute(&mut self.normals, &new_index);
+        permute(&mut self.uvs, &new_index);
     }
 
     /// The corners of triangle `t` in `f64`.
@@ -188,6 +237,6 @@ impl Meshes {
     /// Bytes held.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        self.positions.len() * 12 + self.normals.len() * 12 + self.uvs.len() * 8 + self.triangles.len() * 12 + self.owners.len() * 8
+        self.positions.len() * 12 + self.normals.len() * 12 + self.uvs.len() * 8 + self.triangles.len() * 12 + self.owners.len() * 8 + self.triangle_owner.len() * 4
     }
 }

@@ -120,7 +120,7 @@ impl Scene {
         materials: Vec<Material>,
         objects: Vec<Object>,
         lights: Vec<Light>,
-        meshes: Meshes,
+        mut meshes: Meshes,
     ) -> Self {
         let n_tri = meshes.triangles.len() as u32;
         let mut unbounded = Vec::new();
@@ -135,7 +135,18 @@ impl Scene {
                 },
             }
         }
-        let bvh = Bvh::build(prims);
+        let mut bvh = Bvh::build(prims);
+        // Triangles (and their vertices) in leaf order: a leaf's data lies together.
+        let mut order = Vec::with_capacity(n_tri as usize);
+        for id in &mut bvh.primitives {
+            if *id < n_tri {
+                order.push(*id);
+                *id = order.len() as u32 - 1;
+            }
+        }
+        if order.len() == n_tri as usize {
+            meshes.reorder(&order);
+        }
         Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), meshes, bvh, unbounded }
     }
 
