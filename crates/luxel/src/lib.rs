@@ -19,6 +19,10 @@
 //! | `reflect(−l, n)`, `clamp`, `smoothstep` with GLSL semantics | [`math`] |
 //! | the per-pixel local model with shadows | [`integrators::phong`] |
 //! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
+//! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
+//! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |
+//! | OBJ/MTL, PLY and glTF (with KHR_lights_punctual) import | [`scene::import`] |
+//! | ray-throughput benchmarks | [`bench`] |
 //! | pinhole and orthographic cameras | [`camera`] |
 //! | linear RGB, sRGB, `#rrggbb` | [`color`] |
 //! | stratified pixel samples, determinism | [`sampling`], [`render`] |

@@ -39,8 +39,11 @@ pub fn scene_from_model(model: Model, file: &str) -> Scene {
     let mut meshes = Meshes::default();
     let mut objects = Vec::new();
     let mut bounds = Aabb::EMPTY;
-    for part in parts {
+    for part in &parts {
         bounds = bounds.union(&part.mesh.bounds());
+    }
+    let radius = bounding_radius(&bounds, parts.iter().flat_map(|p| p.mesh.positions.iter()));
+    for part in parts {
         let object = objects.len() as u32;
         match meshes.add(&part.mesh, object) {
             Ok(range) => objects.push(Object { name: part.mesh.name.clone(), shape: Shape::Mesh(range), material: part.material.unwrap_or(default), transform: None }),
@@ -48,7 +51,7 @@ pub fn scene_from_model(model: Model, file: &str) -> Scene {
         }
     }
     let render = RenderSettings { width: 800, height: 600, spp: 4, background: Color::splat(0.05), ..RenderSettings::default() };
-    let camera = camera.unwrap_or_else(|| framing_camera(&bounds));
+    let camera = camera.unwrap_or_else(|| framing_camera(&bounds, radius));
     let lights = if lights.is_empty() {
         warnings.push(format!("{file} brings no lights: using the default light rig (ambient 0.15, a key and a fill directional light from the camera's side)"));
         default_rig(&camera)
@@ -60,13 +63,22 @@ pub fn scene_from_model(model: Model, file: &str) -> Scene {
     scene
 }
 
-/// A perspective camera (40° vertical) seeing the whole box from the front, above and to the right.
+/// The distance from the box's centre to the farthest point.
+fn bounding_radius<'a>(bounds: &Aabb, points: impl Iterator<Item = &'a [f32; 3]>) -> f64 {
+    let (lo, hi) = bounds.corners();
+    let c = 0.5 * (lo + hi);
+    points.map(|p| (Vec3::new(p[0].into(), p[1].into(), p[2].into()) - c).length()).fold(0.0, f64::max)
+}
+
+/// A perspective camera (40° vertical) looking at the centre of `bounds`
+/// from the front, above and to the right, far enough that a sphere of
+/// `radius` around the centre (everything in view) fills the image height.
 #[must_use]
-pub fn framing_camera(bounds: &Aabb) -> Camera {
+pub fn framing_camera(bounds: &Aabb, radius: f64) -> Camera {
     let fov = 40f64.to_radians();
     let (lo, hi) = if bounds.is_empty() { (Vec3::splat(-1.0), Vec3::splat(1.0)) } else { bounds.corners() };
     let center = 0.5 * (lo + hi);
-    let radius = (0.5 * (hi - lo).length()).max(1e-3);
+    let radius = if radius > 0.0 { radius } else { 0.5 * (hi - lo).length() }.max(1e-3);
     let dir = Vec3::new(0.45, 0.35, 1.0).normalize();
     let distance = radius / (0.5 * fov).sin() * 1.05;
     Camera::new(center + dir * distance, center, Vec3::Y, Projection::Perspective { fov }).unwrap_or_else(|| {
