@@ -25,43 +25,65 @@ const BINS: usize = 16;
 /// Nodes larger than this build their children in parallel.
 const PARALLEL_THRESHOLD: usize = 16 * 1024;
 
-/// One node: 32 bytes.
+/// A node of the binary tree the build makes (then collapsed to [`Node4`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C)]
-pub struct Node {
-    /// Bounds, lower corner.
-    pub min: [f32; 3],
-    /// Leaf: first primitive in [`Bvh::primitives`]; interior: the index of
-    /// the [`NodePair`] holding its children.
-    pub offset: u32,
-    /// Bounds, upper corner.
-    pub max: [f32; 3],
-    /// Leaf: the primitive count (≥ 1); interior: 0.
-    pub meta: u32,
+struct Node {
+    min: [f32; 3],
+    /// Leaf: first primitive; interior: the second child (depth-first order).
+    offset: u32,
+    max: [f32; 3],
+    /// Leaf: primitive count (≥ 1); interior: 0.
+    count: u32,
 }
 
-impl Node {
-    #[inline]
-    fn count(&self) -> u32 {
-        self.meta
-    }
+/// Marks an unused child slot.
+pub const EMPTY_SLOT: u32 = u32::MAX;
 
-}
-
-/// The two children of an interior node, in one cache line.
+/// A 4-wide node: its children's boxes in structure-of-arrays form, so one
+/// node test checks four boxes with four-lane arithmetic. 128 bytes, two
+/// cache lines, aligned.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
-pub struct NodePair(pub [Node; 2]);
+pub struct Node4 {
+    /// Children's lower x, y, z bounds.
+    pub min: [[f32; 4]; 3],
+    /// Children's upper x, y, z bounds.
+    pub max: [[f32; 4]; 3],
+    /// Interior child: its node index; leaf child: its first primitive.
+    pub child: [u32; 4],
+    /// 0 for an interior child, the primitive count for a leaf,
+    /// [`EMPTY_SLOT`] for an unused slot.
+    pub count: [u32; 4],
+}
+
+impl Node4 {
+    const EMPTY: Node4 = Node4 { min: [[f32::INFINITY; 4]; 3], max: [[f32::NEG_INFINITY; 4]; 3], child: [0; 4], count: [EMPTY_SLOT; 4] };
+
+    fn set(&mut self, k: usize, n: &Node, child: u32) {
+        for a in 0..3 {
+            self.min[a][k] = n.min[a];
+            self.max[a][k] = n.max[a];
+        }
+        self.child[k] = child;
+        self.count[k] = n.count;
+    }
+
+    /// The box of slot `k`.
+    #[must_use]
+    pub fn slot_bounds(&self, k: usize) -> Aabb {
+        Aabb { min: [self.min[0][k], self.min[1][k], self.min[2][k]], max: [self.max[0][k], self.max[1][k], self.max[2][k]] }
+    }
+}
 
 /// A built hierarchy.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bvh {
-    /// The root node (`None` when there is nothing to hold).
-    pub root: Option<Node>,
-    /// Children pairs; interior nodes point into it.
-    pub pairs: Vec<NodePair>,
+    /// 4-wide nodes, root first (empty when there is nothing to hold).
+    pub nodes: Vec<Node4>,
     /// Primitive ids in leaf order.
     pub primitives: Vec<u32>,
+    /// Bounds of everything.
+    bounds: Aabb,
 }
 
 #[derive(Clone, Copy)]
@@ -73,41 +95,55 @@ struct Item {
 
 /// A ray prepared for box tests in `f32`.
 #[derive(Clone, Copy, Debug)]
-pub struct BoxRay {
+struct BoxRay {
     origin: [f32; 3],
     inv_dir: [f32; 3],
     negative: [bool; 3],
 }
 
 impl BoxRay {
-    /// Prepares `ray`.
     #[inline]
-    #[must_use]
-    pub fn new(ray: &Ray) -> Self {
+    fn new(ray: &Ray) -> Self {
         let o = [ray.origin.x as f32, ray.origin.y as f32, ray.origin.z as f32];
         let inv = [(1.0 / ray.dir.x) as f32, (1.0 / ray.dir.y) as f32, (1.0 / ray.dir.z) as f32];
         Self { origin: o, inv_dir: inv, negative: [inv[0] < 0.0, inv[1] < 0.0, inv[2] < 0.0] }
     }
 
-    /// Entry distance into the node's box within `[t_min, t_max]`, if the ray meets it.
+    /// Entry distances of the four children within `[t_min, t_max]`; a
+    /// child the ray misses gets `+∞`.
     #[inline]
-    fn enter(&self, n: &Node, t_min: f32, t_max: f32) -> Option<f32> {
-        let mut lo = t_min;
-        let mut hi = t_max;
-        for k in 0..3 {
-            let (near, far) = if self.negative[k] { (n.max[k], n.min[k]) } else { (n.min[k], n.max[k]) };
-            let t0 = (near - self.origin[k]) * self.inv_dir[k];
-            // Widen the far side by 2γ₃ (pbrt) so rounding never drops a hit.
-            let t1 = (far - self.origin[k]) * self.inv_dir[k] * (1.0 + 3.0 * f32::EPSILON);
-            // NaN (0 · ∞ on a face plane) leaves the interval as it was.
-            if t0 > lo {
-                lo = t0;
-            }
-            if t1 < hi {
-                hi = t1;
+    fn enter4(&self, n: &Node4, t_min: f32, t_max: f32) -> [f32; 4] {
+        let mut lo = [t_min; 4];
+        let mut hi = [t_max; 4];
+        for a in 0..3 {
+            let (near, far) = if self.negative[a] { (&n.max[a], &n.min[a]) } else { (&n.min[a], &n.max[a]) };
+            let (o, inv) = (self.origin[a], self.inv_dir[a]);
+            for k in 0..4 {
+                let t0 = (near[k] - o) * inv;
+                // Widen the far side by 2γ₃ (pbrt) so rounding never drops a hit.
+                let t1 = (far[k] - o) * inv * (1.0 + 3.0 * f32::EPSILON);
+                // `max`/`min` ignore NaN (0 · ∞ on a face plane): no constraint.
+                lo[k] = lo[k].max(t0);
+                hi[k] = hi[k].min(t1);
             }
         }
-        (lo <= hi).then_some(lo)
+        let mut out = [f32::INFINITY; 4];
+        for k in 0..4 {
+            if lo[k] <= hi[k] && n.count[k] != EMPTY_SLOT {
+                out[k] = lo[k];
+            }
+        }
+        out
+    }
+
+    fn enter_box(&self, b: &Aabb, t_min: f32, t_max: f32) -> bool {
+        let (mut lo, mut hi) = (t_min, t_max);
+        for a in 0..3 {
+            let (near, far) = if self.negative[a] { (b.max[a], b.min[a]) } else { (b.min[a], b.max[a]) };
+            lo = lo.max((near - self.origin[a]) * self.inv_dir[a]);
+            hi = hi.min((far - self.origin[a]) * self.inv_dir[a] * (1.0 + 3.0 * f32::EPSILON));
+        }
+        lo <= hi
     }
 }
 
@@ -126,33 +162,35 @@ impl Bvh {
         if items.is_empty() {
             return Self::default();
         }
-        let nodes = build_node(&mut items);
+        let binary = build_node(&mut items);
         let primitives = items.iter().map(|i| i.id).collect();
-        let (root, pairs) = pair_up(&nodes);
-        Self { root: Some(root), pairs, primitives }
+        let root = binary[0];
+        Self { nodes: collapse(&binary), primitives, bounds: Aabb { min: root.min, max: root.max } }
     }
 
     /// Bytes used by nodes and primitive ids.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        (1 + self.pairs.len()) * std::mem::size_of::<NodePair>() + self.primitives.len() * 4
+        self.nodes.len() * std::mem::size_of::<Node4>() + self.primitives.len() * 4
     }
 
-    /// The number of nodes.
+    /// The number of 4-wide nodes.
     #[must_use]
     pub fn node_count(&self) -> usize {
-        usize::from(self.root.is_some()) + 2 * self.pairs.len()
+        self.nodes.len()
     }
 
-    /// Every node, root first (for statistics and checks).
-    pub fn nodes(&self) -> impl Iterator<Item = &Node> {
-        self.root.iter().chain(self.pairs.iter().flat_map(|p| p.0.iter()))
-    }
-
-    /// The children of an interior node.
+    /// The bounds of everything in the hierarchy.
     #[must_use]
-    pub fn children(&self, n: &Node) -> Option<&[Node; 2]> {
-        (n.count() == 0).then(|| &self.pairs[n.offset as usize].0)
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// The primitives of a leaf slot.
+    #[inline]
+    fn leaf(&self, n: &Node4, k: usize) -> &[u32] {
+        let first = n.child[k] as usize;
+        &self.primitives[first..first + n.count[k] as usize]
     }
 
     /// The closest hit: `test(id, t_max)` returns a primitive's hit
@@ -160,69 +198,66 @@ impl Bvh {
     /// Returns the nearest distance found.
     #[inline]
     pub fn closest(&self, ray: &Ray, t_min: f64, mut t_max: f64, mut test: impl FnMut(u32, f64) -> Option<f64>) -> Option<f64> {
-        let root = self.root.as_ref()?;
+        if self.nodes.is_empty() {
+            return None;
+        }
         let br = BoxRay::new(ray);
         let lo = t_min as f32;
-        br.enter(root, lo, t_max as f32)?;
-        let mut found = None;
-        let mut leaf = |n: &Node, t_max: &mut f64, found: &mut Option<f64>| {
-            let first = n.offset as usize;
-            for &id in &self.primitives[first..first + n.count() as usize] {
-                if let Some(t) = test(id, *t_max) {
-                    *t_max = t;
-                    *found = Some(t);
-                }
-            }
-        };
-        if root.count() > 0 {
-            leaf(root, &mut t_max, &mut found);
-            return found;
+        if !br.enter_box(&self.bounds, lo, t_max as f32) {
+            return None;
         }
-        let mut stack = [(0u32, 0f32); 64];
+        let mut found = None;
+        let mut stack = [(0u32, 0f32); 96];
         let mut sp = 0usize;
-        let mut pair = root.offset as usize;
+        let mut node = 0usize;
         loop {
-            let [a, b] = &self.pairs[pair].0;
-            let hi = t_max as f32;
-            let (ea, eb) = (br.enter(a, lo, hi), br.enter(b, lo, hi));
-            // Leaves are tested at once; interior children are visited nearer first.
-            let mut next: [(u32, f32); 2] = [(u32::MAX, 0.0); 2];
-            let mut k = 0;
-            for (n, e) in [(a, ea), (b, eb)] {
-                if let Some(t) = e {
-                    if n.count() > 0 {
-                        leaf(n, &mut t_max, &mut found);
-                    } else {
-                        next[k] = (n.offset, t);
-                        k += 1;
+            let n = &self.nodes[node];
+            let enter = br.enter4(n, lo, t_max as f32);
+            // Leaves are tested at once; interior children are visited nearest first.
+            let mut next = [(0u32, f32::INFINITY); 4];
+            let mut k_next = 0;
+            for k in 0..4 {
+                if enter[k] == f32::INFINITY {
+                    continue;
+                }
+                if n.count[k] > 0 {
+                    for &id in self.leaf(n, k) {
+                        if let Some(t) = test(id, t_max) {
+                            t_max = t;
+                            found = Some(t);
+                        }
+                    }
+                } else {
+                    next[k_next] = (n.child[k], enter[k]);
+                    k_next += 1;
+                }
+            }
+            // Sort the few interior children by entry distance, nearest last.
+            let next = &mut next[..k_next];
+            next.sort_unstable_by(|a, b| b.1.total_cmp(&a.1));
+            let mut go = None;
+            for &(c, t) in next.iter() {
+                if t <= t_max as f32 {
+                    if let Some(prev) = go.replace(c) {
+                        if sp < stack.len() {
+                            stack[sp] = (prev, t);
+                            sp += 1;
+                        }
                     }
                 }
             }
-            match k {
-                2 => {
-                    let (near, far) = if next[0].1 <= next[1].1 { (next[0], next[1]) } else { (next[1], next[0]) };
-                    if sp < stack.len() {
-                        stack[sp] = far;
-                        sp += 1;
-                    }
-                    pair = near.0 as usize;
-                    continue;
-                }
-                1 if next[0].1 <= t_max as f32 => {
-                    pair = next[0].0 as usize;
-                    continue;
-                }
-                _ => {}
+            if let Some(c) = go {
+                node = c as usize;
+                continue;
             }
-            // Pop the next pair still in reach.
             loop {
                 if sp == 0 {
                     return found;
                 }
                 sp -= 1;
-                let (p, t) = stack[sp];
+                let (c, t) = stack[sp];
                 if t <= t_max as f32 {
-                    pair = p as usize;
+                    node = c as usize;
                     break;
                 }
             }
@@ -232,86 +267,91 @@ impl Bvh {
     /// Any hit: the first primitive for which `test(id)` says yes.
     #[inline]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64, mut test: impl FnMut(u32) -> bool) -> Option<u32> {
-        let root = self.root.as_ref()?;
+        if self.nodes.is_empty() {
+            return None;
+        }
         let br = BoxRay::new(ray);
         let (lo, hi) = (t_min as f32, t_max as f32);
-        br.enter(root, lo, hi)?;
-        let leaf = |n: &Node, test: &mut dyn FnMut(u32) -> bool| {
-            let first = n.offset as usize;
-            self.primitives[first..first + n.count() as usize].iter().copied().find(|&id| test(id))
-        };
-        if root.count() > 0 {
-            return leaf(root, &mut test);
+        if !br.enter_box(&self.bounds, lo, hi) {
+            return None;
         }
-        let mut stack = [0u32; 64];
+        let mut stack = [0u32; 96];
         let mut sp = 0usize;
-        let mut pair = root.offset as usize;
+        let mut node = 0usize;
         loop {
-            let [a, b] = &self.pairs[pair].0;
-            let mut next = [u32::MAX; 2];
-            let mut k = 0;
-            for n in [a, b] {
-                if br.enter(n, lo, hi).is_some() {
-                    if n.count() > 0 {
-                        let first = n.offset as usize;
-                        for &id in &self.primitives[first..first + n.count() as usize] {
-                            if test(id) {
-                                return Some(id);
-                            }
+            let n = &self.nodes[node];
+            let enter = br.enter4(n, lo, hi);
+            let mut go = None;
+            for k in 0..4 {
+                if enter[k] == f32::INFINITY {
+                    continue;
+                }
+                if n.count[k] > 0 {
+                    for &id in self.leaf(n, k) {
+                        if test(id) {
+                            return Some(id);
                         }
-                    } else {
-                        next[k] = n.offset;
-                        k += 1;
+                    }
+                } else if let Some(prev) = go.replace(n.child[k]) {
+                    if sp < stack.len() {
+                        stack[sp] = prev;
+                        sp += 1;
                     }
                 }
             }
-            if k == 2 && sp < stack.len() {
-                stack[sp] = next[1];
-                sp += 1;
-            }
-            if k >= 1 {
-                pair = next[0] as usize;
+            if let Some(c) = go {
+                node = c as usize;
                 continue;
             }
             if sp == 0 {
                 return None;
             }
             sp -= 1;
-            pair = stack[sp] as usize;
+            node = stack[sp] as usize;
         }
-    }
-
-    /// The bounds of everything in the hierarchy.
-    #[must_use]
-    pub fn bounds(&self) -> Aabb {
-        self.root.map_or(Aabb::EMPTY, |n| Aabb { min: n.min, max: n.max })
     }
 }
 
-/// Re-lays a depth-first node list (second child at `offset`) into the
-/// root and children pairs, depth-first so subtrees stay together in memory.
-fn pair_up(df: &[Node]) -> (Node, Vec<NodePair>) {
-    let mut root = df[0];
-    let mut pairs: Vec<NodePair> = Vec::with_capacity(df.len() / 2);
-    if root.count() > 0 {
-        return (root, pairs);
+/// Collapses the depth-first binary tree into 4-wide nodes: each node takes
+/// its binary node's children and keeps opening the interior child with the
+/// largest surface area until it has four. Nodes are laid out depth-first.
+fn collapse(df: &[Node]) -> Vec<Node4> {
+    let root = df[0];
+    let mut nodes = vec![Node4::EMPTY];
+    if root.count > 0 {
+        nodes[0].set(0, &root, root.offset);
+        return nodes;
     }
-    root.offset = 0;
-    pairs.push(NodePair([df[1]; 2]));
-    let mut work = vec![(0usize, 0usize)]; // (depth-first index of an interior node, its pair)
-    while let Some((i, p)) = work.pop() {
-        let children = [i + 1, df[i].offset as usize];
-        let mut placed = [df[children[0]], df[children[1]]];
-        for (slot, &c) in children.iter().enumerate() {
-            if df[c].count() == 0 {
-                placed[slot].offset = pairs.len() as u32;
-                pairs.push(NodePair([df[c]; 2]));
-                work.push((c, placed[slot].offset as usize));
-            }
+    let children = |i: usize| [i + 1, df[i].offset as usize];
+    let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node4)
+    while let Some((i, at)) = work.pop() {
+        let mut slots: Vec<usize> = children(i).to_vec();
+        while slots.len() < 4 {
+            let best = slots
+                .iter()
+                .enumerate()
+                .filter(|(_, &c)| df[c].count == 0)
+                .max_by(|a, b| Aabb { min: df[*a.1].min, max: df[*a.1].max }.half_area().total_cmp(&Aabb { min: df[*b.1].min, max: df[*b.1].max }.half_area()))
+                .map(|(k, _)| k);
+            let Some(k) = best else { break };
+            let c = slots.swap_remove(k);
+            slots.extend(children(c));
         }
-        pairs[p] = NodePair(placed);
+        let mut n4 = Node4::EMPTY;
+        for (k, &c) in slots.iter().enumerate() {
+            let child = if df[c].count == 0 {
+                nodes.push(Node4::EMPTY);
+                let idx = nodes.len() - 1;
+                work.push((c, idx));
+                idx as u32
+            } else {
+                df[c].offset
+            };
+            n4.set(k, &df[c], child);
+        }
+        nodes[at] = n4;
     }
-    (root, pairs)
+    nodes
 }
 
 /// Builds the subtree over `items` (reordered in place), nodes in
@@ -319,7 +359,7 @@ fn pair_up(df: &[Node]) -> (Node, Vec<NodePair>) {
 /// primitive offsets relative to `items`' start.
 fn build_node(items: &mut [Item]) -> Vec<Node> {
     let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(&i.bounds));
-    let leaf = |items: &[Item]| Node { min: bounds.min, max: bounds.max, offset: 0, meta: items.len() as u32 };
+    let leaf = |items: &[Item]| Node { min: bounds.min, max: bounds.max, offset: 0, count: items.len() as u32 };
     if items.len() <= MAX_LEAF {
         return vec![leaf(items)];
     }
@@ -345,17 +385,17 @@ fn join(items: &mut [Item], mid: usize, bounds: &Aabb) -> Vec<Node> {
     };
     let right_base = 1 + l.len() as u32;
     let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
-    nodes.push(Node { min: bounds.min, max: bounds.max, offset: right_base, meta: 0 });
+    nodes.push(Node { min: bounds.min, max: bounds.max, offset: right_base, count: 0 });
     // Shift the children's offsets: interior offsets by their node base,
     // leaf offsets by their primitive base.
     for n in &mut l {
-        if n.count() == 0 {
+        if n.count == 0 {
             n.offset += 1;
         }
     }
     nodes.append(&mut l);
     for mut n in r {
-        if n.count() == 0 {
+        if n.count == 0 {
             n.offset += right_base;
         } else {
             n.offset += mid as u32;
@@ -445,23 +485,29 @@ mod tests {
         let mut ids = bvh.primitives.clone();
         ids.sort_unstable();
         assert_eq!(ids, (0..50_000).collect::<Vec<_>>());
-        fn check(bvh: &Bvh, n: &Node) -> usize {
-            let Some(children) = bvh.children(n) else {
-                assert!(n.count() as usize <= 64);
-                return n.count() as usize;
-            };
-            for m in children {
-                for k in 0..3 {
-                    assert!(n.min[k] <= m.min[k] && m.max[k] <= n.max[k]);
+        fn check(bvh: &Bvh, node: usize, parent: Option<Aabb>) -> usize {
+            let n = &bvh.nodes[node];
+            let mut total = 0;
+            for k in 0..4 {
+                if n.count[k] == EMPTY_SLOT {
+                    continue;
                 }
+                let b = n.slot_bounds(k);
+                if let Some(p) = parent {
+                    for a in 0..3 {
+                        assert!(p.min[a] <= b.min[a] && b.max[a] <= p.max[a]);
+                    }
+                }
+                total += if n.count[k] > 0 { n.count[k] as usize } else { check(bvh, n.child[k] as usize, Some(b)) };
             }
-            check(bvh, &children[0]) + check(bvh, &children[1])
+            total
         }
-        assert_eq!(check(&bvh, bvh.root.as_ref().unwrap()), 50_000);
-        assert_eq!(bvh.nodes().count(), bvh.node_count());
-        assert_eq!(std::mem::size_of::<Node>(), 32);
-        assert_eq!(std::mem::size_of::<NodePair>(), 64);
-        assert_eq!(std::mem::align_of::<NodePair>(), 64);
+        assert_eq!(check(&bvh, 0, None), 50_000);
+        // Collapsed nodes are mostly full.
+        let used: usize = bvh.nodes.iter().map(|n| n.count.iter().filter(|&&c| c != EMPTY_SLOT).count()).sum();
+        assert!(used as f64 / bvh.nodes.len() as f64 > 3.0, "{used} slots in {} nodes", bvh.nodes.len());
+        assert_eq!(std::mem::size_of::<Node4>(), 128);
+        assert_eq!(std::mem::align_of::<Node4>(), 64);
     }
 
     #[test]
