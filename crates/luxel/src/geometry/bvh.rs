@@ -122,16 +122,16 @@ impl BoxRay {
                 let t0 = (near[k] - o) * inv;
                 // Widen the far side by 2γ₃ (pbrt) so rounding never drops a hit.
                 let t1 = (far[k] - o) * inv * (1.0 + 3.0 * f32::EPSILON);
-                // `max`/`min` ignore NaN (0 · ∞ on a face plane): no constraint.
-                lo[k] = lo[k].max(t0);
-                hi[k] = hi[k].min(t1);
+                // Plain comparisons (one maxps/minps each): a NaN (0 · ∞ on a
+                // face plane) compares false and leaves the interval as it was.
+                lo[k] = if t0 > lo[k] { t0 } else { lo[k] };
+                hi[k] = if t1 < hi[k] { t1 } else { hi[k] };
             }
         }
+        // Empty slots have min = +∞ > max = −∞, so they never pass.
         let mut out = [f32::INFINITY; 4];
         for k in 0..4 {
-            if lo[k] <= hi[k] && n.count[k] != EMPTY_SLOT {
-                out[k] = lo[k];
-            }
+            out[k] = if lo[k] <= hi[k] { lo[k] } else { f32::INFINITY };
         }
         out
     }
@@ -140,8 +140,10 @@ impl BoxRay {
         let (mut lo, mut hi) = (t_min, t_max);
         for a in 0..3 {
             let (near, far) = if self.negative[a] { (b.max[a], b.min[a]) } else { (b.min[a], b.max[a]) };
-            lo = lo.max((near - self.origin[a]) * self.inv_dir[a]);
-            hi = hi.min((far - self.origin[a]) * self.inv_dir[a] * (1.0 + 3.0 * f32::EPSILON));
+            let t0 = (near - self.origin[a]) * self.inv_dir[a];
+            let t1 = (far - self.origin[a]) * self.inv_dir[a] * (1.0 + 3.0 * f32::EPSILON);
+            lo = if t0 > lo { t0 } else { lo };
+            hi = if t1 < hi { t1 } else { hi };
         }
         lo <= hi
     }
