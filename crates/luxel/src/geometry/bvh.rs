@@ -152,9 +152,10 @@ impl BoxRay {
 impl Bvh {
     /// Builds the hierarchy over `(id, bounds)` pairs. Empty boxes are left out.
     #[must_use]
-    pub fn build(prims: impl IntoIterator<Item = (u32, Aabb)>) -> Self {
+    pub fn build(prims: Vec<(u32, Aabb)>) -> Self {
+        use rayon::prelude::*;
         let mut items: Vec<Item> = prims
-            .into_iter()
+            .into_par_iter()
             .filter(|(_, b)| !b.is_empty())
             .map(|(id, b)| {
                 let bounds = b.padded();
@@ -165,7 +166,7 @@ impl Bvh {
             return Self::default();
         }
         let binary = build_node(&mut items);
-        let primitives = items.iter().map(|i| i.id).collect();
+        let primitives = items.par_iter().map(|i| i.id).collect();
         let root = binary[0];
         Self { nodes: collapse(&binary), primitives, bounds: Aabb { min: root.min, max: root.max } }
     }

@@ -125,7 +125,10 @@ impl Scene {
         let n_tri = meshes.triangles.len() as u32;
         let mut unbounded = Vec::new();
         let mut prims: Vec<(u32, crate::geometry::Aabb)> = Vec::with_capacity(n_tri as usize + objects.len());
-        prims.extend((0..n_tri).map(|t| (t, meshes.triangle_bounds(t))));
+        {
+            use rayon::prelude::*;
+            prims.par_extend((0..n_tri).into_par_iter().map(|t| (t, meshes.triangle_bounds(t))));
+        }
         for (i, o) in objects.iter().enumerate() {
             match o.shape {
                 Shape::Mesh(_) => {}
