@@ -32,8 +32,8 @@ pub fn describe(scene: &Scene) -> String {
     let _ = writeln!(s, "scene: {}", scene.source);
     let _ = writeln!(
         s,
-        "render: {}×{} pixels, {} spp, seed {}, integrator {}, filter {}, background {}, exposure {} stops, tonemap {}",
-        r.width, r.height, r.spp, r.seed, r.integrator.name(), r.filter.name(), v(r.background), r.exposure, r.tonemap.name()
+        "render: {}×{} pixels, {} spp, seed {}, integrator {}, filter {}, background {}, exposure {} stops, tonemap {}, max_depth {}, transmissive_shadows {}",
+        r.width, r.height, r.spp, r.seed, r.integrator.name(), r.filter.name(), v(r.background), r.exposure, r.tonemap.name(), r.max_depth, r.transmissive_shadows
     );
     let c = &scene.camera;
     let projection = match c.projection {
@@ -48,6 +48,22 @@ pub fn describe(scene: &Scene) -> String {
             "  {}: ambient {}, diffuse {}, specular {}, shininess {}, specular_model {}, two_sided {}, emission {}",
             m.name, v(m.ambient), v(m.diffuse), v(m.specular), m.shininess, m.specular_model.name(), m.two_sided, v(m.emission)
         );
+        if m.is_specular() {
+            let _ = writeln!(
+                s,
+                "    reflectivity {}, transmission {}, ior {}, fresnel {}, absorption {}",
+                v(m.reflectivity), v(m.transmission), m.ior, m.fresnel, v(m.absorption)
+            );
+        }
+        for (slot, t) in [("ambient", m.ambient_texture), ("diffuse", m.diffuse_texture), ("specular", m.specular_texture)] {
+            if let Some(i) = t {
+                let what = match &scene.textures[i as usize] {
+                    luxel::textures::Texture::Image(img) => format!("{}×{} image", img.width, img.height),
+                    luxel::textures::Texture::Checker(c) => format!("checker, scale {}", c.scale),
+                };
+                let _ = writeln!(s, "    {slot}_texture: {what}");
+            }
+        }
     }
     let _ = writeln!(s, "objects ({}):", scene.objects.len());
     for (i, o) in scene.objects.iter().enumerate() {

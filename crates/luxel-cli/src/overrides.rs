@@ -38,6 +38,8 @@ pub struct Overrides {
 pub enum IntegratorArg {
     /// The lecture's Phong model with shadow rays.
     Phong,
+    /// Phong plus recursive mirror reflection and refraction.
+    Whitted,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -78,8 +80,10 @@ impl Overrides {
         check_image_size(r.width, r.height).map_err(|m| Failure::Input(format!("error: --width/--height: {m}")))?;
         r.spp = self.spp.unwrap_or(r.spp);
         r.seed = self.seed.unwrap_or(r.seed);
-        if let Some(IntegratorArg::Phong) = self.integrator {
-            r.integrator = IntegratorKind::Phong;
+        match self.integrator {
+            Some(IntegratorArg::Phong) => r.integrator = IntegratorKind::Phong,
+            Some(IntegratorArg::Whitted) => r.integrator = IntegratorKind::Whitted,
+            None => {}
         }
         r.exposure = self.exposure.unwrap_or(r.exposure);
         if let Some(t) = self.tonemap {

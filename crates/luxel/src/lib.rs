@@ -71,6 +71,7 @@ pub mod math;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod textures;
 
 /// The names most programs need.
 pub mod prelude {

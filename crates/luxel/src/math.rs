@@ -45,6 +45,18 @@ pub fn reflect(i: Vec3, n: Vec3) -> Vec3 {
     i - 2.0 * n.dot(i) * n
 }
 
+/// GLSL `refract(i, n, eta)`: the direction of unit vector `i` after
+/// crossing a surface with unit normal `n` (facing against `i`), where `eta`
+/// is the ratio of the indices of refraction (from / to); `None` on total
+/// internal reflection (where GLSL returns the zero vector).
+#[inline]
+#[must_use]
+pub fn refract(i: Vec3, n: Vec3, eta: f64) -> Option<Vec3> {
+    let cos = n.dot(i);
+    let k = 1.0 - eta * eta * (1.0 - cos * cos);
+    (k >= 0.0).then(|| eta * i - (eta * cos + k.sqrt()) * n)
+}
+
 /// GLSL `clamp(x, 0, 1)`.
 #[inline]
 #[must_use]
@@ -87,6 +99,21 @@ mod tests {
         let l = Vec3::new(-1.0, 1.0, 0.0).normalize();
         let r = reflect(-l, n);
         assert!((r - Vec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-15);
+    }
+
+    #[test]
+    fn refract_obeys_snell() {
+        let n = Vec3::Y;
+        let theta: f64 = 0.6;
+        let i = Vec3::new(theta.sin(), -theta.cos(), 0.0);
+        let t = refract(i, n, 1.0 / 1.5).unwrap();
+        assert!((t.length() - 1.0).abs() < 1e-12);
+        // sin θt = sin θi / 1.5
+        assert!((t.x - theta.sin() / 1.5).abs() < 1e-12 && t.y < 0.0);
+        // Beyond the critical angle from the dense side: none.
+        let steep = Vec3::new(0.8f64.sin(), -0.8f64.cos(), 0.0);
+        assert!(refract(steep, n, 1.5).is_none());
+        assert_eq!(refract(Vec3::NEG_Y, n, 1.3), Some(Vec3::NEG_Y));
     }
 
     #[test]

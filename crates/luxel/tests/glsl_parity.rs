@@ -6,7 +6,7 @@
 mod common;
 
 use luxel::geometry::Hit;
-use luxel::integrators::phong::{shade, ShadingPoint};
+use luxel::integrators::phong::{shade, ShadingPoint, Shadows};
 use luxel::integrators::RayCount;
 use luxel::math::Vec3;
 
@@ -98,9 +98,10 @@ fn integrator_equals_the_lecture_shader_for_the_same_vectors() {
         let p = n;
         let scene = lecture_scene(p + 3.0 * l);
         let hit = Hit { t: 1.0, point: p, normal: n, shading_normal: n, uv: [0.0; 2], front_face: true, object: 0 };
-        let point = ShadingPoint { hit, n, v };
         let material = &scene.materials[0];
-        let got = shade(&scene, &point, material, &mut RayCount::default(), |_| {});
+        let colors = material.colors_at(&scene.textures, hit.uv, hit.point);
+        let point = ShadingPoint { hit, n, v, colors };
+        let got = shade(&scene, &point, material, Shadows::Opaque, &mut RayCount::default(), |_| {});
         let glsl = lecture_frag(n.as_vec3().to_array(), l.as_vec3().to_array(), v.as_vec3().to_array());
         let glsl = Vec3::new(f64::from(glsl[0]), f64::from(glsl[1]), f64::from(glsl[2]));
         if n.dot(l) > 1e-6 {

@@ -51,7 +51,12 @@ impl Cuboid {
         } else {
             return None;
         };
-        Some(ShapeHit { t, normal: self.face_normal(ray.at(t)) })
+        let p = ray.at(t);
+        let normal = self.face_normal(p);
+        // The face's two other axes, scaled to [0, 1].
+        let f = (p - self.min) / (self.max - self.min);
+        let uv = if normal.x != 0.0 { [f.z, f.y] } else if normal.y != 0.0 { [f.x, f.z] } else { [f.x, f.y] };
+        Some(ShapeHit { t, normal, uv })
     }
 
     /// The outward normal of the face nearest to `p`.

@@ -38,6 +38,8 @@ pub struct ShapeHit {
     pub t: f64,
     /// The shape's outward normal at the hit (not necessarily unit length).
     pub normal: Vec3,
+    /// Texture coordinates of the hit (see each shape).
+    pub uv: [f64; 2],
 }
 
 /// Everything shading needs to know about the first surface a ray meets.

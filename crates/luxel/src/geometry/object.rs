@@ -33,6 +33,6 @@ impl Object {
             }
         };
         let front_face = normal.dot(ray.dir) < 0.0;
-        Some(Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: [0.0; 2], front_face, object: index })
+        Some(Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index })
     }
 }

@@ -35,7 +35,13 @@ impl Plane {
             return None;
         }
         let t = (self.point - ray.origin).dot(self.normal) / denom;
-        (t > t_min && t < t_max).then_some(ShapeHit { t, normal: self.normal })
+        if !(t > t_min && t < t_max) {
+            return None;
+        }
+        // Metres along two fixed directions in the plane.
+        let (a, b) = self.normal.any_orthonormal_pair();
+        let rel = ray.at(t) - self.point;
+        Some(ShapeHit { t, normal: self.normal, uv: [rel.dot(a), rel.dot(b)] })
     }
 }
 

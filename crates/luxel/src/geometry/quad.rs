@@ -1,5 +1,6 @@
 //! The quad: the parallelogram `origin + a·edge_u + b·edge_v`, `a, b ∈ [0, 1]`.
-//! Its normal is `edge_u × edge_v` (the side it faces).
+//! Its normal is `edge_u × edge_v` (the side it faces); its texture
+//! coordinates are `(u, v) = (a, b)`, so `origin` is the image's bottom-left.
 //!
 //! | key      | type        | unit   | default     |
 //! |----------|-------------|--------|-------------|
@@ -50,7 +51,7 @@ impl Quad {
         let nn = n.length_squared();
         let a = rel.cross(self.edge_v).dot(n) / nn;
         let b = self.edge_u.cross(rel).dot(n) / nn;
-        ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some(ShapeHit { t, normal: n })
+        ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some(ShapeHit { t, normal: n, uv: [a, b] })
     }
 }
 

@@ -58,8 +58,19 @@ impl Sphere {
         } else {
             return None;
         };
-        Some(ShapeHit { t, normal: (ray.at(t) - self.center) / self.radius })
+        let n = (ray.at(t) - self.center) / self.radius;
+        Some(ShapeHit { t, normal: n, uv: sphere_uv(n) })
     }
+}
+
+/// Longitude–latitude coordinates of a unit direction: `u` runs once round
+/// the y axis from −x, `v` from 0 at the south pole to 1 at the north.
+#[inline]
+#[must_use]
+pub fn sphere_uv(n: Vec3) -> [f64; 2] {
+    let u = (n.z.atan2(-n.x) + std::f64::consts::PI) / (2.0 * std::f64::consts::PI);
+    let v = 1.0 - n.y.clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
+    [u, v]
 }
 
 #[cfg(test)]

@@ -38,7 +38,7 @@ impl Triangle {
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
         let hit = RayFrame::new(ray).intersect(self.a, self.b, self.c, t_min, t_max)?;
-        Some(ShapeHit { t: hit.t, normal: (self.b - self.a).cross(self.c - self.a) })
+        Some(ShapeHit { t: hit.t, normal: (self.b - self.a).cross(self.c - self.a), uv: [hit.bary[1], hit.bary[2]] })
     }
 }
 

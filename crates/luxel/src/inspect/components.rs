@@ -20,7 +20,7 @@
 use crate::color::Color;
 use crate::film::{write_image, Film, OutputError, OutputOptions};
 use crate::geometry::Hit;
-use crate::integrators::phong::{ambient_term, shade, ShadingPoint};
+use crate::integrators::phong::{ambient_term, shade, ShadingPoint, Shadows};
 use crate::integrators::RayCount;
 use crate::lights::LightKind;
 use crate::render::{for_each_row, sample_position, RenderError, RenderOptions, RenderStats};
@@ -125,11 +125,11 @@ fn accumulate(scene: &Scene, fx: f64, fy: f64, acc: &mut [Color], rays: &mut Ray
         return;
     };
     let material = &scene.materials[scene.objects[hit.object].material];
-    let point = ShadingPoint::new(hit, &ray, material);
-    acc[AMBIENT] += ambient_term(scene, material);
+    let point = ShadingPoint::new(hit, &ray, material, scene);
+    acc[AMBIENT] += ambient_term(scene, point.colors.ka);
     acc[EMISSION] += material.emission;
     let (mut diffuse, mut specular) = (Color::ZERO, Color::ZERO);
-    shade(scene, &point, material, rays, |term| {
+    shade(scene, &point, material, Shadows::Opaque, rays, |term| {
         diffuse += term.diffuse;
         specular += term.specular;
         acc[LIGHTS + term.light] += term.diffuse + term.specular;
@@ -138,7 +138,7 @@ fn accumulate(scene: &Scene, fx: f64, fy: f64, acc: &mut [Color], rays: &mut Ray
     acc[SPECULAR] += specular;
     acc[NORMAL] += point.n;
     acc[DEPTH] += Color::splat((hit.point - scene.camera.position).dot(scene.camera.forward()));
-    acc[ALBEDO] += material.diffuse;
+    acc[ALBEDO] += point.colors.kd;
 }
 
 impl Components {

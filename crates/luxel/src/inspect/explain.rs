@@ -4,7 +4,7 @@
 //! sample a render with `spp = 1` takes — so its sum is that render's pixel.
 
 use crate::color::Color;
-use crate::integrators::phong::{ambient_term, shade, LightTerm, ShadingPoint};
+use crate::integrators::phong::{ambient_term, shade, LightTerm, ShadingPoint, Shadows};
 use crate::integrators::RayCount;
 use crate::lights::LightKind;
 use crate::materials::SpecularModel;
@@ -57,16 +57,16 @@ pub fn explain(scene: &Scene, x: u32, y: u32) -> Explanation {
         return Explanation { pixel: (x, y), ray, surface: None, total: scene.render.background };
     };
     let material = &scene.materials[scene.objects[hit.object].material];
-    let point = ShadingPoint::new(hit, &ray, material);
+    let point = ShadingPoint::new(hit, &ray, material, scene);
     let mut lights = Vec::new();
-    let total = shade(scene, &point, material, &mut RayCount::default(), |term| lights.push(*term));
+    let total = shade(scene, &point, material, Shadows::Opaque, &mut RayCount::default(), |term| lights.push(*term));
     let surface = Surface {
         object: hit.object,
         t: hit.t,
         point,
         emission: material.emission,
         ambient_light: scene.ambient_light(),
-        ambient: ambient_term(scene, material),
+        ambient: ambient_term(scene, point.colors.ka),
         lights,
     };
     Explanation { pixel: (x, y), ray, surface: Some(surface), total }
@@ -152,6 +152,13 @@ impl Explanation {
         let ambient_lights = scene.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).count();
         let _ = writeln!(s, "\n({ambient_lights} ambient light(s) make up Ia; they cast no shadow)");
         let _ = writeln!(s, "sum = {}ambient + Σ (diffuse + specular) = {}", if m.emission == crate::color::Color::ZERO { "" } else { "emission + " }, v3(self.total));
+        if scene.render.integrator != crate::scene::IntegratorKind::Phong {
+            let _ = writeln!(s, "(these are the local Phong terms; the scene's {} integrator adds mirror and glass light on top)", scene.render.integrator.name());
+        }
+        if m.diffuse_texture.is_some() || m.specular_texture.is_some() || m.ambient_texture.is_some() {
+            let c = &surf.point.colors;
+            let _ = writeln!(s, "(textured: here ka = {}, kd = {}, ks = {}, at uv = ({:.4}, {:.4}))", v3(c.ka), v3(c.kd), v3(c.ks), surf.point.hit.uv[0], surf.point.hit.uv[1]);
+        }
         if scene.render.spp > 1 {
             let _ = writeln!(s, "(this is the pixel's value at spp = 1; the scene renders it with {} samples spread over the pixel)", scene.render.spp);
         }

@@ -3,8 +3,10 @@
 //! | `integrator` | model | module |
 //! |--------------|-------|--------|
 //! | `"phong"`    | the lecture's local model, ambient + Σ (diffuse + specular), shadow rays | [`phong`] |
+//! | `"whitted"`  | Phong plus recursive mirror reflection and refraction (Snell, Fresnel) | [`whitted`] |
 
 pub mod phong;
+pub mod whitted;
 
 use crate::color::Color;
 use crate::math::Ray;
@@ -39,5 +41,6 @@ impl RayCount {
 pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
     match kind {
         IntegratorKind::Phong => phong::radiance(scene, ray, rays),
+        IntegratorKind::Whitted => whitted::radiance(scene, ray, rays),
     }
 }

@@ -20,7 +20,7 @@ use super::RayCount;
 use crate::color::Color;
 use crate::geometry::Hit;
 use crate::lights::Incident;
-use crate::materials::{Material, Reflection};
+use crate::materials::{Material, Reflection, SurfaceColors};
 use crate::math::{Ray, Vec3};
 use crate::scene::Scene;
 
@@ -32,8 +32,11 @@ pub struct LightTerm {
     pub light: usize,
     /// Direction, distance, falloff, cone and `I`.
     pub incident: Incident,
-    /// The object blocking the shadow ray, if any.
+    /// The first object on the shadow ray, if any.
     pub occluder: Option<usize>,
+    /// How much of the light gets through to the point: 1 unblocked, 0
+    /// blocked, between for transmissive occluders (`whitted`).
+    pub visibility: Color,
     /// `n·l`, the lobe axis and its cosine.
     pub reflection: Reflection,
     /// `kd·I·max(0, n·l)` (zero when gated off).
@@ -42,7 +45,8 @@ pub struct LightTerm {
     pub specular: Color,
 }
 
-/// The shading frame of a hit: the lecture's `n` and `v`.
+/// The shading frame of a hit: the lecture's `n` and `v`, and the
+/// material's colours there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadingPoint {
     /// The hit.
@@ -51,6 +55,8 @@ pub struct ShadingPoint {
     pub n: Vec3,
     /// Unit vector toward the viewer.
     pub v: Vec3,
+    /// `ka`, `kd`, `ks` at the point (textures applied).
+    pub colors: SurfaceColors,
 }
 
 impl ShadingPoint {
@@ -58,11 +64,20 @@ impl ShadingPoint {
     /// materials turn `n` toward the viewer.
     #[inline]
     #[must_use]
-    pub fn new(hit: Hit, ray: &Ray, material: &Material) -> Self {
+    pub fn new(hit: Hit, ray: &Ray, material: &Material, scene: &Scene) -> Self {
         let v = -ray.dir.normalize();
         let n = if material.two_sided && !hit.front_face { -hit.shading_normal } else { hit.shading_normal };
-        Self { hit, n, v }
+        Self { hit, n, v, colors: material.colors_at(&scene.textures, hit.uv, hit.point) }
     }
+}
+
+/// How shadow rays treat what they meet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shadows {
+    /// Anything blocks the light (the lecture's model).
+    Opaque,
+    /// Transmissive surfaces let their `transmission` through.
+    Transmissive,
 }
 
 /// The radiance the `phong` integrator assigns to `ray`.
@@ -74,8 +89,8 @@ pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
         None => scene.render.background,
         Some(hit) => {
             let material = &scene.materials[scene.objects[hit.object].material];
-            let point = ShadingPoint::new(hit, ray, material);
-            shade(scene, &point, material, rays, |_| {})
+            let point = ShadingPoint::new(hit, ray, material, scene);
+            shade(scene, &point, material, Shadows::Opaque, rays, |_| {})
         }
     }
 }
@@ -83,8 +98,8 @@ pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
 /// The ambient term `ka·Ia`.
 #[inline]
 #[must_use]
-pub fn ambient_term(scene: &Scene, material: &Material) -> Color {
-    material.ambient * scene.ambient_light()
+pub fn ambient_term(scene: &Scene, ka: Color) -> Color {
+    ka * scene.ambient_light()
 }
 
 /// The colour at a shading point: emission, the ambient term and every light's
@@ -94,30 +109,33 @@ pub fn shade(
     scene: &Scene,
     point: &ShadingPoint,
     material: &Material,
+    shadows: Shadows,
     rays: &mut RayCount,
     mut visit: impl FnMut(&LightTerm),
 ) -> Color {
-    let mut color = material.emission + ambient_term(scene, material);
+    let c = &point.colors;
+    let mut color = material.emission + ambient_term(scene, c.ka);
     for (index, light) in scene.lights.iter().enumerate() {
         let Some(incident) = light.incident(point.hit.point) else { continue };
         let reflection = material.reflection(point.n, incident.l, point.v);
         let lit = reflection.n_dot_l > 0.0 && incident.intensity != Color::ZERO;
-        let occluder = if lit && light.shadows {
-            rays.shadow += 1;
-            scene.occluder(point.hit.point, point.hit.normal, incident.l, incident.distance)
-        } else {
-            None
+        let (occluder, visibility) = match (lit && light.shadows, shadows) {
+            (false, _) => (None, if lit { Color::ONE } else { Color::ZERO }),
+            (true, Shadows::Opaque) => {
+                rays.shadow += 1;
+                let o = scene.occluder(point.hit.point, point.hit.normal, incident.l, incident.distance);
+                (o, if o.is_some() { Color::ZERO } else { Color::ONE })
+            }
+            (true, Shadows::Transmissive) => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, rays),
         };
-        let (diffuse, specular) = if lit && occluder.is_none() {
-            (
-                material.diffuse * incident.intensity * reflection.n_dot_l,
-                material.specular * incident.intensity * reflection.specular_factor,
-            )
+        let (diffuse, specular) = if lit && visibility != Color::ZERO {
+            let i = incident.intensity * visibility;
+            (c.kd * i * reflection.n_dot_l, c.ks * i * reflection.specular_factor)
         } else {
             (Color::ZERO, Color::ZERO)
         };
         color += diffuse + specular;
-        visit(&LightTerm { light: index, incident, occluder, reflection, diffuse, specular });
+        visit(&LightTerm { light: index, incident, occluder, visibility, reflection, diffuse, specular });
     }
     color
 }

@@ -13,6 +13,12 @@
 //! | `specular_model` | `"phong"` or `"blinn-phong"` | —        | `"phong"`          |
 //! | `two_sided`      | bool                       | —          | `true`             |
 //! | `emission`       | as `ambient`               | radiance added as is (`Ke`) | `0` |
+//! | `reflectivity`   | as `ambient`               | mirror-reflection weight (`whitted`) | `0` |
+//! | `transmission`   | as `ambient`               | refraction weight, or with `fresnel` its tint | `0` |
+//! | `ior`            | number > 0                 | index of refraction | `1.5` |
+//! | `fresnel`        | bool                       | the dielectric Fresnel equations split reflection and refraction | `false` |
+//! | `absorption`     | as `ambient`, ≥ 0          | Beer–Lambert coefficient inside, per metre | `0` |
+//! | `ambient_texture`, `diffuse_texture`, `specular_texture` | see [`crate::textures`] | multiplies the colour | none |
 //!
 //! The colour defaults are OpenGL 1.x's `glMaterial` defaults. With
 //! `two_sided = true` the normal is turned toward the viewer before
@@ -29,6 +35,7 @@
 //! ```
 
 pub mod blinn_phong;
+pub mod fresnel;
 pub mod phong;
 
 use crate::color::Color;
@@ -74,6 +81,33 @@ pub struct Material {
     /// Light the surface gives off itself, added to the local model
     /// (MTL `Ke`; MTL `illum 0`'s constant colour).
     pub emission: Color,
+    /// Mirror-reflection weight (used when `fresnel` is false).
+    pub reflectivity: Color,
+    /// Refraction weight; with `fresnel`, the tint of transmitted light.
+    pub transmission: Color,
+    /// Index of refraction of the inside.
+    pub ior: f64,
+    /// Whether the Fresnel equations decide reflection against refraction.
+    pub fresnel: bool,
+    /// Beer–Lambert absorption coefficient inside, per metre.
+    pub absorption: Color,
+    /// Index into `Scene::textures` multiplying `ambient`.
+    pub ambient_texture: Option<u32>,
+    /// Index into `Scene::textures` multiplying `diffuse`.
+    pub diffuse_texture: Option<u32>,
+    /// Index into `Scene::textures` multiplying `specular`.
+    pub specular_texture: Option<u32>,
+}
+
+/// A material's colours at one surface point, textures applied.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceColors {
+    /// `ka` here.
+    pub ka: Color,
+    /// `kd` here.
+    pub kd: Color,
+    /// `ks` here.
+    pub ks: Color,
 }
 
 impl Default for Material {
@@ -88,6 +122,14 @@ impl Default for Material {
             specular_model: SpecularModel::Phong,
             two_sided: true,
             emission: Color::ZERO,
+            reflectivity: Color::ZERO,
+            transmission: Color::ZERO,
+            ior: 1.5,
+            fresnel: false,
+            absorption: Color::ZERO,
+            ambient_texture: None,
+            diffuse_texture: None,
+            specular_texture: None,
         }
     }
 }
@@ -106,6 +148,27 @@ pub struct Reflection {
 }
 
 impl Material {
+    /// `ka`, `kd` and `ks` at texture coordinates `uv` and world point `p`.
+    #[inline]
+    #[must_use]
+    pub fn colors_at(&self, textures: &[crate::textures::Texture], uv: [f64; 2], p: Vec3) -> SurfaceColors {
+        let apply = |c: Color, t: Option<u32>| match t.and_then(|i| textures.get(i as usize)) {
+            Some(tex) => c * tex.eval(uv, p),
+            None => c,
+        };
+        SurfaceColors {
+            ka: apply(self.ambient, self.ambient_texture),
+            kd: apply(self.diffuse, self.diffuse_texture),
+            ks: apply(self.specular, self.specular_texture),
+        }
+    }
+
+    /// Whether the whitted integrator traces a reflected or refracted ray here.
+    #[must_use]
+    pub fn is_specular(&self) -> bool {
+        self.fresnel || self.reflectivity != Color::ZERO || self.transmission != Color::ZERO
+    }
+
     /// The geometric factors for unit vectors `n` (normal), `l` (toward the
     /// light) and `v` (toward the viewer).
     #[inline]

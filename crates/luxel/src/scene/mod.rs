@@ -34,6 +34,8 @@ pub enum IntegratorKind {
     /// The lecture's local Phong model with shadow rays.
     #[default]
     Phong,
+    /// Phong plus recursive mirror reflection and refraction (Whitted 1980).
+    Whitted,
 }
 
 impl IntegratorKind {
@@ -42,6 +44,7 @@ impl IntegratorKind {
     pub fn name(self) -> &'static str {
         match self {
             IntegratorKind::Phong => "phong",
+            IntegratorKind::Whitted => "whitted",
         }
     }
 }
@@ -67,6 +70,11 @@ pub struct RenderSettings {
     pub exposure: f64,
     /// Tone map (PNG output).
     pub tonemap: Tonemap,
+    /// Longest path of reflections and refractions (`whitted`), counting the camera ray.
+    pub max_depth: u32,
+    /// Whether shadow rays pass through transmissive surfaces, tinted by
+    /// their `transmission` (`whitted`).
+    pub transmissive_shadows: bool,
 }
 
 impl Default for RenderSettings {
@@ -81,6 +89,8 @@ impl Default for RenderSettings {
             filter: PixelFilter::Box,
             exposure: 0.0,
             tonemap: Tonemap::Clamp,
+            max_depth: 8,
+            transmissive_shadows: true,
         }
     }
 }
@@ -102,6 +112,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Things worth telling the user that did not stop the load.
     pub warnings: Vec<String>,
+    /// Textures materials refer to by index.
+    pub textures: Vec<crate::textures::Texture>,
     /// Every mesh object's triangles, world space.
     meshes: Meshes,
     /// The BVH over triangles and bounded objects.
@@ -150,7 +162,7 @@ impl Scene {
         if order.len() == n_tri as usize {
             meshes.reorder(&order);
         }
-        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), meshes, bvh, unbounded }
+        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, bvh, unbounded }
     }
 
     /// The scene's triangles.
@@ -266,6 +278,32 @@ impl Scene {
             Some(id) => Some((id - n_tri) as usize),
             None => self.unbounded.iter().find(|&&i| self.objects[i as usize].intersect(&ray, 0.0, t_max, i as usize).is_some()).map(|&i| i as usize),
         }
+    }
+
+    /// How much light travelling from `from` (geometric normal `normal`)
+    /// along `l` for `distance` gets through: surfaces with a
+    /// `transmission` pass that fraction, others stop it. Returns the first
+    /// object met, if any, and the transmitted fraction.
+    #[must_use]
+    pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, rays: &mut crate::integrators::RayCount) -> (Option<usize>, Color) {
+        let mut first = None;
+        let mut through = Color::ONE;
+        let mut origin = from + normal * (surface_epsilon(from) * normal.dot(l).signum());
+        let mut left = distance;
+        for _ in 0..32 {
+            rays.shadow += 1;
+            let eps = surface_epsilon(origin);
+            let t_max = if left.is_finite() { left * (1.0 - 1e-9) - eps } else { f64::INFINITY };
+            let Some(hit) = self.intersect(&Ray::new(origin, l), 0.0, t_max) else { return (first, through) };
+            first.get_or_insert(hit.object);
+            through *= self.materials[self.objects[hit.object].material].transmission;
+            if through == Color::ZERO {
+                return (first, Color::ZERO);
+            }
+            origin = hit.point + hit.normal * (surface_epsilon(hit.point) * hit.normal.dot(l).signum());
+            left -= hit.t;
+        }
+        (first, Color::ZERO)
     }
 
     /// The total ambient light `Σ color × intensity` of the ambient lights.

@@ -33,7 +33,7 @@ pub fn scene_for_model(path: &Path) -> Result<Scene, SceneError> {
 /// The scene for an already-imported model (`file` names it); builds the BVH.
 #[must_use]
 pub fn scene_from_model(model: Model, file: &str) -> Scene {
-    let Model { parts, mut materials, lights, camera, mut warnings } = model;
+    let Model { parts, mut materials, lights, camera, mut warnings, textures } = model;
     let default = materials.len();
     materials.push(Material { name: "default".into(), ..Material::default() });
     let mut meshes = Meshes::default();
@@ -60,6 +60,7 @@ pub fn scene_from_model(model: Model, file: &str) -> Scene {
     };
     let mut scene = Scene::new(file.to_string(), render, camera, materials, objects, lights, meshes);
     scene.warnings = warnings;
+    scene.textures = textures;
     scene
 }
 

@@ -16,6 +16,7 @@ use crate::lights::{
     AmbientLight, ConeCurve, DirectionalLight, DistanceFalloff, FalloffCurve, Light, LightKind, PointLight, SpotLight,
 };
 use crate::materials::{Material, SpecularModel};
+use crate::textures::{Checker, CheckerSpace, ImageTexture, Texture, Wrap};
 use crate::math::{Mat4, Vec3};
 use std::ops::Range;
 use std::path::Path;
@@ -132,11 +133,15 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
 }
 
 const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
-const RENDER_KEYS: &[&str] =
-    &["width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap"];
+const RENDER_KEYS: &[&str] = &[
+    "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
+];
 const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
-const MATERIAL_KEYS: &[&str] = &["ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission"];
+const MATERIAL_KEYS: &[&str] = &[
+    "ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission", "reflectivity", "transmission", "ior",
+    "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture",
+];
 const OBJECT_KEYS: &[&str] = &["type", "name", "material", "transform"];
 const MESH_KEYS: &[&str] = &["file"];
 const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
@@ -145,7 +150,7 @@ const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
 const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
 const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box", "mesh"];
 const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot"];
-const LATER_INTEGRATORS: &[&str] = &["whitted", "path", "raster"];
+const LATER_INTEGRATORS: &[&str] = &["path", "raster"];
 
 fn shape_keys(kind: &str) -> &'static [&'static str] {
     match kind {
@@ -170,6 +175,7 @@ fn light_keys(kind: &str) -> &'static [&'static str] {
 
 /// What the objects list builds.
 struct Built {
+    textures: Vec<Texture>,
     materials: Vec<Material>,
     objects: Vec<Object>,
     meshes: Meshes,
@@ -421,16 +427,17 @@ impl Reader<'_> {
             Some(n) => self.camera(n),
             None => Camera::new(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { fov: 45f64.to_radians() }),
         };
+        let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        let mut textures = Vec::new();
         let materials = match top.get("materials") {
-            Some(n) => self.materials(n),
+            Some(n) => self.materials(n, base, &mut textures),
             None => Vec::new(),
         };
         let mut lights = match top.get("lights") {
             Some(n) => self.list(n, "lights", Reader::light),
             None => Vec::new(),
         };
-        let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), lights: Vec::new(), warnings: Vec::new() };
-        let base = Path::new(file).parent().unwrap_or(Path::new(""));
+        let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), lights: Vec::new(), warnings: Vec::new(), textures };
         if let Some(n) = top.get("objects") {
             // Lists are read by `list`; objects may expand to several (a mesh file).
             let items: Vec<Node> = match &n.value {
@@ -447,6 +454,7 @@ impl Reader<'_> {
         lights.append(&mut out.lights);
         let mut scene = Scene::new(file.to_string(), render?, camera?, out.materials, out.objects, lights, out.meshes);
         scene.warnings = out.warnings;
+        scene.textures = out.textures;
         Some(scene)
     }
 
@@ -473,10 +481,10 @@ impl Reader<'_> {
             _ => None,
         }) {
             Some((name, span)) if LATER_INTEGRATORS.contains(&name) => {
-                self.err(&span, format!("the `{name}` integrator is not available in this version of Luxel"), Some("use integrator = \"phong\"".into()));
+                self.err(&span, format!("the `{name}` integrator is not available in this version of Luxel"), Some("use integrator = \"phong\" or \"whitted\"".into()));
                 None
             }
-            _ => self.choice(&f, "integrator", &["phong"]).map(|_| IntegratorKind::Phong),
+            _ => self.choice(&f, "integrator", &["phong", "whitted"]).map(|s| if s == "whitted" { IntegratorKind::Whitted } else { IntegratorKind::Phong }),
         };
         let filter = self.choice(&f, "filter", &["box", "tent"]).map(|s| if s == "tent" { PixelFilter::Tent } else { PixelFilter::Box });
         let tonemap = self.choice(&f, "tonemap", &["clamp", "reinhard", "aces"]).map(|s| match s {
@@ -494,6 +502,8 @@ impl Reader<'_> {
             filter: filter.unwrap_or(d.filter),
             exposure: self.number(&f, "exposure").unwrap_or(d.exposure),
             tonemap: tonemap.unwrap_or(d.tonemap),
+            max_depth: self.integer(&f, "max_depth", 1, 64).map_or(d.max_depth, |v| v as u32),
+            transmissive_shadows: self.boolean(&f, "transmissive_shadows").unwrap_or(d.transmissive_shadows),
         })
     }
 
@@ -534,7 +544,7 @@ impl Reader<'_> {
         camera
     }
 
-    fn materials(&mut self, node: &Node) -> Vec<Material> {
+    fn materials(&mut self, node: &Node, base: &Path, textures: &mut Vec<Texture>) -> Vec<Material> {
         let Value::Table(entries) = &node.value else {
             self.err(&node.span, format!("`materials` must be a table of named materials, found {}", node.value.type_name()), Some("write each as [materials.NAME]".into()));
             return Vec::new();
@@ -556,9 +566,78 @@ impl Reader<'_> {
                 specular_model: model.unwrap_or(d.specular_model),
                 two_sided: self.boolean(&f, "two_sided").unwrap_or(d.two_sided),
                 emission: self.color(&f, "emission").unwrap_or(d.emission),
+                reflectivity: self.color(&f, "reflectivity").unwrap_or(d.reflectivity),
+                transmission: self.color(&f, "transmission").unwrap_or(d.transmission),
+                ior: self.number_where(&f, "ior", |n| n > 0.0, "> 0 (1 = no bending, glass ≈ 1.5, water ≈ 1.33)").unwrap_or(d.ior),
+                fresnel: self.boolean(&f, "fresnel").unwrap_or(d.fresnel),
+                absorption: self.color(&f, "absorption").unwrap_or(d.absorption),
+                ambient_texture: self.texture(&f, "ambient_texture", base, textures),
+                diffuse_texture: self.texture(&f, "diffuse_texture", base, textures),
+                specular_texture: self.texture(&f, "specular_texture", base, textures),
             });
         }
         out
+    }
+
+    /// A texture key: a file name, `{ file, wrap, srgb }` or
+    /// `{ checker = [c1, c2], scale, space }`; its index in `textures`.
+    fn texture(&mut self, f: &Fields<'_>, key: &str, base: &Path, textures: &mut Vec<Texture>) -> Option<u32> {
+        let node = f.get(key)?;
+        let what = format!("`{key}` of {}", f.what);
+        let tex = match &node.value {
+            Value::Str(file) => self.image_texture(node, &what, &base.join(file), true, Wrap::Repeat)?,
+            Value::Table(entries) => {
+                if entries.iter().any(|e| e.key == "checker") {
+                    let t = self.table(node, &what, &["checker", "scale", "space"], &[])?;
+                    let colors = match t.get("checker").map(|n| &n.value) {
+                        Some(Value::Array(items)) if items.len() == 2 => {
+                            let mut cs = [Color::ZERO; 2];
+                            for (k, item) in items.iter().enumerate() {
+                                let one = [Entry { key: "checker".into(), key_span: item.span.clone(), node: item.clone() }];
+                                let fields = Fields { entries: &one, span: item.span.clone(), what: what.clone() };
+                                cs[k] = self.color(&fields, "checker")?;
+                            }
+                            cs
+                        }
+                        _ => {
+                            self.err(&node.span, format!("{what}: `checker` must be two colours"), Some("for example checker = [\"#ffffff\", \"#202020\"]".into()));
+                            return None;
+                        }
+                    };
+                    let scale = self.number_where(&t, "scale", |s| s > 0.0, "> 0 (squares per unit)").unwrap_or(1.0);
+                    let space = match self.choice(&t, "space", &["uv", "world"]) {
+                        Some("world") => CheckerSpace::World,
+                        _ => CheckerSpace::Uv,
+                    };
+                    Texture::Checker(Checker { colors, scale, space })
+                } else {
+                    let t = self.table(node, &what, &["file", "wrap", "srgb"], &[])?;
+                    let Some(file) = self.string(&t, "file") else {
+                        self.missing(&t, "file", "\"wood.png\"");
+                        return None;
+                    };
+                    let wrap = if self.choice(&t, "wrap", &["repeat", "clamp"]) == Some("clamp") { Wrap::Clamp } else { Wrap::Repeat };
+                    let srgb = self.boolean(&t, "srgb").unwrap_or(true);
+                    self.image_texture(node, &what, &base.join(file), srgb, wrap)?
+                }
+            }
+            other => {
+                self.err(&node.span, format!("{what} must be an image file name or a table, found {}", other.type_name()), Some(format!("for example `{key} = \"wood.png\"`")));
+                return None;
+            }
+        };
+        textures.push(tex);
+        Some(textures.len() as u32 - 1)
+    }
+
+    fn image_texture(&mut self, node: &Node, what: &str, path: &Path, srgb: bool, wrap: Wrap) -> Option<Texture> {
+        match ImageTexture::load(path, srgb, wrap) {
+            Ok(t) => Some(Texture::Image(t)),
+            Err(e) => {
+                self.err(&node.span, format!("{what}: {}: {e}", path.display()), Some("image files are found relative to the scene file; PNG, JPEG and EXR are read".into()));
+                None
+            }
+        }
     }
 
     /// The `type` of an `[[objects]]` or `[[lights]]` entry.
@@ -623,8 +702,17 @@ impl Reader<'_> {
         out.warnings.extend(model.warnings.iter().cloned());
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let first_material = out.materials.len();
+        let tex_base = out.textures.len() as u32;
+        out.textures.extend(model.textures.iter().cloned());
+        let shift = |t: Option<u32>| t.map(|i| i + tex_base);
         for m in &model.materials {
-            out.materials.push(Material { name: format!("{stem}/{}", m.name), ..m.clone() });
+            out.materials.push(Material {
+                name: format!("{stem}/{}", m.name),
+                ambient_texture: shift(m.ambient_texture),
+                diffuse_texture: shift(m.diffuse_texture),
+                specular_texture: shift(m.specular_texture),
+                ..m.clone()
+            });
         }
         let default = self.default_material(&mut out.materials);
         for part in model.parts {

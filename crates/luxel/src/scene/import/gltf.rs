@@ -130,6 +130,7 @@ fn material(m: &gltf::Material<'_>, index: usize) -> Material {
         specular_model: SpecularModel::BlinnPhong,
         two_sided: m.double_sided(),
         emission: Color::new(er.into(), eg.into(), eb.into()) * strength,
+        ..Material::default()
     }
 }
 

@@ -38,6 +38,8 @@ pub struct Model {
     pub lights: Vec<Light>,
     /// The first camera the file defines, if any.
     pub camera: Option<Camera>,
+    /// Textures the materials refer to by index.
+    pub textures: Vec<crate::textures::Texture>,
     /// Things worth saying that do not stop the import.
     pub warnings: Vec<String>,
 }

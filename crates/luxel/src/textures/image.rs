@@ -1,0 +1,119 @@
+//! Image textures: PNG, JPEG (8 or 16 bits, sRGB-decoded for colour maps)
+//! and OpenEXR (linear), sampled bilinearly with repeat or clamp wrapping.
+
+use crate::color::{srgb_to_linear, Color};
+use std::path::Path;
+
+/// What happens outside [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Wrap {
+    /// The image tiles.
+    #[default]
+    Repeat,
+    /// The edge texels extend.
+    Clamp,
+}
+
+/// A linear RGB image, top row first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImageTexture {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    texels: Vec<[f32; 3]>,
+    /// Wrapping.
+    pub wrap: Wrap,
+}
+
+impl ImageTexture {
+    /// An image from linear texels (top row first).
+    ///
+    /// # Panics
+    /// If `texels` does not hold `width × height` entries.
+    #[must_use]
+    pub fn new(width: u32, height: u32, texels: Vec<[f32; 3]>, wrap: Wrap) -> Self {
+        assert_eq!(texels.len(), width as usize * height as usize);
+        Self { width, height, texels, wrap }
+    }
+
+    /// Reads an image file; `srgb` decodes 8/16-bit colour from sRGB.
+    ///
+    /// # Errors
+    /// What went wrong, as a sentence.
+    pub fn load(path: &Path, srgb: bool, wrap: Wrap) -> Result<Self, String> {
+        let is_exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        if is_exr {
+            let img = exr::prelude::read_first_rgba_layer_from_file(
+                path,
+                |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
+                |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * *w + pos.x()] = [r, g, b],
+            )
+            .map_err(|e| format!("cannot read the EXR image: {e}"))?;
+            let size = img.layer_data.size;
+            return Ok(Self::new(size.width() as u32, size.height() as u32, img.layer_data.channel_data.pixels.1, wrap));
+        }
+        let bytes = std::fs::read(path).map_err(|e| format!("cannot read the image: {e}"))?;
+        Self::decode(&bytes, srgb, wrap)
+    }
+
+    /// Decodes PNG or JPEG bytes.
+    ///
+    /// # Errors
+    /// What went wrong, as a sentence.
+    pub fn decode(bytes: &[u8], srgb: bool, wrap: Wrap) -> Result<Self, String> {
+        let img = image::load_from_memory(bytes).map_err(|e| format!("cannot decode the image: {e}"))?;
+        let rgb = img.to_rgb32f();
+        let (w, h) = rgb.dimensions();
+        let texels = rgb
+            .pixels()
+            .map(|p| p.0.map(|c| if srgb { srgb_to_linear(f64::from(c)) as f32 } else { c }))
+            .collect();
+        Ok(Self::new(w, h, texels, wrap))
+    }
+
+    fn texel(&self, x: i64, y: i64) -> Color {
+        let (w, h) = (i64::from(self.width), i64::from(self.height));
+        let (x, y) = match self.wrap {
+            Wrap::Repeat => (x.rem_euclid(w), y.rem_euclid(h)),
+            Wrap::Clamp => (x.clamp(0, w - 1), y.clamp(0, h - 1)),
+        };
+        let [r, g, b] = self.texels[(y * w + x) as usize];
+        Color::new(r.into(), g.into(), b.into())
+    }
+
+    /// Bilinear lookup at `uv`, `(0, 0)` the bottom-left corner; texel
+    /// centres sit at `((i + ½)/w, 1 − (j + ½)/h)` and return their texel exactly.
+    #[must_use]
+    pub fn eval(&self, uv: [f64; 2]) -> Color {
+        let x = uv[0] * f64::from(self.width) - 0.5;
+        let y = (1.0 - uv[1]) * f64::from(self.height) - 0.5;
+        if !(x.is_finite() && y.is_finite()) {
+            return Color::ZERO;
+        }
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let top = self.texel(x0, y0) * (1.0 - fx) + self.texel(x0 + 1, y0) * fx;
+        let bottom = self.texel(x0, y0 + 1) * (1.0 - fx) + self.texel(x0 + 1, y0 + 1) * fx;
+        top * (1.0 - fy) + bottom * fy
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texel_centres_are_exact_and_wrapping_works() {
+        let t = ImageTexture::new(2, 2, vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 1.0]], Wrap::Repeat);
+        // Top-left texel is at u = 0.25, v = 0.75.
+        assert_eq!(t.eval([0.25, 0.75]), Color::new(1.0, 0.0, 0.0));
+        assert_eq!(t.eval([0.75, 0.25]), Color::ONE);
+        assert_eq!(t.eval([1.25, 0.75]), Color::new(1.0, 0.0, 0.0));
+        // Halfway between the two top texels.
+        assert!((t.eval([0.5, 0.75]) - Color::new(0.5, 0.5, 0.0)).length() < 1e-12);
+        let c = ImageTexture { wrap: Wrap::Clamp, ..t };
+        assert_eq!(c.eval([-3.0, 0.75]), Color::new(1.0, 0.0, 0.0));
+    }
+}
