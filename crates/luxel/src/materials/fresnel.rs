@@ -36,10 +36,10 @@ mod tests {
         assert!((dielectric(1.0, 1.5, 1.0) - 0.04).abs() < 1e-12);
         // Grazing: everything reflects.
         assert!((dielectric(0.0, 1.0, 1.5) - 1.0).abs() < 1e-12);
-        // Brewster's angle: r_p = 0, F = r_s²/2.
+        // Brewster's angle: r_p = 0, F = r_s²/2 with r_s = (1 − n²)/(1 + n²) = −5/13.
         let brewster = 1.5f64.atan();
         let f = dielectric(brewster.cos(), 1.0, 1.5);
-        assert!(f > 0.03 && f < 0.05, "{f}");
+        assert!((f - 0.5 * (5.0f64 / 13.0).powi(2)).abs() < 1e-12, "{f}");
         // Total internal reflection beyond the critical angle from glass.
         let critical = (1.0f64 / 1.5).asin();
         assert_eq!(dielectric((critical + 0.01).cos(), 1.5, 1.0), 1.0);
