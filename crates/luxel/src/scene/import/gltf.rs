@@ -11,6 +11,7 @@
 //! | `roughnessFactor` r | `shininess` α = 2/r⁴ − 2, clamped to [1, 10000] (the Phong lobe as wide as GGX with α = r²) |
 //! | `emissiveFactor` × KHR_materials_emissive_strength | `emission` |
 //! | `doubleSided` | `two_sided` |
+//! | `baseColorTexture` (TEXCOORD_0) | `diffuse_texture` and `ambient_texture` (sRGB; sampler wrap: clamp or repeat) |
 //!
 //! Lights keep their colour, `range` and cone angles (`cone = "gltf"`, the
 //! spec's curve; angles in radians become degrees). Their photometric
@@ -49,7 +50,19 @@ pub fn load(path: &Path) -> Result<Model, ImportError> {
     let buffers = load_buffers(&doc, path)?;
     let mut model = Model::default();
     for m in doc.materials() {
-        model.materials.push(material(&m, model.materials.len()));
+        let mut mat = material(&m, model.materials.len());
+        if let Some(info) = m.pbr_metallic_roughness().base_color_texture() {
+            match texture(&info.texture(), &buffers, path) {
+                Ok(t) if info.tex_coord() == 0 => {
+                    model.textures.push(t);
+                    mat.diffuse_texture = Some(model.textures.len() as u32 - 1);
+                    mat.ambient_texture = mat.diffuse_texture;
+                }
+                Ok(_) => model.warnings.push(format!("{}: material \"{}\": baseColorTexture uses TEXCOORD_{}; only TEXCOORD_0 is read", path.display(), mat.name, info.tex_coord())),
+                Err(e) => model.warnings.push(format!("{}: material \"{}\": {e}; the base colour texture is left out", path.display(), mat.name)),
+            }
+        }
+        model.materials.push(mat);
     }
     let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or_else(|| fail("the file has no scene to show".into()))?;
     let mut ctx = Walk { doc: &doc, buffers: &buffers, path, model: &mut model, visited: vec![false; doc.nodes().count()] };
@@ -103,6 +116,29 @@ fn percent_decode(s: &str) -> String {
         i += 1;
     }
     String::from_utf8_lossy(&out).into_owned()
+}
+
+/// A glTF texture's image (from a buffer view, a data URI or a file) as an sRGB colour map.
+fn texture(t: &gltf::Texture<'_>, buffers: &[Vec<u8>], path: &Path) -> Result<crate::textures::Texture, String> {
+    use crate::textures::{ImageTexture, Texture, Wrap};
+    use gltf::texture::WrappingMode;
+    let wrap = if t.sampler().wrap_s() == WrappingMode::ClampToEdge { Wrap::Clamp } else { Wrap::Repeat };
+    let bytes: Vec<u8> = match t.source().source() {
+        gltf::image::Source::View { view, .. } => {
+            let data = &buffers[view.buffer().index()];
+            data.get(view.offset()..view.offset() + view.length()).ok_or("its image's buffer view reaches outside the buffer")?.to_vec()
+        }
+        gltf::image::Source::Uri { uri, .. } => {
+            if let Some(rest) = uri.strip_prefix("data:") {
+                let (_, payload) = rest.split_once(";base64,").ok_or("only base64 data URIs are supported")?;
+                base64::engine::general_purpose::STANDARD.decode(payload).map_err(|e| format!("bad base64 image data: {e}"))?
+            } else {
+                let file = path.parent().unwrap_or(Path::new("")).join(percent_decode(uri));
+                std::fs::read(&file).map_err(|e| format!("cannot read image \"{}\": {e}", file.display()))?
+            }
+        }
+    };
+    Ok(Texture::Image(ImageTexture::decode(&bytes, true, wrap)?))
 }
 
 fn material(m: &gltf::Material<'_>, index: usize) -> Material {
@@ -189,8 +225,9 @@ impl Walk<'_> {
             Some(a) => self.floats::<3>(&a, name, "NORMAL")?,
             None => Vec::new(),
         };
+        // glTF's texture origin is the image's top-left; Luxel's the bottom-left.
         let uvs = match prim.get(&Semantic::TexCoords(0)) {
-            Some(a) => self.floats::<2>(&a, name, "TEXCOORD_0")?,
+            Some(a) => self.floats::<2>(&a, name, "TEXCOORD_0")?.into_iter().map(|[u, v]| [u, 1.0 - v]).collect(),
             None => Vec::new(),
         };
         if (!normals.is_empty() && normals.len() != positions.len()) || (!uvs.is_empty() && uvs.len() != positions.len()) {

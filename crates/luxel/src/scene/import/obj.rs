@@ -277,6 +277,7 @@ impl Parser<'_> {
             };
             model.parts.push(ModelPart { mesh, material: material.filter(|&i| i != usize::MAX) });
         }
+        model.textures = library.textures;
         Ok(model)
     }
 }
