@@ -14,8 +14,9 @@ fi
 mkdir -p "$out/components"
 cd "$root"
 
-# The built-in scene (README).
+# The built-in scene and Whitted's picture (README).
 "$LUXEL" render -o "$out/default.png"
+"$LUXEL" render scenes/whitted.toml --width 480 --height 360 -o "$out/whitted.png"
 # The lecture's shininess figure, one command.
 "$LUXEL" sweep scenes/shininess.toml --set materials.teal.shininess=2,16,64 -o "$out/shininess-sweep.png"
 # Phong against Blinn-Phong at the same α: rows × columns.

@@ -161,6 +161,19 @@ fn bad_options() {
 }
 
 #[test]
+fn mirrors_glass_and_textures() {
+    let m = |extra: &str| GOOD.replace("diffuse = [0, 1, 1]", &format!("diffuse = [0, 1, 1]\n{extra}"));
+    refuse("ior", "test.toml", &m("ior = -1"), &["test.toml:7:7:", "`ior` of [materials.teal] must be > 0"]);
+    refuse("absorption", "test.toml", &m("absorption = [-1, 0, 0]"), &["`absorption` of [materials.teal] must not be negative"]);
+    refuse("fresnel", "test.toml", &m("fresnel = 1"), &["`fresnel` of [materials.teal] must be true or false"]);
+    refuse("texture-missing", "test.toml", &m("diffuse_texture = \"nope.png\""), &["test.toml:7:19:", "nope.png", "cannot read the image"]);
+    refuse("texture-key", "test.toml", &m("diffuse_texture = { file = \"a.png\", warp = \"clamp\" }"), &["unknown key `warp`", "did you mean `wrap`?"]);
+    refuse("checker", "test.toml", &m("diffuse_texture = { checker = [1] }"), &["`checker` must be two colours"]);
+    refuse("depth", "test.toml", &GOOD.replace("width = 8", "width = 8\nmax_depth = 0"), &["`max_depth` of [render] must be between 1 and 64"]);
+    refuse("integrator", "test.toml", &GOOD.replace("width = 8", "width = 8\nintegrator = \"path\""), &["the `path` integrator is not available", "\"whitted\""]);
+}
+
+#[test]
 fn several_errors_are_all_reported() {
     let scene = GOOD.replace("radius = 1", "radius = -2").replace("material = \"teal\"", "material = \"nope\"");
     refuse("several", "test.toml", &scene, &["test.toml:9:10:", "test.toml:10:12:"]);

@@ -18,6 +18,9 @@
 //! | shadows (shadow rays) | [`scene::Scene::occluder`], [`integrators::phong`] |
 //! | `reflect(−l, n)`, `clamp`, `smoothstep` with GLSL semantics | [`math`] |
 //! | the per-pixel local model with shadows | [`integrators::phong`] |
+//! | reflection (`reflect(d, n)`) and refraction (Snell, total internal reflection), recursively | [`integrators::whitted`], [`math::refract`] |
+//! | the Fresnel equations | [`materials::fresnel`] |
+//! | textures: images and checkerboards | [`textures`] |
 //! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
 //! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |
