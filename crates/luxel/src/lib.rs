@@ -60,6 +60,9 @@
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `!(a <= b)` is how the geometry code says "false for NaN too", on purpose;
+// index loops over fixed 3- and 4-lane arrays read as the maths does.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod bench;
 pub mod camera;

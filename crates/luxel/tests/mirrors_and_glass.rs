@@ -259,3 +259,25 @@ fn uv_mapped_quad_reproduces_its_texture_pixel_for_pixel() {
     let out = luxel::film::to_srgb8(&film, &luxel::film::OutputOptions::default());
     assert_eq!(out, rgb, "the rendered quad is the texture, byte for byte");
 }
+
+#[test]
+fn exr_and_jpeg_textures_load() {
+    use luxel::textures::{ImageTexture, Wrap};
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("texture-formats");
+    std::fs::create_dir_all(&dir).unwrap();
+    // EXR holds linear values as they are, even above 1.
+    let mut film = luxel::film::Film::new(2, 1).unwrap();
+    film.pixels_mut().copy_from_slice(&[[0.25, 2.5, 0.0], [1.0, 0.5, 0.125]]);
+    luxel::film::write_image(&film, &dir.join("t.exr"), &luxel::film::OutputOptions::default()).unwrap();
+    let t = ImageTexture::load(&dir.join("t.exr"), true, Wrap::Clamp).unwrap();
+    assert_eq!((t.width, t.height), (2, 1));
+    assert_eq!(t.eval([0.25, 0.5]), Color::new(0.25, 2.5, 0.0));
+    assert_eq!(t.eval([0.75, 0.5]), Color::new(1.0, 0.5, 0.125));
+    // JPEG (lossy) decodes to about its sRGB colour.
+    let img = image::RgbImage::from_pixel(8, 8, image::Rgb([200, 100, 50]));
+    img.save(dir.join("t.jpg")).unwrap();
+    let j = ImageTexture::load(&dir.join("t.jpg"), true, Wrap::Repeat).unwrap();
+    let want = Color::new(200.0, 100.0, 50.0).map(|c| luxel::color::srgb_to_linear(c / 255.0));
+    assert!((j.eval([0.5, 0.5]) - want).abs().max_element() < 0.02, "{:?}", j.eval([0.5, 0.5]));
+    assert!(ImageTexture::load(&dir.join("none.png"), true, Wrap::Repeat).is_err());
+}
