@@ -1,20 +1,9 @@
 //! Every kind of bad input: exit status 2, a message naming the file, line
 //! and column, what is wrong and what would be right — and no output file.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn luxel() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_luxel"))
-}
-
-/// A fresh empty folder under the target directory.
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("bad-input-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::*;
 
 const GOOD: &str = r#"
 [render]
@@ -56,7 +45,7 @@ fn refuse(name: &str, file: &str, scene: &str, expect: &[&str]) {
 
 #[test]
 fn missing_file() {
-    let dir = temp_dir("missing");
+    let dir = temp_dir("bad-input-missing");
     let out = luxel().current_dir(&dir).args(["render", "nope.toml", "-o", "x.png"]).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
@@ -133,7 +122,7 @@ fn nan_and_infinite_numbers() {
 fn image_size() {
     refuse("width-0", "test.toml", &GOOD.replace("width = 8", "width = 0"), &["`width` of [render] must be between 1 and 65535, got 0"]);
     refuse("too-big", "test.toml", &GOOD.replace("width = 8", "width = 60000").replace("height = 6", "height = 60000"), &["60000×60000", "at most 268435456 pixels"]);
-    let dir = temp_dir("cli-size");
+    let dir = temp_dir("bad-input-cli-size");
     for args in [["--width", "0"], ["--height", "99999"]] {
         let out = luxel().current_dir(&dir).arg("render").args(args).args(["-o", "x.png"]).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -144,7 +133,7 @@ fn image_size() {
 
 #[test]
 fn bad_options() {
-    let dir = temp_dir("options");
+    let dir = temp_dir("bad-input-options");
     for args in [
         vec!["render", "-o", "x.jpg"],
         vec!["render", "-o", "no/such/folder/x.png"],
@@ -198,13 +187,13 @@ fn garbage_never_panics() {
         ("test.json", b"{\"render\": {\"seed\": -1, \"spp\": 0}}".to_vec()),
         ("test.json", b"null".to_vec()),
     ];
-    let dir = temp_dir("garbage");
+    let dir = temp_dir("bad-input-garbage");
     for (i, (file, bytes)) in cases.iter().enumerate() {
         std::fs::write(dir.join(file), bytes).unwrap();
         let out = luxel().current_dir(&dir).args(["render", file, "-o", "out.png"]).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "case {i}: {stderr}");
         assert!(stderr.starts_with("error: test."), "case {i}: {stderr}");
-        assert!(!Path::new(&dir.join("out.png")).exists());
+        assert!(!dir.join("out.png").exists());
     }
 }

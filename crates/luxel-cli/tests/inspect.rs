@@ -1,53 +1,19 @@
 //! `luxel explain`, `sweep`, `plot` and `render --components` end to end,
 //! and the script that makes the documentation's pictures.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::*;
+use std::path::PathBuf;
 use std::process::Command;
-
-fn luxel() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_luxel"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("inspect-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn output(cmd: &mut Command) -> (Option<i32>, String, String) {
-    let out = cmd.output().unwrap();
-    (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
-
-fn read_pfm(path: &Path) -> (usize, Vec<[f32; 3]>) {
-    let bytes = std::fs::read(path).unwrap();
-    let mut parts = bytes.splitn(4, |&b| b == b'\n');
-    parts.next();
-    let dims = String::from_utf8(parts.next().unwrap().to_vec()).unwrap();
-    let w: usize = dims.split_whitespace().next().unwrap().parse().unwrap();
-    parts.next();
-    let mut rows: Vec<Vec<[f32; 3]>> = parts
-        .next()
-        .unwrap()
-        .chunks_exact(w * 12)
-        .map(|r| r.chunks_exact(12).map(|p| [0, 4, 8].map(|o| f32::from_le_bytes(p[o..o + 4].try_into().unwrap()))).collect())
-        .collect();
-    rows.reverse();
-    (w, rows.concat())
-}
 
 #[test]
 fn explain_json_total_equals_the_spp1_render() {
-    let dir = temp_dir("explain");
+    let dir = temp_dir("inspect-explain");
     let size = ["--width", "64", "--height", "36"];
     let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "--spp", "1", "-o", "r.pfm"]).args(size));
     assert_eq!(code, Some(0), "{err}");
-    let (w, pixels) = read_pfm(&dir.join("r.pfm"));
+    let (w, _, pixels) = read_pfm(&dir.join("r.pfm"));
     let mut checked = 0;
     for (x, y) in [(32, 14), (10, 30), (50, 16), (3, 2), (40, 33)] {
         let (code, out, err) = output(luxel().args(["explain", "--json", "--pixel", &format!("{x},{y}")]).args(size));
@@ -82,7 +48,7 @@ fn explain_json_total_equals_the_spp1_render() {
 
 #[test]
 fn components_are_written_as_linear_exr() {
-    let dir = temp_dir("components");
+    let dir = temp_dir("inspect-components");
     let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "--width", "40", "--height", "24", "--spp", "2", "--components", "parts", "-o", "p.exr"]));
     assert_eq!(code, Some(0), "{err}");
     let mut names: Vec<String> = std::fs::read_dir(dir.join("parts")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
@@ -111,7 +77,7 @@ fn components_are_written_as_linear_exr() {
 
 #[test]
 fn sweep_makes_a_labelled_sheet() {
-    let dir = temp_dir("sweep");
+    let dir = temp_dir("inspect-sweep");
     let scene = repo().join("scenes/shininess.toml");
     let (code, _, err) = output(luxel().current_dir(&dir).arg("sweep").arg(&scene).args(["--set", "materials.teal.shininess=2,16,64", "--width", "60", "--height", "40", "--spp", "1", "-o", "s.png"]));
     assert_eq!(code, Some(0), "{err}");
@@ -141,7 +107,7 @@ fn sweep_makes_a_labelled_sheet() {
 
 #[test]
 fn plots_in_svg_and_png() {
-    let dir = temp_dir("plots");
+    let dir = temp_dir("inspect-plots");
     for (args, out) in [
         (vec!["plot", "brdf", "--material", "teal_64"], "lobe.svg"),
         (vec!["plot", "brdf", "--material", "teal_2"], "lobe.png"),
@@ -176,7 +142,7 @@ fn plots_in_svg_and_png() {
 
 #[test]
 fn documentation_pictures_script_runs() {
-    let dir = temp_dir("docs");
+    let dir = temp_dir("inspect-docs");
     let status = Command::new("bash")
         .arg(repo().join("docs/make-pictures.sh"))
         .arg(&dir)

@@ -1,27 +1,12 @@
 //! Model files on the command line and in scene files, and `luxel bench`.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn luxel() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_luxel"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("models-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn output(cmd: &mut Command) -> (Option<i32>, String, String) {
-    let out = cmd.output().unwrap();
-    (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
+use common::*;
 
 #[test]
 fn bench_mesh_then_render_it_alone_and_in_a_scene() {
-    let dir = temp_dir("bench-mesh");
+    let dir = temp_dir("models-bench-mesh");
     let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--triangles", "2000", "-o", "sphere.ply"]));
     assert_eq!(code, Some(0), "{err}");
     assert!(err.contains("2000 triangles"), "{err}");
@@ -68,7 +53,7 @@ direction = [0, 0, -1]
 
 #[test]
 fn mesh_entries_with_bad_files_are_scene_errors() {
-    let dir = temp_dir("bad-mesh");
+    let dir = temp_dir("models-bad-mesh");
     std::fs::write(dir.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap();
     for (file, want) in [
         ("missing.obj", "cannot load the mesh file"),
@@ -93,7 +78,7 @@ fn mesh_entries_with_bad_files_are_scene_errors() {
 
 #[test]
 fn bench_rays_and_render_report_their_figures() {
-    let dir = temp_dir("bench-rays");
+    let dir = temp_dir("models-bench-rays");
     let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--triangles", "5000", "-o", "m.ply"]));
     assert_eq!(code, Some(0), "{err}");
     let (code, out, err) = output(luxel().current_dir(&dir).args(["bench", "rays", "m.ply", "--threads", "2", "--incoherent", "20000"]));

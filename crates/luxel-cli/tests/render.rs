@@ -1,44 +1,16 @@
 //! `luxel render` and `luxel info` end to end: the built-in scene, every
 //! output format and what each holds, overrides, determinism of the files.
 
-use std::path::PathBuf;
+mod common;
+
+use common::*;
 use std::process::Command;
-
-fn luxel() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_luxel"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("render-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn run_ok(cmd: &mut Command) -> String {
     let out = cmd.output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(out.status.success(), "{cmd:?} failed: {stderr}");
     stderr
-}
-
-/// Reads a PFM file (3 channels, little-endian) into top-row-first pixels.
-fn read_pfm(path: &std::path::Path) -> (usize, usize, Vec<[f32; 3]>) {
-    let bytes = std::fs::read(path).unwrap();
-    let mut lines = bytes.splitn(4, |&b| b == b'\n');
-    assert_eq!(lines.next().unwrap(), b"PF");
-    let dims = String::from_utf8(lines.next().unwrap().to_vec()).unwrap();
-    let mut it = dims.split_whitespace().map(|s| s.parse::<usize>().unwrap());
-    let (w, h) = (it.next().unwrap(), it.next().unwrap());
-    assert_eq!(lines.next().unwrap(), b"-1.0", "little-endian scale");
-    let data = lines.next().unwrap();
-    assert_eq!(data.len(), w * h * 12);
-    let mut rows: Vec<Vec<[f32; 3]>> = data
-        .chunks_exact(w * 12)
-        .map(|row| row.chunks_exact(12).map(|p| [0, 4, 8].map(|o| f32::from_le_bytes(p[o..o + 4].try_into().unwrap()))).collect())
-        .collect();
-    rows.reverse(); // PFM runs bottom to top
-    (w, h, rows.concat())
 }
 
 const SCENE: &str = r#"
@@ -72,7 +44,7 @@ intensity = 30
 
 #[test]
 fn default_command_renders_the_built_in_scene_to_luxel_png() {
-    let dir = temp_dir("default");
+    let dir = temp_dir("render-default");
     let stderr = run_ok(luxel().current_dir(&dir).arg("render"));
     let img = image::open(dir.join("luxel.png")).unwrap().to_rgb8();
     assert_eq!(img.dimensions(), (960, 540));
@@ -90,7 +62,7 @@ fn default_command_renders_the_built_in_scene_to_luxel_png() {
 
 #[test]
 fn png_exr_and_pfm_hold_the_same_render() {
-    let dir = temp_dir("formats");
+    let dir = temp_dir("render-formats");
     std::fs::write(dir.join("s.toml"), SCENE).unwrap();
     for out in ["a.png", "a.exr", "a.pfm", "h.exr"] {
         let mut cmd = luxel();
@@ -140,7 +112,7 @@ fn png_exr_and_pfm_hold_the_same_render() {
 
 #[test]
 fn exposure_and_tonemap_change_png_only() {
-    let dir = temp_dir("tonemap");
+    let dir = temp_dir("render-tonemap");
     std::fs::write(dir.join("s.toml"), SCENE).unwrap();
     for (name, args) in [
         ("plain", vec![]),
@@ -165,7 +137,7 @@ fn exposure_and_tonemap_change_png_only() {
 
 #[test]
 fn overrides_and_threads() {
-    let dir = temp_dir("overrides");
+    let dir = temp_dir("render-overrides");
     std::fs::write(dir.join("s.toml"), SCENE).unwrap();
     run_ok(luxel().current_dir(&dir).args(["render", "s.toml", "-o", "small.pfm", "--width", "10", "--height", "7", "--spp", "2", "--seed", "3"]));
     assert_eq!(read_pfm(&dir.join("small.pfm")).0, 10);
@@ -177,7 +149,7 @@ fn overrides_and_threads() {
 
 #[test]
 fn json_scene_equals_toml_scene() {
-    let dir = temp_dir("json");
+    let dir = temp_dir("render-json");
     std::fs::write(dir.join("s.toml"), SCENE).unwrap();
     let json = r#"{
       "render": {"width": 24, "height": 16, "spp": 4, "background": [0.1, 0.2, 0.3]},
@@ -200,7 +172,7 @@ fn json_scene_equals_toml_scene() {
 
 #[test]
 fn info_lists_resolved_parameters() {
-    let dir = temp_dir("info");
+    let dir = temp_dir("render-info");
     std::fs::write(dir.join("s.toml"), SCENE).unwrap();
     let out = luxel().current_dir(&dir).args(["info", "s.toml"]).output().unwrap();
     assert!(out.status.success());
