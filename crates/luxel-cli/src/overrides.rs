@@ -40,6 +40,8 @@ pub enum IntegratorArg {
     Phong,
     /// Phong plus recursive mirror reflection and refraction.
     Whitted,
+    /// Monte Carlo path tracing of the rendering equation.
+    Path,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -83,6 +85,7 @@ impl Overrides {
         match self.integrator {
             Some(IntegratorArg::Phong) => r.integrator = IntegratorKind::Phong,
             Some(IntegratorArg::Whitted) => r.integrator = IntegratorKind::Whitted,
+            Some(IntegratorArg::Path) => r.integrator = IntegratorKind::Path,
             None => {}
         }
         r.exposure = self.exposure.unwrap_or(r.exposure);

@@ -91,6 +91,9 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
 
 /// The last line: resolution, samples, seconds, rays per second.
 fn report(scene: &Scene, stats: &RenderStats, target: &str) {
+    if stats.rays.discarded > 0 {
+        eprintln!("warning: {} samples were NaN or infinite and were left out", stats.rays.discarded);
+    }
     eprintln!(
         "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {} threads) → {target}",
         scene.render.width,

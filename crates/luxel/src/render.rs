@@ -8,7 +8,7 @@
 use crate::color::Color;
 use crate::film::{Film, FilmAllocError};
 use crate::integrators::{radiance, RayCount};
-use crate::sampling::{cmj, pixel_pattern};
+use crate::sampling::{cmj, pixel_pattern, Rng};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, AtomicU32, Ordering};
@@ -91,7 +91,8 @@ pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color
     let mut sum = Color::ZERO;
     for s in 0..spp {
         let (fx, fy) = sample_position(scene, x, y, s);
-        sum += radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays);
+        let mut rng = Rng::for_sample(scene.render.seed, x, y, s);
+        sum += radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays, &mut rng);
     }
     sum / f64::from(spp)
 }
@@ -134,6 +135,7 @@ pub fn for_each_row<T: Send>(
     let start = Instant::now();
     let primary = AtomicU64::new(0);
     let shadow = AtomicU64::new(0);
+    let discarded = AtomicU64::new(0);
     let rows_done = AtomicU32::new(0);
     pool.install(|| {
         buffer.par_chunks_mut(row_len).enumerate().for_each(|(y, row)| {
@@ -141,6 +143,7 @@ pub fn for_each_row<T: Send>(
             work(y as u32, row, &mut rays);
             primary.fetch_add(rays.primary, Ordering::Relaxed);
             shadow.fetch_add(rays.shadow, Ordering::Relaxed);
+            discarded.fetch_add(rays.discarded, Ordering::Relaxed);
             let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
             if let Some(progress) = options.progress {
                 progress(done, h);
@@ -150,7 +153,7 @@ pub fn for_each_row<T: Send>(
     Ok(RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: u64::from(w) * u64::from(h) * u64::from(scene.render.spp.max(1)),
-        rays: RayCount { primary: primary.into_inner(), shadow: shadow.into_inner() },
+        rays: RayCount { primary: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
         threads: pool.current_num_threads(),
     })
 }

@@ -94,6 +94,85 @@ pub fn pixel_pattern(seed: u64, x: u32, y: u32) -> u32 {
     (key ^ (key >> 32)) as u32
 }
 
+/// A small, fast random number generator (SplitMix64) for the decisions a
+/// path makes; seeded per pixel sample so images do not depend on threads.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// The generator for sample `s` of pixel (x, y) under `seed`.
+    #[must_use]
+    pub fn for_sample(seed: u64, x: u32, y: u32, s: u32) -> Self {
+        Self(mix64(seed ^ mix64((u64::from(y) << 40) ^ (u64::from(x) << 20) ^ u64::from(s) ^ 0x9e37_79b9)))
+    }
+
+    /// The next uniform number in [0, 1).
+    #[inline]
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        (mix64(self.0) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// A direction on the hemisphere around +z with density cos θ / π (Malley).
+#[inline]
+#[must_use]
+pub fn cosine_hemisphere(u1: f64, u2: f64) -> crate::math::Vec3 {
+    let r = u1.sqrt();
+    let phi = 2.0 * std::f64::consts::PI * u2;
+    crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), (1.0 - u1).max(0.0).sqrt())
+}
+
+/// A direction in the cone of half-angle acos(`cos_max`) around +z, uniform in solid angle.
+#[inline]
+#[must_use]
+pub fn uniform_cone(u1: f64, u2: f64, cos_max: f64) -> crate::math::Vec3 {
+    let cos = 1.0 - u1 * (1.0 - cos_max);
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    let phi = 2.0 * std::f64::consts::PI * u2;
+    crate::math::Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+}
+
+/// Veach's power heuristic (β = 2): the MIS weight of a sample drawn with
+/// density `a` when the other strategy has density `b`.
+#[inline]
+#[must_use]
+pub fn power_heuristic(a: f64, b: f64) -> f64 {
+    let (a2, b2) = (a * a, b * b);
+    if a2 + b2 == 0.0 { 0.0 } else if a2.is_infinite() { 1.0 } else { a2 / (a2 + b2) }
+}
+
+/// An orthonormal frame around a unit normal (Duff et al. 2017).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// First tangent.
+    pub t: crate::math::Vec3,
+    /// Second tangent.
+    pub b: crate::math::Vec3,
+    /// The normal.
+    pub n: crate::math::Vec3,
+}
+
+impl Frame {
+    /// The frame with `n` as its z axis.
+    #[must_use]
+    pub fn new(n: crate::math::Vec3) -> Self {
+        let sign = 1f64.copysign(n.z);
+        let a = -1.0 / (sign + n.z);
+        let b = n.x * n.y * a;
+        let t = crate::math::Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        let bb = crate::math::Vec3::new(b, sign + n.y * n.y * a, -n.y);
+        Self { t, b: bb, n }
+    }
+
+    /// A local direction (z along the normal) in world space.
+    #[inline]
+    #[must_use]
+    pub fn to_world(&self, v: crate::math::Vec3) -> crate::math::Vec3 {
+        self.t * v.x + self.b * v.y + self.n * v.z
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +211,24 @@ mod tests {
             cells[(y * 4.0) as usize * 4 + (x * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    #[test]
+    fn frames_are_orthonormal() {
+        for n in [crate::math::Vec3::Z, -crate::math::Vec3::Z, crate::math::Vec3::new(0.3, -0.5, 0.8).normalize(), crate::math::Vec3::X] {
+            let f = Frame::new(n);
+            assert!(f.t.dot(f.b).abs() < 1e-12 && f.t.dot(n).abs() < 1e-12 && f.b.dot(n).abs() < 1e-12);
+            assert!((f.t.length() - 1.0).abs() < 1e-12 && (f.b.length() - 1.0).abs() < 1e-12);
+            assert!((f.to_world(crate::math::Vec3::Z) - n).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn cosine_samples_have_the_cosine_mean() {
+        let mut rng = Rng::for_sample(1, 2, 3, 4);
+        let n = 200_000;
+        let mean: f64 = (0..n).map(|_| cosine_hemisphere(rng.next_f64(), rng.next_f64()).z).sum::<f64>() / f64::from(n);
+        assert!((mean - 2.0 / 3.0).abs() < 3e-3, "{mean}");
     }
 
     #[test]

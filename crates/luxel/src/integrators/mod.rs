@@ -4,7 +4,9 @@
 //! |--------------|-------|--------|
 //! | `"phong"`    | the lecture's local model, ambient + Σ (diffuse + specular), shadow rays | [`phong`] |
 //! | `"whitted"`  | Phong plus recursive mirror reflection and refraction (Snell, Fresnel) | [`whitted`] |
+//! | `"path"`     | the rendering equation by Monte Carlo path tracing (NEE + MIS) | [`path`] |
 
+pub mod path;
 pub mod phong;
 pub mod whitted;
 
@@ -19,6 +21,8 @@ pub struct RayCount {
     pub primary: u64,
     /// Shadow rays traced.
     pub shadow: u64,
+    /// Samples dropped because they were NaN or infinite.
+    pub discarded: u64,
 }
 
 impl RayCount {
@@ -32,15 +36,18 @@ impl RayCount {
     pub fn add(&mut self, other: RayCount) {
         self.primary += other.primary;
         self.shadow += other.shadow;
+        self.discarded += other.discarded;
     }
 }
 
-/// The radiance arriving at the camera along `ray`, by the scene's integrator.
+/// The radiance arriving at the camera along `ray`, by the scene's
+/// integrator; `rng` serves the integrators that make random choices.
 #[inline]
 #[must_use]
-pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
+pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut crate::sampling::Rng) -> Color {
     match kind {
         IntegratorKind::Phong => phong::radiance(scene, ray, rays),
         IntegratorKind::Whitted => whitted::radiance(scene, ray, rays),
+        IntegratorKind::Path => path::radiance(scene, ray, rays, rng),
     }
 }

@@ -16,12 +16,14 @@
 //! [`LightKind`]; the integrators `match` on it (static dispatch).
 
 mod ambient;
+pub mod area;
 mod directional;
 mod falloff;
 mod point;
 mod spot;
 
 pub use ambient::AmbientLight;
+pub use area::{AreaLight, EmitterSample, EmitterShape};
 pub use directional::DirectionalLight;
 pub use falloff::{DistanceFalloff, FalloffCurve};
 pub use point::PointLight;

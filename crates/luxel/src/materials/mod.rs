@@ -18,6 +18,7 @@
 //! | `ior`            | number > 0                 | index of refraction | `1.5` |
 //! | `fresnel`        | bool                       | the dielectric Fresnel equations split reflection and refraction | `false` |
 //! | `absorption`     | as `ambient`, ≥ 0          | Beer–Lambert coefficient inside, per metre | `0` |
+//! | `two_sided_emission` | bool                   | `path`: emission leaves both sides (else the normal's side) | `false` |
 //! | `ambient_texture`, `diffuse_texture`, `specular_texture` | see [`crate::textures`] | multiplies the colour | none |
 //!
 //! The colour defaults are OpenGL 1.x's `glMaterial` defaults. With
@@ -35,7 +36,10 @@
 //! ```
 
 pub mod blinn_phong;
+pub mod bsdf;
 pub mod fresnel;
+pub mod lambert;
+pub mod normalized_phong;
 pub mod phong;
 
 use crate::color::Color;
@@ -91,6 +95,9 @@ pub struct Material {
     pub fresnel: bool,
     /// Beer–Lambert absorption coefficient inside, per metre.
     pub absorption: Color,
+    /// Whether `emission` leaves both sides of the surface (else only the
+    /// side the normal faces).
+    pub two_sided_emission: bool,
     /// Index into `Scene::textures` multiplying `ambient`.
     pub ambient_texture: Option<u32>,
     /// Index into `Scene::textures` multiplying `diffuse`.
@@ -127,6 +134,7 @@ impl Default for Material {
             ior: 1.5,
             fresnel: false,
             absorption: Color::ZERO,
+            two_sided_emission: false,
             ambient_texture: None,
             diffuse_texture: None,
             specular_texture: None,

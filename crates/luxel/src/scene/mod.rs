@@ -36,6 +36,8 @@ pub enum IntegratorKind {
     Phong,
     /// Phong plus recursive mirror reflection and refraction (Whitted 1980).
     Whitted,
+    /// Monte Carlo path tracing of the rendering equation.
+    Path,
 }
 
 impl IntegratorKind {
@@ -45,6 +47,7 @@ impl IntegratorKind {
         match self {
             IntegratorKind::Phong => "phong",
             IntegratorKind::Whitted => "whitted",
+            IntegratorKind::Path => "path",
         }
     }
 }
@@ -75,6 +78,8 @@ pub struct RenderSettings {
     /// Whether shadow rays pass through transmissive surfaces, tinted by
     /// their `transmission` (`whitted`).
     pub transmissive_shadows: bool,
+    /// `path`: the depth after which Russian roulette may end a path.
+    pub rr_depth: u32,
 }
 
 impl Default for RenderSettings {
@@ -91,6 +96,7 @@ impl Default for RenderSettings {
             tonemap: Tonemap::Clamp,
             max_depth: 8,
             transmissive_shadows: true,
+            rr_depth: 5,
         }
     }
 }
@@ -120,6 +126,10 @@ pub struct Scene {
     bvh: Bvh,
     /// Objects without bounds (planes), tested one by one.
     unbounded: Vec<u32>,
+    /// The emitters the `path` integrator samples.
+    pub emitters: Vec<crate::lights::AreaLight>,
+    /// For each object, its index in `emitters`.
+    emitter_of: Vec<Option<u32>>,
 }
 
 impl Scene {
@@ -162,7 +172,17 @@ impl Scene {
         if order.len() == n_tri as usize {
             meshes.reorder(&order);
         }
-        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, bvh, unbounded }
+        let mut emitters = Vec::new();
+        let mut emitter_of = vec![None; objects.len()];
+        for (i, o) in objects.iter().enumerate() {
+            if materials[o.material].emission != Color::ZERO {
+                if let Some(e) = crate::lights::AreaLight::new(i, o, &meshes) {
+                    emitter_of[i] = Some(emitters.len() as u32);
+                    emitters.push(e);
+                }
+            }
+        }
+        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, bvh, unbounded, emitters, emitter_of }
     }
 
     /// The scene's triangles.
@@ -304,6 +324,19 @@ impl Scene {
             left -= hit.t;
         }
         (first, Color::ZERO)
+    }
+
+    /// The emitter (in `emitters`) of object `object`, if it is one.
+    #[must_use]
+    pub fn emitter_of(&self, object: usize) -> Option<&crate::lights::AreaLight> {
+        self.emitter_of.get(object).copied().flatten().map(|i| &self.emitters[i as usize])
+    }
+
+    /// The radiance of the environment for the `path` integrator: the
+    /// background plus every ambient light (uniform in all directions).
+    #[must_use]
+    pub fn environment(&self) -> Color {
+        self.render.background + self.ambient_light()
     }
 
     /// The total ambient light `Σ color × intensity` of the ambient lights.

@@ -135,12 +135,13 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
 const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
 const RENDER_KEYS: &[&str] = &[
     "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
+    "rr_depth",
 ];
 const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
 const MATERIAL_KEYS: &[&str] = &[
     "ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission", "reflectivity", "transmission", "ior",
-    "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture",
+    "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture", "two_sided_emission",
 ];
 const OBJECT_KEYS: &[&str] = &["type", "name", "material", "transform"];
 const MESH_KEYS: &[&str] = &["file"];
@@ -150,7 +151,7 @@ const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
 const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
 const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box", "mesh"];
 const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot"];
-const LATER_INTEGRATORS: &[&str] = &["path", "raster"];
+const LATER_INTEGRATORS: &[&str] = &["raster"];
 
 fn shape_keys(kind: &str) -> &'static [&'static str] {
     match kind {
@@ -481,10 +482,14 @@ impl Reader<'_> {
             _ => None,
         }) {
             Some((name, span)) if LATER_INTEGRATORS.contains(&name) => {
-                self.err(&span, format!("the `{name}` integrator is not available in this version of Luxel"), Some("use integrator = \"phong\" or \"whitted\"".into()));
+                self.err(&span, format!("the `{name}` integrator is not available in this version of Luxel"), Some("use integrator = \"phong\", \"whitted\" or \"path\"".into()));
                 None
             }
-            _ => self.choice(&f, "integrator", &["phong", "whitted"]).map(|s| if s == "whitted" { IntegratorKind::Whitted } else { IntegratorKind::Phong }),
+            _ => self.choice(&f, "integrator", &["phong", "whitted", "path"]).map(|s| match s {
+                "whitted" => IntegratorKind::Whitted,
+                "path" => IntegratorKind::Path,
+                _ => IntegratorKind::Phong,
+            }),
         };
         let filter = self.choice(&f, "filter", &["box", "tent"]).map(|s| if s == "tent" { PixelFilter::Tent } else { PixelFilter::Box });
         let tonemap = self.choice(&f, "tonemap", &["clamp", "reinhard", "aces"]).map(|s| match s {
@@ -504,6 +509,7 @@ impl Reader<'_> {
             tonemap: tonemap.unwrap_or(d.tonemap),
             max_depth: self.integer(&f, "max_depth", 1, 64).map_or(d.max_depth, |v| v as u32),
             transmissive_shadows: self.boolean(&f, "transmissive_shadows").unwrap_or(d.transmissive_shadows),
+            rr_depth: self.integer(&f, "rr_depth", 1, 1024).map_or(d.rr_depth, |v| v as u32),
         })
     }
 
@@ -571,6 +577,7 @@ impl Reader<'_> {
                 ior: self.number_where(&f, "ior", |n| n > 0.0, "> 0 (1 = no bending, glass ≈ 1.5, water ≈ 1.33)").unwrap_or(d.ior),
                 fresnel: self.boolean(&f, "fresnel").unwrap_or(d.fresnel),
                 absorption: self.color(&f, "absorption").unwrap_or(d.absorption),
+                two_sided_emission: self.boolean(&f, "two_sided_emission").unwrap_or(d.two_sided_emission),
                 ambient_texture: self.texture(&f, "ambient_texture", base, textures),
                 diffuse_texture: self.texture(&f, "diffuse_texture", base, textures),
                 specular_texture: self.texture(&f, "specular_texture", base, textures),

@@ -1,0 +1,160 @@
+//! The `path` integrator: the rendering equation
+//! `L_o = L_e + ∫ f_r L_i cos θ_i dω_i` solved by Monte Carlo path tracing.
+//!
+//! - Next-event estimation at every vertex with a smooth lobe: each point,
+//!   spot and directional light (delta lights: light sampling only), each
+//!   area light (sampled by area or solid angle), and the environment
+//!   (`background` + the ambient lights, a uniform radiance that objects
+//!   occlude; cosine-sampled).
+//! - Multiple importance sampling with the power heuristic between BSDF and
+//!   light sampling for area lights and the environment.
+//! - Russian roulette after `[render] rr_depth` vertices (default 5).
+//! - `[render] max_depth` counts as Mitsuba counts it: 1 = only emitters seen
+//!   directly, 2 = direct lighting, … (default 8).
+//! - A sample that is NaN or infinite never reaches the film: it is dropped
+//!   and counted (`RayCount::discarded`).
+//!
+//! Materials become BSDFs as [`crate::materials::bsdf`] describes; point
+//! and spot intensities are radiometric (W/sr, irradiance I/d²).
+
+use super::RayCount;
+use crate::color::Color;
+use crate::geometry::Hit;
+use crate::lights::LightKind;
+use crate::materials::bsdf::Bsdf;
+use crate::math::{surface_epsilon, Ray, Vec3};
+use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, Rng};
+use crate::scene::Scene;
+use std::f64::consts::FRAC_1_PI;
+
+/// The radiance arriving along a camera `ray`.
+#[must_use]
+pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut Rng) -> Color {
+    let l = trace(scene, ray, rays, rng);
+    if l.is_finite() {
+        l
+    } else {
+        rays.discarded += 1;
+        Color::ZERO
+    }
+}
+
+/// Where the previous bounce left from, for the MIS weight of what the next ray hits.
+struct Previous {
+    point: Vec3,
+    normal: Vec3,
+    pdf: f64,
+    delta: bool,
+}
+
+fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Rng) -> Color {
+    let env = scene.environment();
+    let mut l = Color::ZERO;
+    let mut beta = Color::ONE;
+    let mut ray = *camera_ray;
+    let mut prev = Previous { point: ray.origin, normal: Vec3::ZERO, pdf: 0.0, delta: true };
+    for depth in 1..=scene.render.max_depth {
+        rays.primary += 1;
+        let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) else {
+            if env != Color::ZERO {
+                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, env_pdf(prev.normal, ray.dir)) };
+                l += beta * env * w;
+            }
+            break;
+        };
+        let material = &scene.materials[scene.objects[hit.object].material];
+        let wo = -ray.dir.normalize();
+        // Light the surface gives off toward the path.
+        if material.emission != Color::ZERO && (material.two_sided_emission || hit.normal.dot(wo) > 0.0) {
+            let w = match (prev.delta, scene.emitter_of(hit.object)) {
+                (false, Some(e)) => power_heuristic(prev.pdf, e.pdf(prev.point, hit.point, hit.normal)),
+                _ => 1.0,
+            };
+            l += beta * material.emission * w;
+        }
+        if depth == scene.render.max_depth {
+            break;
+        }
+        let colors = material.colors_at(&scene.textures, hit.uv, hit.point);
+        let n = if hit.shading_normal.dot(wo) < 0.0 { -hit.shading_normal } else { hit.shading_normal };
+        let bsdf = Bsdf::new(material, colors.kd, colors.ks, n, hit.front_face);
+        if bsdf.is_black() {
+            break;
+        }
+        if bsdf.has_smooth() {
+            l += beta * direct(scene, &bsdf, &hit, n, wo, env, rays, rng);
+        }
+        let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { break };
+        if s.weight == Color::ZERO {
+            break;
+        }
+        beta *= s.weight;
+        // Russian roulette: end dim paths, reweighting the survivors.
+        if depth >= scene.render.rr_depth {
+            let q = (1.0 - beta.max_element()).max(0.05);
+            if rng.next_f64() < q {
+                break;
+            }
+            beta /= 1.0 - q;
+        }
+        let side = if hit.normal.dot(s.wi) > 0.0 { hit.normal } else { -hit.normal };
+        prev = Previous { point: hit.point, normal: n, pdf: s.pdf, delta: s.delta };
+        ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi);
+    }
+    l
+}
+
+/// The density of environment sampling (cosine around `n`) in direction `d`.
+fn env_pdf(n: Vec3, d: Vec3) -> f64 {
+    n.dot(d.normalize()).max(0.0) * FRAC_1_PI
+}
+
+/// Next-event estimation: light arriving directly from every light.
+#[allow(clippy::too_many_arguments)]
+fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, rays: &mut RayCount, rng: &mut Rng) -> Color {
+    let p = hit.point;
+    let mut l = Color::ZERO;
+    let visible = |wi: Vec3, dist: f64, rays: &mut RayCount| {
+        rays.shadow += 1;
+        scene.occluder(p, hit.normal, wi, dist).is_none()
+    };
+    for light in &scene.lights {
+        if matches!(light.kind, LightKind::Ambient(_)) {
+            continue;
+        }
+        let Some(inc) = light.incident(p) else { continue };
+        let cos = n.dot(inc.l);
+        if cos <= 0.0 || inc.intensity == Color::ZERO {
+            continue;
+        }
+        let f = bsdf.eval(wo, inc.l);
+        if f != Color::ZERO && (!light.shadows || visible(inc.l, inc.distance, rays)) {
+            l += f * inc.intensity * cos;
+        }
+    }
+    if env != Color::ZERO {
+        let wi = Frame::new(n).to_world(cosine_hemisphere(rng.next_f64(), rng.next_f64()));
+        let pdf = env_pdf(n, wi);
+        let f = bsdf.eval(wo, wi);
+        if pdf > 0.0 && f != Color::ZERO && visible(wi, f64::INFINITY, rays) {
+            l += f * env * (n.dot(wi) / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi));
+        }
+    }
+    for e in &scene.emitters {
+        let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
+        let Some(s) = e.sample(scene.meshes(), p, u) else { continue };
+        let to = s.point - p;
+        let dist = to.length();
+        let wi = to / dist;
+        let cos = n.dot(wi);
+        let m = &scene.materials[scene.objects[e.object].material];
+        if cos <= 0.0 || !(m.two_sided_emission || s.normal.dot(-wi) > 0.0) {
+            continue;
+        }
+        let f = bsdf.eval(wo, wi);
+        if f != Color::ZERO && visible(wi, dist, rays) {
+            l += f * m.emission * (cos / s.pdf) * power_heuristic(s.pdf, bsdf.pdf(wo, wi));
+        }
+    }
+    l
+}

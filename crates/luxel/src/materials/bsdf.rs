@@ -1,0 +1,219 @@
+//! A Luxel material as a physically based BSDF, for the `path` integrator:
+//! a mixture of lobes, each sampled in proportion to its weight.
+//!
+//! | lobe | from | BSDF |
+//! |---|---|---|
+//! | Lambert | `diffuse` (kd) | `kd/π` |
+//! | normalised Phong | `specular` (ks), `shininess` (α) | `ks (α+2)/(2π) cos^α ψ` |
+//! | perfect mirror | `reflectivity` (when `fresnel` is false) | δ(reflect), weight `reflectivity` |
+//! | smooth dielectric | `transmission` with `fresnel = true` (`ior`) | δ: reflect with probability F, refract with 1 − F, tinted |
+//! | Fresnel mirror | `fresnel = true`, `transmission = 0` | δ(reflect), weight F |
+//!
+//! `ambient` is not used (the ambient light is an environment here). Where
+//! kd + ks + reflectivity would exceed 1 in a channel, the three are scaled
+//! down together so that the surface never reflects more than it receives.
+
+use super::{fresnel, lambert, normalized_phong, Material};
+use crate::color::{luminance, Color};
+use crate::math::{reflect, refract, Vec3};
+use crate::sampling::{cosine_hemisphere, Frame};
+
+/// A sampled direction and what it carries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    /// The new direction (unit).
+    pub wi: Vec3,
+    /// `f · |cos θi| / pdf`: what the path's throughput is multiplied by.
+    pub weight: Color,
+    /// The density (for a delta lobe, the lobe's selection probability).
+    pub pdf: f64,
+    /// Whether the direction came from a delta (mirror or glass) lobe.
+    pub delta: bool,
+}
+
+/// The BSDF at one surface point.
+#[derive(Clone, Copy, Debug)]
+pub struct Bsdf {
+    frame: Frame,
+    kd: Color,
+    ks: Color,
+    alpha: f64,
+    mirror: Color,
+    fresnel_mirror: bool,
+    transmission: Color,
+    /// η of the far side over η of the near side (for refraction).
+    eta: f64,
+    /// Selection probabilities: diffuse, phong, mirror, dielectric.
+    p: [f64; 4],
+}
+
+impl Bsdf {
+    /// The BSDF of `m` with colours `kd`, `ks` at a point with unit shading
+    /// normal `n` (turned toward the incoming direction's side), where the
+    /// path arrives from the outside when `entering`.
+    #[must_use]
+    pub fn new(m: &Material, kd: Color, ks: Color, n: Vec3, entering: bool) -> Self {
+        let (mut kd, mut ks) = (kd, ks);
+        let mut mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
+        let total = (kd + ks + mirror).max_element();
+        if total > 1.0 {
+            kd /= total;
+            ks /= total;
+            mirror /= total;
+        }
+        let transmission = if m.fresnel { m.transmission } else { Color::ZERO };
+        let fresnel_mirror = m.fresnel && m.transmission == Color::ZERO;
+        let dielectric = if m.fresnel { 1.0 } else { 0.0 };
+        let w = [luminance(kd), luminance(ks), luminance(mirror), dielectric];
+        let sum: f64 = w.iter().sum();
+        let p = if sum > 0.0 { w.map(|x| x / sum) } else { [0.0; 4] };
+        let eta = if entering { m.ior } else { 1.0 / m.ior };
+        Self { frame: Frame::new(n), kd, ks, alpha: m.shininess, mirror, fresnel_mirror, transmission, eta, p }
+    }
+
+    /// Whether any lobe is smooth (so light sampling can help).
+    #[must_use]
+    pub fn has_smooth(&self) -> bool {
+        self.p[0] + self.p[1] > 0.0
+    }
+
+    /// Whether the surface scatters at all.
+    #[must_use]
+    pub fn is_black(&self) -> bool {
+        self.p.iter().all(|&x| x == 0.0)
+    }
+
+    /// The smooth lobes' value `f(wo, wi)` (delta lobes give 0).
+    #[must_use]
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
+        let n = self.frame.n;
+        let (co, ci) = (n.dot(wo), n.dot(wi));
+        if co <= 0.0 || ci <= 0.0 {
+            return Color::ZERO;
+        }
+        lambert::eval(self.kd, co, ci) + normalized_phong::eval(self.ks, self.alpha, reflect(-wo, n), wi)
+    }
+
+    /// The density with which [`Bsdf::sample`] picks `wi` by a smooth lobe.
+    #[must_use]
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f64 {
+        let n = self.frame.n;
+        if n.dot(wo) <= 0.0 || n.dot(wi) <= 0.0 {
+            return 0.0;
+        }
+        self.p[0] * lambert::pdf(n.dot(wi)) + self.p[1] * normalized_phong::pdf(self.alpha, reflect(-wo, n), wi)
+    }
+
+    /// Samples a direction for the unit `wo` (toward where the path came from).
+    #[must_use]
+    pub fn sample(&self, wo: Vec3, u_lobe: f64, u1: f64, u2: f64) -> Option<BsdfSample> {
+        let n = self.frame.n;
+        let [pd, ps, pm, _] = self.p;
+        let smooth = |wi: Vec3| {
+            let pdf = self.pdf(wo, wi);
+            (pdf > 0.0).then(|| BsdfSample { wi, weight: self.eval(wo, wi) * n.dot(wi) / pdf, pdf, delta: false })
+        };
+        if u_lobe < pd {
+            smooth(self.frame.to_world(cosine_hemisphere(u1, u2)))
+        } else if u_lobe < pd + ps {
+            let r = reflect(-wo, n);
+            smooth(Frame::new(r).to_world(normalized_phong::sample(self.alpha, u1, u2)))
+        } else if u_lobe < pd + ps + pm {
+            Some(BsdfSample { wi: reflect(-wo, n), weight: self.mirror / pm, pdf: pm, delta: true })
+        } else if self.p[3] > 0.0 {
+            let p = self.p[3];
+            let cos_o = n.dot(wo).clamp(0.0, 1.0);
+            let f = fresnel::dielectric(cos_o, 1.0, self.eta);
+            let r = reflect(-wo, n);
+            if self.fresnel_mirror {
+                return Some(BsdfSample { wi: r, weight: Color::splat(f) / p, pdf: p, delta: true });
+            }
+            // Choose reflection with probability F (the u1 dimension), else refraction.
+            match refract(-wo, n, 1.0 / self.eta) {
+                Some(t) if u1 >= f => Some(BsdfSample { wi: t, weight: self.transmission / (self.eta * self.eta) / p, pdf: p * (1.0 - f), delta: true }),
+                _ => Some(BsdfSample { wi: r, weight: Color::ONE / p, pdf: p * f.max(1e-12), delta: true }),
+            }
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::Rng;
+
+    fn material(kd: f64, ks: f64, alpha: f64) -> Material {
+        Material { diffuse: Color::splat(kd), specular: Color::splat(ks), shininess: alpha, ..Material::default() }
+    }
+
+    /// ∫ f cos dω by importance sampling: the albedo for light from `wo`.
+    fn albedo(b: &Bsdf, wo: Vec3, n: usize) -> f64 {
+        let mut rng = Rng::for_sample(3, 1, 4, 1);
+        (0..n).filter_map(|_| b.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64())).map(|s| s.weight.x).sum::<f64>() / n as f64
+    }
+
+    #[test]
+    fn reflects_at_most_what_it_receives_at_every_angle() {
+        for (kd, ks, alpha) in [(1.0, 0.0, 1.0), (0.0, 1.0, 1.0), (0.0, 1.0, 10.0), (0.0, 1.0, 100.0), (0.5, 0.5, 30.0), (0.8, 0.7, 16.0)] {
+            let m = material(kd, ks, alpha);
+            let b = Bsdf::new(&m, m.diffuse, m.specular, Vec3::Z, true);
+            for k in 0..8 {
+                let theta = f64::from(k) / 8.0 * 1.5;
+                let wo = Vec3::new(theta.sin(), 0.0, theta.cos());
+                let a = albedo(&b, wo, 100_000);
+                assert!(a <= 1.0 + 0.01, "kd {kd} ks {ks} α {alpha} at θ {theta}: albedo {a}");
+                if k == 0 && kd + ks <= 1.0 {
+                    // At normal incidence the normalised lobes reflect exactly kd + ks.
+                    assert!((a - (kd + ks)).abs() < 0.02, "kd {kd} ks {ks} α {alpha}: {a}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn smooth_lobes_are_reciprocal() {
+        let m = material(0.4, 0.5, 20.0);
+        let b = Bsdf::new(&m, m.diffuse, m.specular, Vec3::Z, true);
+        let mut rng = Rng::for_sample(9, 9, 9, 9);
+        for _ in 0..1000 {
+            let a = cosine_hemisphere(rng.next_f64(), rng.next_f64());
+            let c = cosine_hemisphere(rng.next_f64(), rng.next_f64());
+            assert!((b.eval(a, c) - b.eval(c, a)).abs().max_element() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn sampling_matches_its_pdf() {
+        // The weights' mean equals ∫ f cos, computed independently by a fine
+        // quadrature over the hemisphere: the sampler draws from the pdf it reports.
+        let m = material(0.3, 0.6, 12.0);
+        let b = Bsdf::new(&m, m.diffuse, m.specular, Vec3::Z, true);
+        let wo = Vec3::new(0.5f64.sin(), 0.0, 0.5f64.cos());
+        let (nt, np) = (400, 800);
+        let mut quad = 0.0;
+        for i in 0..nt {
+            let th = (f64::from(i) + 0.5) / f64::from(nt) * std::f64::consts::FRAC_PI_2;
+            for j in 0..np {
+                let ph = (f64::from(j) + 0.5) / f64::from(np) * 2.0 * std::f64::consts::PI;
+                let wi = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                let dw = th.sin() * (std::f64::consts::FRAC_PI_2 / f64::from(nt)) * (2.0 * std::f64::consts::PI / f64::from(np));
+                quad += b.eval(wo, wi).x * wi.z * dw;
+            }
+        }
+        let mc = albedo(&b, wo, 400_000);
+        assert!((mc - quad).abs() < 0.01, "sampled {mc} vs quadrature {quad}");
+        // And the pdf integrates to 1 (up to what falls below the surface).
+        let mut total = 0.0;
+        for i in 0..nt {
+            let th = (f64::from(i) + 0.5) / f64::from(nt) * std::f64::consts::FRAC_PI_2;
+            for j in 0..np {
+                let ph = (f64::from(j) + 0.5) / f64::from(np) * 2.0 * std::f64::consts::PI;
+                let wi = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                total += b.pdf(wo, wi) * th.sin() * (std::f64::consts::FRAC_PI_2 / f64::from(nt)) * (2.0 * std::f64::consts::PI / f64::from(np));
+            }
+        }
+        assert!(total <= 1.0 + 1e-3 && total > 0.9, "{total}");
+    }
+}

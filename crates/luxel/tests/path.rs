@@ -1,0 +1,155 @@
+//! The `path` integrator against scenes whose answer is known: pbrt-v4's
+//! analytic scenes (../shared/testdata/REFERENCE_TESTS.md §1) and the white
+//! furnace.
+
+mod common;
+
+fn mean(film: &luxel::film::Film) -> f64 {
+    let px = film.pixels();
+    px.iter().map(|p| f64::from(p[0] + p[1] + p[2])).sum::<f64>() / (3.0 * px.len() as f64)
+}
+
+/// pbrt's set-up: the camera at the centre of a unit sphere (Kd = 0.5,
+/// seen from inside), 10×10 pixels, 256 spp, max depth 8.
+fn inside_sphere(extra: &str, camera: &str) -> luxel::scene::Scene {
+    common::scene(&format!(
+        r#"
+        [render]
+        width = 10
+        height = 10
+        spp = 256
+        integrator = "path"
+        max_depth = 8
+        {camera}
+        [materials.m]
+        diffuse = 0.5
+        specular = 0
+        {extra}
+        [[objects]]
+        type = "sphere"
+        radius = 1
+        material = "m"
+        "#
+    ))
+}
+
+const PERSPECTIVE: &str = "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\nfov = 45";
+const ORTHOGRAPHIC: &str = "[camera]\ntype = \"orthographic\"\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\nheight = 0.5";
+
+#[test]
+fn pbrt_analytic_scenes_have_mean_radiance_one() {
+    let one_light = "[[lights]]\ntype = \"point\"\nintensity = 3.141592653589793";
+    let four_lights = "[[lights]]\ntype = \"point\"\nintensity = 0.7853981633974483\n".repeat(4);
+    for camera in [PERSPECTIVE, ORTHOGRAPHIC] {
+        for (name, extra) in [
+            ("one point light of intensity π", one_light.to_string()),
+            ("four point lights of π/4", four_lights.clone()),
+            ("the sphere as an area emitter, Le = 0.5", "emission = 0.5\ntwo_sided_emission = true".to_string()),
+        ] {
+            let film = common::render_with(&inside_sphere(&extra, camera), None);
+            let m = mean(&film);
+            assert!((m - 1.0).abs() <= 0.025, "{name}: mean radiance {m}, expected 1 ± 0.025");
+        }
+    }
+}
+
+#[test]
+fn direct_lighting_only_gives_the_first_bounce() {
+    // max_depth 2 is direct lighting: Kd/π · E = 0.5 exactly.
+    let mut scene = inside_sphere("[[lights]]\ntype = \"point\"\nintensity = 3.141592653589793", PERSPECTIVE);
+    scene.render.max_depth = 2;
+    scene.render.spp = 4;
+    let m = mean(&common::render_with(&scene, None));
+    assert!((m - 0.5).abs() < 1e-6, "{m}");
+    // max_depth 1 sees emitters only: nothing here.
+    scene.render.max_depth = 1;
+    assert_eq!(mean(&common::render_with(&scene, None)), 0.0);
+}
+
+#[test]
+fn white_furnace_sphere_is_invisible() {
+    let scene = common::scene(
+        r#"
+        [render]
+        width = 16
+        height = 16
+        spp = 32
+        integrator = "path"
+        max_depth = 32
+        [camera]
+        position = [0, 0, 3]
+        fov = 40
+        [materials.white]
+        diffuse = 1
+        specular = 0
+        [[objects]]
+        type = "sphere"
+        radius = 1
+        material = "white"
+        [[lights]]
+        type = "ambient"
+        intensity = 1
+        "#,
+    );
+    let film = common::render_with(&scene, None);
+    let m = mean(&film);
+    assert!((m - 1.0).abs() < 0.01, "mean {m}");
+    for p in film.pixels() {
+        for c in p {
+            assert!((f64::from(*c) - 1.0).abs() < 0.05, "{p:?}");
+        }
+    }
+}
+
+#[test]
+fn area_light_irradiance_matches_its_closed_form() {
+    // A small square lamp of radiance Le straight above a diffuse floor:
+    // E ≈ Le · A · cos² / d² at the point below, so L = kd/π · E.
+    let scene = common::scene(
+        r#"
+        [render]
+        width = 1
+        height = 1
+        spp = 4096
+        integrator = "path"
+        max_depth = 2
+        [camera]
+        type = "orthographic"
+        position = [0, 0.5, 0]
+        look_at = [0, 0, 0]
+        up = [0, 0, -1]
+        height = 0.001
+        [materials.floor]
+        diffuse = 0.8
+        specular = 0
+        [materials.lamp]
+        diffuse = 0
+        emission = 10
+        [[objects]]
+        type = "plane"
+        material = "floor"
+        [[objects]]
+        type = "quad"
+        origin = [-0.05, 1, -0.05]
+        edge_u = [0.1, 0, 0]
+        edge_v = [0, 0, 0.1]
+        material = "lamp"
+        "#,
+    );
+    // The lamp's normal is edge_u × edge_v = −y: it shines down. Its solid
+    // angle from the point below is Ω = 4·atan(a² / (h √(2a² + h²))) for a
+    // square of half-side a at height h; cos θ ≥ 0.995 over it, so E ≈ Le·Ω
+    // to within the 2 % tolerance.
+    let (a, h): (f64, f64) = (0.05, 1.0);
+    let e = 10.0 * 4.0 * (a * a / (h * (2.0 * a * a + h * h).sqrt())).atan();
+    let want = 0.8 / std::f64::consts::PI * e;
+    let got = common::render_with(&scene, None).pixel(0, 0).x;
+    assert!((got - want).abs() / want < 0.02, "{got} vs {want}");
+}
+
+#[test]
+fn path_images_do_not_depend_on_threads() {
+    let mut scene = inside_sphere("[[lights]]\ntype = \"point\"\nintensity = 3.141592653589793", PERSPECTIVE);
+    scene.render.spp = 8;
+    assert_eq!(common::render_with(&scene, Some(1)).pixels(), common::render_with(&scene, Some(2)).pixels());
+}
