@@ -153,3 +153,59 @@ fn path_images_do_not_depend_on_threads() {
     scene.render.spp = 8;
     assert_eq!(common::render_with(&scene, Some(1)).pixels(), common::render_with(&scene, Some(2)).pixels());
 }
+
+#[test]
+fn closed_room_of_emitting_walls_converges_to_le_over_one_minus_kd() {
+    // Six inward-facing quads, Kd = 0.5, Le = 0.5: L = Le/(1 − Kd) truncated
+    // at depth 8, 1 − 0.5⁸. Catches shadow rays that stop at the wrong place
+    // (an emitter must not shadow itself) and the MIS between area-light and
+    // BSDF sampling.
+    let mut toml = String::from("[render]\nwidth = 8\nheight = 8\nspp = 256\nintegrator = \"path\"\nmax_depth = 8\n[camera]\nposition = [0.1, 0.2, 0.05]\nlook_at = [0.5, 0.3, -1]\nfov = 90\n[materials.m]\ndiffuse = 0.5\nspecular = 0\nemission = 0.5\n");
+    for axis in 0..3 {
+        for sign in [-1.0, 1.0] {
+            let mut o = [-1.0; 3];
+            o[axis] = sign;
+            let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+            let (mut u, mut v) = ([0.0; 3], [0.0; 3]);
+            u[a] = 2.0;
+            v[b] = 2.0;
+            // edge_u × edge_v points along +axis; turn it inward.
+            if sign > 0.0 {
+                std::mem::swap(&mut u, &mut v);
+            }
+            toml += &format!("[[objects]]\ntype = \"quad\"\norigin = {o:?}\nedge_u = {u:?}\nedge_v = {v:?}\nmaterial = \"m\"\n");
+        }
+    }
+    let scene = common::scene(&toml);
+    let m = mean(&common::render_with(&scene, None));
+    let want = 1.0 - 0.5f64.powi(8);
+    assert!((m - want).abs() / want < 0.01, "{m} vs {want}");
+}
+
+#[test]
+fn cornell_box_mean_radiance_within_one_percent_of_mitsuba() {
+    let Some(reference) = common::shared("reference/cornell/reference-4096spp-box.exr") else { return };
+    let img = exr::prelude::read_first_rgba_layer_from_file(
+        reference,
+        |res, _| (res.width() * res.height(), [0f64; 3]),
+        |(_, sum): &mut (usize, [f64; 3]), _pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            sum[0] += f64::from(r);
+            sum[1] += f64::from(g);
+            sum[2] += f64::from(b);
+        },
+    )
+    .unwrap();
+    let (n, sum) = img.layer_data.channel_data.pixels;
+    let want = sum.map(|s| s / n as f64);
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
+    let mut scene = luxel::scene::load(&path).unwrap();
+    // The mean over the image is resolution-independent: 128² at 64 spp.
+    scene.render.width = 128;
+    scene.render.height = 128;
+    let film = common::render_with(&scene, None);
+    let px = film.pixels();
+    for c in 0..3 {
+        let got = px.iter().map(|p| f64::from(p[c])).sum::<f64>() / px.len() as f64;
+        assert!((got - want[c]).abs() / want[c] < 0.01, "channel {c}: Luxel {got}, Mitsuba {}", want[c]);
+    }
+}

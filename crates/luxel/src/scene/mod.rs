@@ -278,10 +278,16 @@ impl Scene {
     #[must_use]
     pub fn occluder(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64) -> Option<usize> {
         let eps = surface_epsilon(from);
-        // Leave the surface on the side the light is on.
+        // Leave the surface on the side the light is on, and stop just short
+        // of the target, measured from where the ray really starts.
         let origin = from + normal * (eps * normal.dot(l).signum());
         let ray = Ray::new(origin, l);
-        let t_max = if distance.is_finite() { distance * (1.0 - 1e-9) - eps } else { f64::INFINITY };
+        let t_max = if distance.is_finite() {
+            let target = from + l * distance;
+            (target - origin).dot(l) - surface_epsilon(target)
+        } else {
+            f64::INFINITY
+        };
         let n_tri = self.meshes.triangles.len() as u32;
         let frame = RayFrame::new(&ray);
         let hit = self.bvh.any(&ray, 0.0, t_max, |id| {
@@ -309,11 +315,10 @@ impl Scene {
         let mut first = None;
         let mut through = Color::ONE;
         let mut origin = from + normal * (surface_epsilon(from) * normal.dot(l).signum());
-        let mut left = distance;
+        let target = from + l * distance;
         for _ in 0..32 {
             rays.shadow += 1;
-            let eps = surface_epsilon(origin);
-            let t_max = if left.is_finite() { left * (1.0 - 1e-9) - eps } else { f64::INFINITY };
+            let t_max = if distance.is_finite() { (target - origin).dot(l) - surface_epsilon(target) } else { f64::INFINITY };
             let Some(hit) = self.intersect(&Ray::new(origin, l), 0.0, t_max) else { return (first, through) };
             first.get_or_insert(hit.object);
             through *= self.materials[self.objects[hit.object].material].transmission;
@@ -321,7 +326,6 @@ impl Scene {
                 return (first, Color::ZERO);
             }
             origin = hit.point + hit.normal * (surface_epsilon(hit.point) * hit.normal.dot(l).signum());
-            left -= hit.t;
         }
         (first, Color::ZERO)
     }
