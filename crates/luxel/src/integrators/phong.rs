@@ -67,7 +67,7 @@ impl ShadingPoint {
     pub fn new(hit: Hit, ray: &Ray, material: &Material, scene: &Scene) -> Self {
         let v = -ray.dir.normalize();
         let n = if material.two_sided && !hit.front_face { -hit.shading_normal } else { hit.shading_normal };
-        Self { hit, n, v, colors: material.colors_at(&scene.textures, hit.uv, hit.point) }
+        Self { hit, n, v, colors: material.local_colors_at(&scene.textures, hit.uv, hit.point) }
     }
 }
 

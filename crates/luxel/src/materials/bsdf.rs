@@ -4,7 +4,10 @@
 //! | lobe | from | BSDF |
 //! |---|---|---|
 //! | Lambert | `diffuse` (kd) | `kd/π` |
-//! | normalised Phong | `specular` (ks), `shininess` (α) | `ks (α+2)/(2π) cos^α ψ` |
+//! | normalised Phong | `specular` (ks), `shininess` (α), `specular_model = "phong"` | `ks (α+2)/(2π) cos^α ψ` |
+//! | normalised Blinn-Phong | the same with `specular_model = "blinn-phong"` | `ks N(α) (n·h)^α` (Giesen's exact N) |
+//! | GGX conductor | `model = "ggx"`: F0 = `specular`, `roughness` | `D G F / (4 cos cos)` (replaces the Phong lobe) |
+//! | glTF metallic-roughness | `model = "gltf"`: base = `diffuse`, `metallic`, `roughness` | glTF 2.0 Appendix B (replaces both Lambert and Phong) |
 //! | perfect mirror | `reflectivity` (when `fresnel` is false) | δ(reflect), weight `reflectivity` |
 //! | smooth dielectric | `transmission` with `fresnel = true` (`ior`) | δ: reflect with probability F, refract with 1 − F, tinted |
 //! | Fresnel mirror | `fresnel = true`, `transmission = 0` | δ(reflect), weight F |
@@ -13,7 +16,7 @@
 //! kd + ks + reflectivity would exceed 1 in a channel, the three are scaled
 //! down together so that the surface never reflects more than it receives.
 
-use super::{fresnel, lambert, normalized_phong, Material};
+use super::{fresnel, ggx, gltf_pbr, lambert, normalized_blinn_phong, normalized_phong, Material, Model, SpecularModel};
 use crate::color::{luminance, Color};
 use crate::math::{reflect, refract, Vec3};
 use crate::sampling::{cosine_hemisphere, Frame};
@@ -31,13 +34,49 @@ pub struct BsdfSample {
     pub delta: bool,
 }
 
+/// The glossy (non-delta, non-Lambert) part of a BSDF.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Glossy {
+    Phong { ks: Color, alpha: f64 },
+    Blinn { ks: Color, alpha: f64 },
+    Ggx { f0: Color, alpha: f64 },
+    Gltf { base: Color, metallic: f64, alpha: f64 },
+}
+
+impl Glossy {
+    fn eval(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Color {
+        match *self {
+            Glossy::Phong { ks, alpha } => normalized_phong::eval(ks, alpha, reflect(-wo, n), wi),
+            Glossy::Blinn { ks, alpha } => normalized_blinn_phong::eval(ks, alpha, n, wo, wi),
+            Glossy::Ggx { f0, alpha } => ggx::eval(f0, alpha, n, wo, wi),
+            Glossy::Gltf { base, metallic, alpha } => gltf_pbr::eval(base, metallic, alpha, n, wo, wi),
+        }
+    }
+
+    fn pdf(&self, n: Vec3, wo: Vec3, wi: Vec3) -> f64 {
+        match *self {
+            Glossy::Phong { alpha, .. } => normalized_phong::pdf(alpha, reflect(-wo, n), wi),
+            Glossy::Blinn { alpha, .. } => normalized_blinn_phong::pdf(alpha, n, wo, wi),
+            Glossy::Ggx { alpha, .. } | Glossy::Gltf { alpha, .. } => ggx::pdf(alpha, n, wo, wi),
+        }
+    }
+
+    fn sample(&self, frame: &Frame, wo: Vec3, u1: f64, u2: f64) -> Vec3 {
+        let n = frame.n;
+        match *self {
+            Glossy::Phong { alpha, .. } => Frame::new(reflect(-wo, n)).to_world(normalized_phong::sample(alpha, u1, u2)),
+            Glossy::Blinn { alpha, .. } => reflect(-wo, frame.to_world(normalized_blinn_phong::sample_h(alpha, u1, u2))),
+            Glossy::Ggx { alpha, .. } | Glossy::Gltf { alpha, .. } => reflect(-wo, frame.to_world(ggx::sample_h(alpha, u1, u2))),
+        }
+    }
+}
+
 /// The BSDF at one surface point.
 #[derive(Clone, Copy, Debug)]
 pub struct Bsdf {
     frame: Frame,
     kd: Color,
-    ks: Color,
-    alpha: f64,
+    glossy: Glossy,
     mirror: Color,
     fresnel_mirror: bool,
     transmission: Color,
@@ -55,20 +94,37 @@ impl Bsdf {
     pub fn new(m: &Material, kd: Color, ks: Color, n: Vec3, entering: bool) -> Self {
         let (mut kd, mut ks) = (kd, ks);
         let mut mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
-        let total = (kd + ks + mirror).max_element();
+        let glossy_energy = if matches!(m.model, Model::Classic) { ks } else { Color::ZERO };
+        let total = (kd + glossy_energy + mirror).max_element();
         if total > 1.0 {
             kd /= total;
             ks /= total;
             mirror /= total;
         }
+        let (glossy, w_diffuse, w_glossy) = match m.model {
+            Model::Classic => {
+                let g = match m.specular_model {
+                    SpecularModel::Phong => Glossy::Phong { ks, alpha: m.shininess },
+                    SpecularModel::BlinnPhong => Glossy::Blinn { ks, alpha: m.shininess },
+                };
+                (g, luminance(kd), luminance(ks))
+            }
+            Model::Ggx { roughness } => (Glossy::Ggx { f0: ks, alpha: (roughness * roughness).max(1e-4) }, luminance(kd), luminance(ks).max(1e-3)),
+            Model::Gltf { metallic, roughness } => {
+                let base = kd;
+                kd = Color::ZERO;
+                let f0 = gltf_pbr::f0(base, metallic);
+                (Glossy::Gltf { base, metallic, alpha: (roughness * roughness).max(1e-4) }, luminance(base) * (1.0 - metallic), luminance(f0).max(0.04))
+            }
+        };
         let transmission = if m.fresnel { m.transmission } else { Color::ZERO };
         let fresnel_mirror = m.fresnel && m.transmission == Color::ZERO;
         let dielectric = if m.fresnel { 1.0 } else { 0.0 };
-        let w = [luminance(kd), luminance(ks), luminance(mirror), dielectric];
+        let w = [w_diffuse, w_glossy, luminance(mirror), dielectric];
         let sum: f64 = w.iter().sum();
         let p = if sum > 0.0 { w.map(|x| x / sum) } else { [0.0; 4] };
         let eta = if entering { m.ior } else { 1.0 / m.ior };
-        Self { frame: Frame::new(n), kd, ks, alpha: m.shininess, mirror, fresnel_mirror, transmission, eta, p }
+        Self { frame: Frame::new(n), kd, glossy, mirror, fresnel_mirror, transmission, eta, p }
     }
 
     /// Whether any lobe is smooth (so light sampling can help).
@@ -91,7 +147,7 @@ impl Bsdf {
         if co <= 0.0 || ci <= 0.0 {
             return Color::ZERO;
         }
-        lambert::eval(self.kd, co, ci) + normalized_phong::eval(self.ks, self.alpha, reflect(-wo, n), wi)
+        lambert::eval(self.kd, co, ci) + self.glossy.eval(n, wo, wi)
     }
 
     /// The density with which [`Bsdf::sample`] picks `wi` by a smooth lobe.
@@ -101,7 +157,7 @@ impl Bsdf {
         if n.dot(wo) <= 0.0 || n.dot(wi) <= 0.0 {
             return 0.0;
         }
-        self.p[0] * lambert::pdf(n.dot(wi)) + self.p[1] * normalized_phong::pdf(self.alpha, reflect(-wo, n), wi)
+        self.p[0] * lambert::pdf(n.dot(wi)) + self.p[1] * self.glossy.pdf(n, wo, wi)
     }
 
     /// Samples a direction for the unit `wo` (toward where the path came from).
@@ -116,8 +172,7 @@ impl Bsdf {
         if u_lobe < pd {
             smooth(self.frame.to_world(cosine_hemisphere(u1, u2)))
         } else if u_lobe < pd + ps {
-            let r = reflect(-wo, n);
-            smooth(Frame::new(r).to_world(normalized_phong::sample(self.alpha, u1, u2)))
+            smooth(self.glossy.sample(&self.frame, wo, u1, u2))
         } else if u_lobe < pd + ps + pm {
             Some(BsdfSample { wi: reflect(-wo, n), weight: self.mirror / pm, pdf: pm, delta: true })
         } else if self.p[3] > 0.0 {
@@ -143,6 +198,118 @@ impl Bsdf {
 mod tests {
     use super::*;
     use crate::sampling::Rng;
+
+    /// Every BSDF kind the tests sweep.
+    fn all_kinds() -> Vec<(&'static str, Material)> {
+        let m = |kd: f64, ks: f64, alpha: f64, model: Model, sm: SpecularModel| Material {
+            diffuse: Color::splat(kd),
+            specular: Color::splat(ks),
+            shininess: alpha,
+            model,
+            specular_model: sm,
+            ..Material::default()
+        };
+        vec![
+            ("lambert", m(0.9, 0.0, 1.0, Model::Classic, SpecularModel::Phong)),
+            ("phong", m(0.3, 0.6, 25.0, Model::Classic, SpecularModel::Phong)),
+            ("blinn-phong", m(0.2, 0.7, 60.0, Model::Classic, SpecularModel::BlinnPhong)),
+            ("ggx rough", m(0.0, 0.9, 1.0, Model::Ggx { roughness: 0.6 }, SpecularModel::Phong)),
+            ("ggx smooth", m(0.0, 0.9, 1.0, Model::Ggx { roughness: 0.2 }, SpecularModel::Phong)),
+            ("gltf dielectric", m(0.8, 0.0, 1.0, Model::Gltf { metallic: 0.0, roughness: 0.5 }, SpecularModel::Phong)),
+            ("gltf metal", m(0.9, 0.0, 1.0, Model::Gltf { metallic: 1.0, roughness: 0.35 }, SpecularModel::Phong)),
+        ]
+    }
+
+    #[test]
+    fn every_model_conserves_energy_and_is_reciprocal() {
+        for (name, m) in all_kinds() {
+            let b = Bsdf::new(&m, m.diffuse, m.specular, Vec3::Z, true);
+            for k in 0..6 {
+                let theta = f64::from(k) / 6.0 * 1.45;
+                let wo = Vec3::new(theta.sin(), 0.0, theta.cos());
+                let a = albedo(&b, wo, 60_000);
+                assert!(a <= 1.0 + 0.015, "{name} at θ {theta}: albedo {a}");
+            }
+            let mut rng = Rng::for_sample(5, 6, 7, 8);
+            for _ in 0..500 {
+                let a = cosine_hemisphere(rng.next_f64(), rng.next_f64());
+                let c = cosine_hemisphere(rng.next_f64(), rng.next_f64());
+                let (x, y) = (b.eval(a, c), b.eval(c, a));
+                assert!((x - y).abs().max_element() <= 1e-9 * (1.0 + x.max_element()), "{name}: f(a, c) = {x}, f(c, a) = {y}");
+            }
+        }
+    }
+
+    /// Pearson's χ² of sampled directions against the reported pdf over a
+    /// θ × φ grid (cells with too few expected samples pooled), compared
+    /// with the χ² quantile at p = 0.001 (Wilson–Hilferty).
+    #[test]
+    fn sampling_passes_a_chi_square_test_against_its_pdf() {
+        let (nt, np, n) = (16usize, 32usize, 400_000usize);
+        for (name, m) in all_kinds() {
+            let b = Bsdf::new(&m, m.diffuse, m.specular, Vec3::Z, true);
+            for theta_o in [0.3f64, 1.0] {
+                let wo = Vec3::new(theta_o.sin(), 0.0, theta_o.cos());
+                let cell = |wi: Vec3| {
+                    let t = (wi.z.clamp(-1.0, 1.0).acos() / std::f64::consts::FRAC_PI_2 * nt as f64) as usize;
+                    let p = ((wi.y.atan2(wi.x) + std::f64::consts::PI) / (2.0 * std::f64::consts::PI) * np as f64) as usize;
+                    t.min(nt - 1) * np + p.min(np - 1)
+                };
+                let mut observed = vec![0f64; nt * np];
+                let mut rng = Rng::for_sample(11, 12, 13, 14);
+                let mut taken = 0usize;
+                for _ in 0..n {
+                    if let Some(s) = b.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) {
+                        if !s.delta && s.wi.z > 0.0 {
+                            observed[cell(s.wi)] += 1.0;
+                            taken += 1;
+                        }
+                    }
+                }
+                // Expected counts: the pdf integrated over each cell (8 × 8 sub-samples).
+                let mut expected = vec![0f64; nt * np];
+                for (c, e) in expected.iter_mut().enumerate() {
+                    let (ti, pi) = (c / np, c % np);
+                    let sub = 8;
+                    for a in 0..sub {
+                        for bb in 0..sub {
+                            let th = (ti as f64 + (a as f64 + 0.5) / sub as f64) / nt as f64 * std::f64::consts::FRAC_PI_2;
+                            let ph = (pi as f64 + (bb as f64 + 0.5) / sub as f64) / np as f64 * 2.0 * std::f64::consts::PI - std::f64::consts::PI;
+                            let wi = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                            let dw = th.sin() * (std::f64::consts::FRAC_PI_2 / (nt * sub) as f64) * (2.0 * std::f64::consts::PI / (np * sub) as f64);
+                            *e += b.pdf(wo, wi) * dw;
+                        }
+                    }
+                    *e *= n as f64;
+                }
+                let total_expected: f64 = expected.iter().sum();
+                assert!((total_expected - taken as f64).abs() / (taken as f64) < 0.02, "{name}: pdf mass {total_expected} vs {taken} samples");
+                // Pool small cells.
+                let (mut chi2, mut dof, mut pool_o, mut pool_e) = (0.0, 0usize, 0.0, 0.0);
+                let mut order: Vec<usize> = (0..nt * np).collect();
+                order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
+                for c in order {
+                    if expected[c] < 5.0 {
+                        pool_o += observed[c];
+                        pool_e += expected[c];
+                        if pool_e >= 5.0 {
+                            chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
+                            dof += 1;
+                            pool_o = 0.0;
+                            pool_e = 0.0;
+                        }
+                    } else {
+                        chi2 += (observed[c] - expected[c]) * (observed[c] - expected[c]) / expected[c];
+                        dof += 1;
+                    }
+                }
+                let k = (dof.max(2) - 1) as f64;
+                let z = 3.09;
+                let threshold = k * (1.0 - 2.0 / (9.0 * k) + z * (2.0 / (9.0 * k)).sqrt()).powi(3);
+                assert!(chi2 < threshold, "{name} at θo {theta_o}: χ² = {chi2:.1} > {threshold:.1} ({dof} cells)");
+            }
+        }
+    }
 
     fn material(kd: f64, ks: f64, alpha: f64) -> Material {
         Material { diffuse: Color::splat(kd), specular: Color::splat(ks), shininess: alpha, ..Material::default() }

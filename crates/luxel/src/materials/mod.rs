@@ -19,6 +19,9 @@
 //! | `fresnel`        | bool                       | the dielectric Fresnel equations split reflection and refraction | `false` |
 //! | `absorption`     | as `ambient`, ≥ 0          | Beer–Lambert coefficient inside, per metre | `0` |
 //! | `two_sided_emission` | bool                   | `path`: emission leaves both sides (else the normal's side) | `false` |
+//! | `model`          | `"classic"`, `"ggx"`, `"gltf"` | `path`: the BRDF ([`Model`]) | `"classic"` |
+//! | `roughness`      | number in [0, 1]           | `ggx`, `gltf`: perceptual roughness (α = r²) | `0.5` |
+//! | `metallic`       | number in [0, 1]           | `gltf`: metalness | `0` |
 //! | `ambient_texture`, `diffuse_texture`, `specular_texture` | see [`crate::textures`] | multiplies the colour | none |
 //!
 //! The colour defaults are OpenGL 1.x's `glMaterial` defaults. With
@@ -38,12 +41,47 @@
 pub mod blinn_phong;
 pub mod bsdf;
 pub mod fresnel;
+pub mod ggx;
+pub mod gltf_pbr;
 pub mod lambert;
+pub mod normalized_blinn_phong;
 pub mod normalized_phong;
 pub mod phong;
 
 use crate::color::Color;
 use crate::math::Vec3;
+
+/// Which reflection model the `path` integrator gives a material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Model {
+    /// The lecture's coefficients: Lambert `kd` plus the normalised Phong or
+    /// Blinn-Phong lobe `ks`, `shininess`, `specular_model`.
+    Classic,
+    /// A GGX microfacet conductor: `specular` is F0, `roughness` r (α = r²).
+    Ggx {
+        /// Perceptual roughness in [0, 1].
+        roughness: f64,
+    },
+    /// glTF 2.0 metallic-roughness: `diffuse` is the base colour.
+    Gltf {
+        /// Metalness in [0, 1].
+        metallic: f64,
+        /// Perceptual roughness in [0, 1].
+        roughness: f64,
+    },
+}
+
+impl Model {
+    /// The scene-file spelling.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Classic => "classic",
+            Model::Ggx { .. } => "ggx",
+            Model::Gltf { .. } => "gltf",
+        }
+    }
+}
 
 /// Which specular lobe a material uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,6 +133,8 @@ pub struct Material {
     pub fresnel: bool,
     /// Beer–Lambert absorption coefficient inside, per metre.
     pub absorption: Color,
+    /// The reflection model of the `path` integrator.
+    pub model: Model,
     /// Whether `emission` leaves both sides of the surface (else only the
     /// side the normal faces).
     pub two_sided_emission: bool,
@@ -135,6 +175,7 @@ impl Default for Material {
             fresnel: false,
             absorption: Color::ZERO,
             two_sided_emission: false,
+            model: Model::Classic,
             ambient_texture: None,
             diffuse_texture: None,
             specular_texture: None,
@@ -169,6 +210,18 @@ impl Material {
             kd: apply(self.diffuse, self.diffuse_texture),
             ks: apply(self.specular, self.specular_texture),
         }
+    }
+
+    /// The colours the local (phong, whitted) model uses: [`Material::colors_at`],
+    /// with a glTF material's base colour split into its dielectric part.
+    #[inline]
+    #[must_use]
+    pub fn local_colors_at(&self, textures: &[crate::textures::Texture], uv: [f64; 2], p: Vec3) -> SurfaceColors {
+        let mut c = self.colors_at(textures, uv, p);
+        if let Model::Gltf { metallic, .. } = self.model {
+            c.kd *= 1.0 - metallic;
+        }
+        c
     }
 
     /// Whether the whitted integrator traces a reflected or refracted ray here.

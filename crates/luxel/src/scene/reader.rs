@@ -15,7 +15,7 @@ use crate::geometry::{Cuboid, Meshes, Object, Plane, Quad, Shape, Sphere, Transf
 use crate::lights::{
     AmbientLight, ConeCurve, DirectionalLight, DistanceFalloff, FalloffCurve, Light, LightKind, PointLight, SpotLight,
 };
-use crate::materials::{Material, SpecularModel};
+use crate::materials::{Material, Model, SpecularModel};
 use crate::textures::{Checker, CheckerSpace, ImageTexture, Texture, Wrap};
 use crate::math::{Mat4, Vec3};
 use std::ops::Range;
@@ -141,7 +141,8 @@ const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
 const MATERIAL_KEYS: &[&str] = &[
     "ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission", "reflectivity", "transmission", "ior",
-    "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture", "two_sided_emission",
+    "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture", "two_sided_emission", "model",
+    "roughness", "metallic",
 ];
 const OBJECT_KEYS: &[&str] = &["type", "name", "material", "transform"];
 const MESH_KEYS: &[&str] = &["file"];
@@ -578,12 +579,25 @@ impl Reader<'_> {
                 fresnel: self.boolean(&f, "fresnel").unwrap_or(d.fresnel),
                 absorption: self.color(&f, "absorption").unwrap_or(d.absorption),
                 two_sided_emission: self.boolean(&f, "two_sided_emission").unwrap_or(d.two_sided_emission),
+                model: self.model(&f),
                 ambient_texture: self.texture(&f, "ambient_texture", base, textures),
                 diffuse_texture: self.texture(&f, "diffuse_texture", base, textures),
                 specular_texture: self.texture(&f, "specular_texture", base, textures),
             });
         }
         out
+    }
+
+    /// The `model` key with its `roughness` and `metallic`.
+    fn model(&mut self, f: &Fields<'_>) -> Model {
+        let unit = "in [0, 1]";
+        let roughness = self.number_where(f, "roughness", |r| (0.0..=1.0).contains(&r), unit).unwrap_or(0.5);
+        let metallic = self.number_where(f, "metallic", |m| (0.0..=1.0).contains(&m), unit).unwrap_or(0.0);
+        match self.choice(f, "model", &["classic", "ggx", "gltf"]) {
+            Some("ggx") => Model::Ggx { roughness },
+            Some("gltf") => Model::Gltf { metallic, roughness },
+            _ => Model::Classic,
+        }
     }
 
     /// A texture key: a file name, `{ file, wrap, srgb }` or

@@ -6,10 +6,11 @@
 //!
 //! | glTF | Luxel |
 //! |---|---|
-//! | `baseColorFactor` × (1 − `metallicFactor`) | `diffuse` (and `ambient`) |
+//! | `baseColorFactor` | `diffuse` (the classic integrators use × (1 − `metallicFactor`); `ambient` is that product) |
 //! | F0 = 0.04 (KHR_materials_specular: 0.04 × `specularColorFactor` × `specularFactor`) mixed toward `baseColorFactor` by `metallicFactor` | `specular` |
 //! | `roughnessFactor` r | `shininess` α = 2/r⁴ − 2, clamped to [1, 10000] (the Phong lobe as wide as GGX with α = r²) |
 //! | `emissiveFactor` × KHR_materials_emissive_strength | `emission` |
+//! | the whole model | `model = "gltf"` with `metallic`, `roughness`: the `path` integrator renders glTF's BRDF (Appendix B) |
 //! | `doubleSided` | `two_sided` |
 //! | `baseColorTexture` (TEXCOORD_0) | `diffuse_texture` and `ambient_texture` (sRGB; sampler wrap: clamp or repeat) |
 //!
@@ -160,12 +161,16 @@ fn material(m: &gltf::Material<'_>, index: usize) -> Material {
     Material {
         name: m.name().map_or_else(|| format!("material #{index}"), str::to_string),
         ambient: diffuse,
-        diffuse,
+        // The base colour; the classic integrators take (1 − metallic) of it
+        // (`Material::local_colors_at`), `path` renders the glTF model itself.
+        diffuse: base,
         specular: dielectric_f0 * (1.0 - metallic) + base * metallic,
         shininess: (2.0 / rough.max(1e-3).powi(4) - 2.0).clamp(1.0, 10_000.0),
         specular_model: SpecularModel::BlinnPhong,
         two_sided: m.double_sided(),
         emission: Color::new(er.into(), eg.into(), eb.into()) * strength,
+        // The path integrator renders the authors' model itself.
+        model: crate::materials::Model::Gltf { metallic, roughness: rough },
         ..Material::default()
     }
 }
