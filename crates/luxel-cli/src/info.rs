@@ -82,6 +82,7 @@ pub fn describe(scene: &Scene) -> String {
     for (i, l) in scene.lights.iter().enumerate() {
         let detail = match &l.kind {
             LightKind::Ambient(_) => "no direction, no shadows".to_string(),
+            LightKind::Environment(e) => format!("environment map, mean radiance {} W/(m²·sr)", v(e.mean())),
             LightKind::Directional(d) => format!("direction {} (W/m²)", v(d.direction)),
             LightKind::Point(p) => format!("position {}, falloff {} (W/sr)", v(p.position), p.falloff.describe()),
             LightKind::Spot(sp) => {
@@ -93,7 +94,7 @@ pub fn describe(scene: &Scene) -> String {
                 format!("position {}, direction {}, {cone}, falloff {} (W/sr)", v(sp.position), v(sp.direction), sp.falloff.describe())
             }
         };
-        let shadows = if matches!(l.kind, LightKind::Ambient(_)) { "" } else if l.shadows { ", shadows" } else { ", no shadows" };
+        let shadows = if matches!(l.kind, LightKind::Ambient(_) | LightKind::Environment(_)) { "" } else if l.shadows { ", shadows" } else { ", no shadows" };
         let _ = writeln!(s, "  [{i}] {} ({}): color {}, intensity {}, {detail}{shadows}", l.name, l.kind_name(), v(l.color), l.intensity);
     }
     s

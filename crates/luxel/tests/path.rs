@@ -209,3 +209,37 @@ fn cornell_box_mean_radiance_within_one_percent_of_mitsuba() {
         assert!((got - want[c]).abs() / want[c] < 0.01, "channel {c}: Luxel {got}, Mitsuba {}", want[c]);
     }
 }
+
+#[test]
+fn environment_map_furnace_and_importance_sampling() {
+    // A constant environment map behaves as the uniform environment: a
+    // white sphere in it is invisible.
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("env-map");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut film = luxel::film::Film::new(64, 32).unwrap();
+    film.pixels_mut().fill([1.0, 1.0, 1.0]);
+    luxel::film::write_image(&film, &dir.join("white.exr"), &luxel::film::OutputOptions::default()).unwrap();
+    // A sky that is bright in one small patch: importance sampling finds it.
+    let mut sun = luxel::film::Film::new(64, 32).unwrap();
+    for (i, p) in sun.pixels_mut().iter_mut().enumerate() {
+        *p = if i == 8 * 64 + 40 { [2000.0; 3] } else { [0.05; 3] };
+    }
+    luxel::film::write_image(&sun, &dir.join("sun.exr"), &luxel::film::OutputOptions::default()).unwrap();
+    let scene_for = |file: &str, spp: u32| {
+        let toml = format!(
+            "[render]\nwidth = 12\nheight = 12\nspp = {spp}\nintegrator = \"path\"\nmax_depth = 16\n[camera]\nposition = [0, 0, 3]\nfov = 40\n[materials.white]\ndiffuse = 1\nspecular = 0\n[[objects]]\ntype = \"sphere\"\nradius = 1\nmaterial = \"white\"\n[[lights]]\ntype = \"environment\"\nfile = \"{file}\"\n"
+        );
+        let path = dir.join(format!("{file}.toml"));
+        std::fs::write(&path, toml).unwrap();
+        luxel::scene::load(&path).unwrap()
+    };
+    let m = mean(&common::render_with(&scene_for("white.exr", 32), None));
+    assert!((m - 1.0).abs() < 0.01, "furnace under a constant map: {m}");
+    // With a small bright patch, two sample counts agree on the mean (low variance
+    // thanks to importance sampling).
+    let a = mean(&common::render_with(&scene_for("sun.exr", 16), None));
+    let mut s = scene_for("sun.exr", 256);
+    s.render.seed = 99;
+    let b = mean(&common::render_with(&s, None));
+    assert!((a - b).abs() / b < 0.05, "{a} vs {b}");
+}

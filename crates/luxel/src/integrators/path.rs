@@ -3,9 +3,9 @@
 //!
 //! - Next-event estimation at every vertex with a smooth lobe: each point,
 //!   spot and directional light (delta lights: light sampling only), each
-//!   area light (sampled by area or solid angle), and the environment
-//!   (`background` + the ambient lights, a uniform radiance that objects
-//!   occlude; cosine-sampled).
+//!   area light (sampled by area or solid angle), the uniform environment
+//!   (`background` + the ambient lights, a radiance that objects occlude;
+//!   cosine-sampled) and each environment map (luminance importance sampling).
 //! - Multiple importance sampling with the power heuristic between BSDF and
 //!   light sampling for area lights and the environment.
 //! - Russian roulette after `[render] rr_depth` vertices (default 5).
@@ -56,9 +56,16 @@ fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Rng) ->
     for depth in 1..=scene.render.max_depth {
         rays.primary += 1;
         let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) else {
+            let d = ray.dir.normalize();
             if env != Color::ZERO {
-                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, env_pdf(prev.normal, ray.dir)) };
+                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, env_pdf(prev.normal, d)) };
                 l += beta * env * w;
+            }
+            for light in &scene.lights {
+                if let LightKind::Environment(map) = &light.kind {
+                    let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, map.pdf(d)) };
+                    l += beta * light.strength() * map.radiance(d) * w;
+                }
             }
             break;
         };
@@ -119,6 +126,15 @@ fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, 
         scene.occluder(p, hit.normal, wi, dist).is_none()
     };
     for light in &scene.lights {
+        if let LightKind::Environment(map) = &light.kind {
+            let (wi, pdf) = map.sample(rng.next_f64(), rng.next_f64(), rng.next_f64(), rng.next_f64());
+            let cos = n.dot(wi);
+            let f = bsdf.eval(wo, wi);
+            if pdf > 0.0 && cos > 0.0 && f != Color::ZERO && visible(wi, f64::INFINITY, rays) {
+                l += f * light.strength() * map.radiance(wi) * (cos / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi));
+            }
+            continue;
+        }
         if matches!(light.kind, LightKind::Ambient(_)) {
             continue;
         }

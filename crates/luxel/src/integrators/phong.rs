@@ -86,7 +86,7 @@ pub enum Shadows {
 pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
     rays.primary += 1;
     match scene.intersect(ray, 0.0, f64::INFINITY) {
-        None => scene.render.background,
+        None => scene.escaped(ray.dir),
         Some(hit) => {
             let material = &scene.materials[scene.objects[hit.object].material];
             let point = ShadingPoint::new(hit, ray, material, scene);

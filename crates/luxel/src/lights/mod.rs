@@ -18,6 +18,7 @@
 mod ambient;
 pub mod area;
 mod directional;
+pub mod environment;
 mod falloff;
 mod point;
 mod spot;
@@ -25,6 +26,7 @@ mod spot;
 pub use ambient::AmbientLight;
 pub use area::{AreaLight, EmitterSample, EmitterShape};
 pub use directional::DirectionalLight;
+pub use environment::EnvironmentMap;
 pub use falloff::{DistanceFalloff, FalloffCurve};
 pub use point::PointLight;
 pub use spot::{ConeCurve, SpotLight};
@@ -58,6 +60,8 @@ pub enum LightKind {
     Point(PointLight),
     /// Light from a point, within a cone.
     Spot(SpotLight),
+    /// Light from every direction, from an HDR image.
+    Environment(Box<EnvironmentMap>),
 }
 
 /// Light arriving at a surface point from one light (the lecture's `l` and `I`).
@@ -89,7 +93,7 @@ impl Light {
     #[must_use]
     pub fn incident(&self, p: Vec3) -> Option<Incident> {
         let (l, distance, falloff, cone) = match &self.kind {
-            LightKind::Ambient(_) => return None,
+            LightKind::Ambient(_) | LightKind::Environment(_) => return None,
             LightKind::Directional(d) => (-d.direction, f64::INFINITY, 1.0, 1.0),
             LightKind::Point(pt) => {
                 let (l, d) = pt.toward(p);
@@ -124,6 +128,7 @@ impl Light {
             LightKind::Directional(_) => "directional",
             LightKind::Point(_) => "point",
             LightKind::Spot(_) => "spot",
+            LightKind::Environment(_) => "environment",
         }
     }
 }

@@ -336,20 +336,43 @@ impl Scene {
         self.emitter_of.get(object).copied().flatten().map(|i| &self.emitters[i as usize])
     }
 
-    /// The radiance of the environment for the `path` integrator: the
-    /// background plus every ambient light (uniform in all directions).
+    /// The uniform part of the environment for the `path` integrator: the
+    /// background plus every ambient light.
     #[must_use]
     pub fn environment(&self) -> Color {
-        self.render.background + self.ambient_light()
+        self.render.background + self.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).map(Light::strength).sum::<Color>()
     }
 
-    /// The total ambient light `Σ color × intensity` of the ambient lights.
+    /// The environment maps' radiance from direction `d` (unit).
+    #[must_use]
+    pub fn environment_maps(&self, d: Vec3) -> Color {
+        self.lights
+            .iter()
+            .filter_map(|l| match &l.kind {
+                LightKind::Environment(e) => Some(l.strength() * e.radiance(d)),
+                _ => None,
+            })
+            .sum()
+    }
+
+    /// What the classic integrators see where a ray escapes along `d`: the
+    /// background and the environment maps.
+    #[must_use]
+    pub fn escaped(&self, d: Vec3) -> Color {
+        self.render.background + self.environment_maps(d.normalize())
+    }
+
+    /// The classic model's `Ia`: `Σ color × intensity` of the ambient
+    /// lights, plus each environment map's mean radiance.
     #[must_use]
     pub fn ambient_light(&self) -> Color {
         self.lights
             .iter()
-            .filter(|l| matches!(l.kind, LightKind::Ambient(_)))
-            .map(Light::strength)
+            .map(|l| match &l.kind {
+                LightKind::Ambient(_) => l.strength(),
+                LightKind::Environment(e) => l.strength() * e.mean(),
+                _ => Color::ZERO,
+            })
             .sum()
     }
 }

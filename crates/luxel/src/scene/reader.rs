@@ -151,7 +151,7 @@ const LIGHT_KEYS: &[&str] = &["type", "name", "color", "intensity", "shadows"];
 const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
 const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
 const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box", "mesh"];
-const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot"];
+const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot", "environment"];
 const LATER_INTEGRATORS: &[&str] = &["raster"];
 
 fn shape_keys(kind: &str) -> &'static [&'static str] {
@@ -171,6 +171,7 @@ fn light_keys(kind: &str) -> &'static [&'static str] {
         "directional" => &["direction"],
         "point" => POINT_KEYS,
         "spot" => SPOT_KEYS,
+        "environment" => &["file", "rotate"],
         _ => &[],
     }
 }
@@ -436,7 +437,7 @@ impl Reader<'_> {
             None => Vec::new(),
         };
         let mut lights = match top.get("lights") {
-            Some(n) => self.list(n, "lights", Reader::light),
+            Some(n) => self.list(n, "lights", |r, item, i| r.light(item, i, base)),
             None => Vec::new(),
         };
         let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), lights: Vec::new(), warnings: Vec::new(), textures };
@@ -891,7 +892,7 @@ impl Reader<'_> {
         Some(out)
     }
 
-    fn light(&mut self, node: &Node, index: usize) -> Option<Light> {
+    fn light(&mut self, node: &Node, index: usize, base: &Path) -> Option<Light> {
         let kind = self.kind(node, &format!("lights[{index}]"), LIGHT_TYPES)?;
         let mut allowed = LIGHT_KEYS.to_vec();
         allowed.extend_from_slice(light_keys(kind));
@@ -916,6 +917,26 @@ impl Reader<'_> {
             "point" => {
                 let position = self.vec3(&f, "position").unwrap_or(Vec3::ZERO);
                 self.falloff(&f).map(|falloff| LightKind::Point(PointLight { position, falloff }))
+            }
+            "environment" => {
+                let rotate = self.number(&f, "rotate").unwrap_or(0.0);
+                match (f.get("file"), self.string(&f, "file")) {
+                    (Some(node), Some(file)) => {
+                        let path = base.join(file);
+                        match crate::textures::ImageTexture::load(&path, false, crate::textures::Wrap::Repeat) {
+                            Ok(img) => Some(LightKind::Environment(Box::new(crate::lights::EnvironmentMap::new(img, rotate)))),
+                            Err(e) => {
+                                self.err(&node.span, format!("{}: {}: {e}", f.what, path.display()), Some("an environment map is an equirectangular EXR or Radiance .hdr image, relative to the scene file".into()));
+                                None
+                            }
+                        }
+                    }
+                    (None, _) => {
+                        self.missing(&f, "file", "\"sky.exr\"");
+                        None
+                    }
+                    _ => None,
+                }
             }
             _ => self.spot(&f),
         };

@@ -82,6 +82,17 @@ impl ImageTexture {
         Color::new(r.into(), g.into(), b.into())
     }
 
+    /// The texel containing `uv` (no filtering).
+    #[must_use]
+    pub fn nearest(&self, uv: [f64; 2]) -> Color {
+        let x = (uv[0] * f64::from(self.width)).floor();
+        let y = ((1.0 - uv[1]) * f64::from(self.height)).floor();
+        if !(x.is_finite() && y.is_finite()) {
+            return Color::ZERO;
+        }
+        self.texel(x as i64, y as i64)
+    }
+
     /// Bilinear lookup at `uv`, `(0, 0)` the bottom-left corner; texel
     /// centres sit at `((i + ½)/w, 1 − (j + ½)/h)` and return their texel exactly.
     #[must_use]
