@@ -28,6 +28,28 @@ pub struct RenderArgs {
     /// Format of the component images: exr keeps linear values, png is a preview.
     #[arg(long, value_enum, default_value = "exr")]
     components_format: ComponentsFormat,
+    /// Render progressively until this much time is spent (e.g. 30s, 2m,
+    /// 500ms) instead of a fixed sample count.
+    #[arg(long, value_parser = parse_duration)]
+    time: Option<std::time::Duration>,
+}
+
+/// `30s`, `2m`, `1.5s`, `500ms` as a duration.
+fn parse_duration(s: &str) -> Result<std::time::Duration, String> {
+    let bad = || format!("`{s}` is not a duration; write e.g. 30s, 2m or 500ms");
+    let (num, unit) = s.find(|c: char| c.is_ascii_alphabetic()).map_or((s, "s"), |i| (&s[..i], &s[i..]));
+    let v: f64 = num.trim().parse().map_err(|_| bad())?;
+    let secs = match unit {
+        "ms" => v / 1000.0,
+        "s" => v,
+        "m" | "min" => v * 60.0,
+        "h" => v * 3600.0,
+        _ => return Err(bad()),
+    };
+    if !(secs.is_finite() && secs > 0.0 && secs < 1e7) {
+        return Err(bad());
+    }
+    Ok(std::time::Duration::from_secs_f64(secs))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -68,6 +90,15 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     let bar = progress_bar(u64::from(scene.render.height), "rendering");
     let progress = |done: u32, _total: u32| bar.set_position(u64::from(done));
     let options = RenderOptions { threads: args.overrides.threads, progress: Some(&progress) };
+    if let Some(budget) = args.time {
+        let p = luxel::render::render_for(&scene, &options, budget).map_err(|e| Failure::Run(e.to_string()))?;
+        bar.finish_and_clear();
+        write_image(&p.film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
+        scene.render.spp = p.spp;
+        report(&scene, &p.stats, &args.output.display().to_string());
+        eprintln!("reached {} spp in {:.2} s; estimated remaining noise {:.2} % (mean per-pixel standard error / mean luminance)", p.spp, p.stats.seconds, 100.0 * p.noise);
+        return Ok(());
+    }
     let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
     bar.finish_and_clear();
     write_image(&film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;

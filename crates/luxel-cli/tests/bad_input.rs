@@ -141,6 +141,8 @@ fn bad_options() {
         vec!["render", "--threads", "0", "-o", "x.png"],
         vec!["render", "--tonemap", "filmic", "-o", "x.png"],
         vec!["render", "--integrator", "magic", "-o", "x.png"],
+        vec!["render", "--time", "soon", "-o", "x.png"],
+        vec!["render", "--time", "-3s", "-o", "x.png"],
         vec!["frobnicate"],
     ] {
         let out = luxel().current_dir(&dir).args(&args).output().unwrap();

@@ -157,3 +157,74 @@ pub fn for_each_row<T: Send>(
         threads: pool.current_num_threads(),
     })
 }
+
+/// A time-budgeted render and what it reached.
+#[derive(Clone, Debug)]
+pub struct Progressive {
+    /// The image: the mean of every sample taken.
+    pub film: Film,
+    /// Samples per pixel reached.
+    pub spp: u32,
+    /// The statistics of all passes together.
+    pub stats: RenderStats,
+    /// The estimated remaining noise: the mean over pixels of the standard
+    /// error of each pixel's luminance, relative to the image's mean luminance.
+    pub noise: f64,
+}
+
+/// Renders in passes of one sample per pixel until `budget` is spent (at
+/// least one pass). Samples are placed by hashing (the sample count is not
+/// known in advance, so they are not stratified).
+///
+/// # Errors
+/// [`RenderError`] when memory or threads cannot be had.
+pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time::Duration) -> Result<Progressive, RenderError> {
+    use crate::color::luminance;
+    use crate::sampling::hash_float;
+    let (w, h) = (scene.render.width, scene.render.height);
+    let n = w as usize * h as usize;
+    let mut acc: Vec<[f64; 5]> = Vec::new();
+    acc.try_reserve_exact(n).map_err(|_| RenderError::Film(FilmAllocError { bytes: n as u64 * 40 }))?;
+    acc.resize(n, [0.0; 5]);
+    let start = Instant::now();
+    let mut total = RenderStats { seconds: 0.0, samples: 0, rays: RayCount::default(), threads: 0 };
+    let mut spp = 0u32;
+    let quiet = RenderOptions { threads: options.threads, progress: None };
+    while spp == 0 || start.elapsed() < budget {
+        let s = spp;
+        let stats = for_each_row(scene, &mut acc, w as usize, &quiet, |y, row, rays| {
+            for (x, a) in row.iter_mut().enumerate() {
+                let x = x as u32;
+                let pattern = pixel_pattern(scene.render.seed, x, y);
+                let (u, v) = if s == 0 { (0.5, 0.5) } else { (hash_float(s, pattern), hash_float(s, pattern ^ 0x5bd1_e995)) };
+                let (dx, dy) = scene.render.filter.offset(u, v);
+                let (fx, fy) = (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy);
+                let mut rng = Rng::for_sample(scene.render.seed, x, y, s);
+                let c = radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays, &mut rng);
+                let l = luminance(c);
+                *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
+            }
+        })?;
+        total.rays.add(stats.rays);
+        total.threads = stats.threads;
+        spp += 1;
+        if let Some(p) = options.progress {
+            let done = ((start.elapsed().as_secs_f64() / budget.as_secs_f64().max(1e-9)) * f64::from(h)).min(f64::from(h)) as u32;
+            p(done, h);
+        }
+    }
+    let mut film = Film::new(w, h).map_err(RenderError::Film)?;
+    let k = f64::from(spp);
+    let (mut err_sum, mut mean_sum) = (0.0, 0.0);
+    for (px, a) in film.pixels_mut().iter_mut().zip(&acc) {
+        *px = [(a[0] / k) as f32, (a[1] / k) as f32, (a[2] / k) as f32];
+        let mean = a[3] / k;
+        let var = (a[4] / k - mean * mean).max(0.0) * k / (k - 1.0).max(1.0);
+        err_sum += (var / k).sqrt();
+        mean_sum += mean;
+    }
+    total.seconds = start.elapsed().as_secs_f64();
+    total.samples = n as u64 * u64::from(spp);
+    let noise = if mean_sum > 0.0 { err_sum / mean_sum } else { 0.0 };
+    Ok(Progressive { film, spp, stats: total, noise })
+}

@@ -243,3 +243,20 @@ fn environment_map_furnace_and_importance_sampling() {
     let b = mean(&common::render_with(&s, None));
     assert!((a - b).abs() / b < 0.05, "{a} vs {b}");
 }
+
+#[test]
+fn progressive_rendering_reaches_more_samples_and_less_noise_with_time() {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
+    let mut scene = luxel::scene::load(&path).unwrap();
+    scene.render.width = 32;
+    scene.render.height = 32;
+    let opts = luxel::render::RenderOptions::default();
+    let short = luxel::render::render_for(&scene, &opts, std::time::Duration::from_millis(30)).unwrap();
+    let long = luxel::render::render_for(&scene, &opts, std::time::Duration::from_millis(400)).unwrap();
+    assert!(short.spp >= 1 && long.spp > short.spp, "{} then {}", short.spp, long.spp);
+    assert!(long.noise < short.noise, "{} then {}", short.noise, long.noise);
+    // The progressive image converges to the same mean as a fixed render.
+    let m = mean(&long.film);
+    let fixed = mean(&common::render_with(&scene, None));
+    assert!((m - fixed).abs() / fixed < 0.03, "{m} vs {fixed}");
+}
