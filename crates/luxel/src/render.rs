@@ -8,7 +8,7 @@
 use crate::color::Color;
 use crate::film::{Film, FilmAllocError};
 use crate::integrators::{radiance, RayCount};
-use crate::sampling::{cmj, pixel_pattern, Rng};
+use crate::sampling::{cmj, pixel_pattern, Sampler};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, AtomicU32, Ordering};
@@ -91,7 +91,7 @@ pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color
     let mut sum = Color::ZERO;
     for s in 0..spp {
         let (fx, fy) = sample_position(scene, x, y, s);
-        let mut rng = Rng::for_sample(scene.render.seed, x, y, s);
+        let mut rng = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
         sum += radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays, &mut rng);
     }
     sum / f64::from(spp)
@@ -199,7 +199,7 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
                 let (u, v) = if s == 0 { (0.5, 0.5) } else { (hash_float(s, pattern), hash_float(s, pattern ^ 0x5bd1_e995)) };
                 let (dx, dy) = scene.render.filter.offset(u, v);
                 let (fx, fy) = (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy);
-                let mut rng = Rng::for_sample(scene.render.seed, x, y, s);
+                let mut rng = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
                 let c = radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays, &mut rng);
                 let l = luminance(c);
                 *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];

@@ -114,6 +114,114 @@ impl Rng {
     }
 }
 
+/// Which sequence feeds a path's random decisions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SamplerKind {
+    /// Owen-scrambled Sobol (0,2)-sequence points, padded per pair of dimensions.
+    #[default]
+    Sobol,
+    /// Independent uniform numbers.
+    Independent,
+}
+
+impl SamplerKind {
+    /// The scene-file spelling.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            SamplerKind::Sobol => "sobol",
+            SamplerKind::Independent => "independent",
+        }
+    }
+}
+
+/// The numbers one pixel sample consumes, dimension after dimension.
+///
+/// `Sobol` is Burley's practical hash-based Owen scrambling (JCGT 2020) of
+/// the first two Sobol dimensions — a (0, 2)-sequence — with the sample
+/// index shuffled and each pair of dimensions scrambled by its own seed
+/// ("padding"), so every pair of successive decisions of a path is
+/// stratified across a pixel's samples. Both are a pure function of
+/// (seed, pixel, sample index, dimension).
+#[derive(Clone, Debug)]
+pub enum Sampler {
+    /// Padded, Owen-scrambled Sobol.
+    Sobol {
+        /// The sample's index within its pixel.
+        index: u32,
+        /// The pixel's seed.
+        seed: u32,
+        /// The next dimension.
+        dim: u32,
+    },
+    /// Independent numbers.
+    Independent(Rng),
+}
+
+impl Sampler {
+    /// The sampler for sample `s` of pixel (x, y).
+    #[must_use]
+    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, s: u32) -> Self {
+        match kind {
+            SamplerKind::Sobol => Sampler::Sobol { index: s, seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y), dim: 0 },
+            SamplerKind::Independent => Sampler::Independent(Rng::for_sample(seed, x, y, s)),
+        }
+    }
+
+    /// The next number in [0, 1).
+    #[inline]
+    pub fn next_f64(&mut self) -> f64 {
+        match self {
+            Sampler::Independent(r) => r.next_f64(),
+            Sampler::Sobol { index, seed, dim } => {
+                let pair = *dim / 2;
+                let component = *dim % 2;
+                *dim += 1;
+                let pair_seed = (mix64(u64::from(*seed) << 32 | u64::from(pair)) >> 16) as u32;
+                let i = nested_uniform_scramble(*index, pair_seed);
+                let v = if component == 0 { i.reverse_bits() } else { sobol_dim1(i) };
+                let x = nested_uniform_scramble(v, pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(component + 1));
+                (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
+            }
+        }
+    }
+}
+
+/// The second Sobol dimension of index `i` (as a 32-bit fraction).
+#[inline]
+#[must_use]
+pub fn sobol_dim1(mut i: u32) -> u32 {
+    let mut r = 0u32;
+    let mut v = 1u32 << 31;
+    while i != 0 {
+        if i & 1 == 1 {
+            r ^= v;
+        }
+        i >>= 1;
+        v ^= v >> 1;
+    }
+    r
+}
+
+/// Laine and Karras' hash, as refined by Burley: an Owen scramble of the
+/// bits of `x` from the top (applied to the reversed bits).
+#[inline]
+fn laine_karras_permutation(mut x: u32, seed: u32) -> u32 {
+    x = x.wrapping_add(seed);
+    x ^= x.wrapping_mul(0x6c50_b47c);
+    x ^= x.wrapping_mul(0xb82f_1e52);
+    x ^= x.wrapping_mul(0xc7af_e638);
+    x ^= x.wrapping_mul(0x8d22_f6e6);
+    x
+}
+
+/// Nested uniform (Owen) scrambling of a 32-bit fraction.
+#[inline]
+#[must_use]
+pub fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
+    laine_karras_permutation(x.reverse_bits(), seed).reverse_bits()
+}
+
 /// A direction on the hemisphere around +z with density cos θ / π (Malley).
 #[inline]
 #[must_use]
@@ -211,6 +319,34 @@ mod tests {
             cells[(y * 4.0) as usize * 4 + (x * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    #[test]
+    fn scrambled_sobol_pairs_are_02_nets() {
+        // 16 samples of one pixel: every pair of dimensions puts exactly one
+        // point in each cell of the 4 × 4, 2 × 8, 8 × 2, 16 × 1 and 1 × 16 grids.
+        for pair in 0..4 {
+            let pts: Vec<(f64, f64)> = (0..16)
+                .map(|s| {
+                    let mut sm = Sampler::new(SamplerKind::Sobol, 7, 3, 5, s);
+                    for _ in 0..2 * pair {
+                        sm.next_f64();
+                    }
+                    (sm.next_f64(), sm.next_f64())
+                })
+                .collect();
+            for (nx, ny) in [(4, 4), (2, 8), (8, 2), (16, 1), (1, 16)] {
+                let mut cells = vec![0; nx * ny];
+                for &(x, y) in &pts {
+                    cells[(y * ny as f64) as usize * nx + (x * nx as f64) as usize] += 1;
+                }
+                assert!(cells.iter().all(|&c| c == 1), "pair {pair}, {nx}×{ny}: {cells:?}");
+            }
+        }
+        // Different pixels get different points.
+        let a = Sampler::new(SamplerKind::Sobol, 7, 3, 5, 0).next_f64();
+        let b = Sampler::new(SamplerKind::Sobol, 7, 4, 5, 0).next_f64();
+        assert_ne!(a, b);
     }
 
     #[test]

@@ -44,7 +44,7 @@ impl RayCount {
 /// integrator; `rng` serves the integrators that make random choices.
 #[inline]
 #[must_use]
-pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut crate::sampling::Rng) -> Color {
+pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut crate::sampling::Sampler) -> Color {
     match kind {
         IntegratorKind::Phong => phong::radiance(scene, ray, rays),
         IntegratorKind::Whitted => whitted::radiance(scene, ray, rays),

@@ -23,13 +23,13 @@ use crate::geometry::Hit;
 use crate::lights::LightKind;
 use crate::materials::bsdf::Bsdf;
 use crate::math::{surface_epsilon, Ray, Vec3};
-use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, Rng};
+use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, Sampler};
 use crate::scene::Scene;
 use std::f64::consts::FRAC_1_PI;
 
 /// The radiance arriving along a camera `ray`.
 #[must_use]
-pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut Rng) -> Color {
+pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut Sampler) -> Color {
     let l = trace(scene, ray, rays, rng);
     if l.is_finite() {
         l
@@ -47,7 +47,7 @@ struct Previous {
     delta: bool,
 }
 
-fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Rng) -> Color {
+fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler) -> Color {
     let env = scene.environment();
     let mut l = Color::ZERO;
     let mut beta = Color::ONE;
@@ -118,7 +118,7 @@ fn env_pdf(n: Vec3, d: Vec3) -> f64 {
 
 /// Next-event estimation: light arriving directly from every light.
 #[allow(clippy::too_many_arguments)]
-fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, rays: &mut RayCount, rng: &mut Rng) -> Color {
+fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, rays: &mut RayCount, rng: &mut Sampler) -> Color {
     let p = hit.point;
     let mut l = Color::ZERO;
     let visible = |wi: Vec3, dist: f64, rays: &mut RayCount| {

@@ -80,6 +80,8 @@ pub struct RenderSettings {
     pub transmissive_shadows: bool,
     /// `path`: the depth after which Russian roulette may end a path.
     pub rr_depth: u32,
+    /// `path`: the sequence its random decisions come from.
+    pub sampler: crate::sampling::SamplerKind,
 }
 
 impl Default for RenderSettings {
@@ -97,6 +99,7 @@ impl Default for RenderSettings {
             max_depth: 8,
             transmissive_shadows: true,
             rr_depth: 5,
+            sampler: crate::sampling::SamplerKind::Sobol,
         }
     }
 }

@@ -135,7 +135,7 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
 const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
 const RENDER_KEYS: &[&str] = &[
     "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
-    "rr_depth",
+    "rr_depth", "sampler",
 ];
 const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
@@ -512,6 +512,10 @@ impl Reader<'_> {
             max_depth: self.integer(&f, "max_depth", 1, 64).map_or(d.max_depth, |v| v as u32),
             transmissive_shadows: self.boolean(&f, "transmissive_shadows").unwrap_or(d.transmissive_shadows),
             rr_depth: self.integer(&f, "rr_depth", 1, 1024).map_or(d.rr_depth, |v| v as u32),
+            sampler: match self.choice(&f, "sampler", &["sobol", "independent"]) {
+                Some("independent") => crate::sampling::SamplerKind::Independent,
+                _ => d.sampler,
+            },
         })
     }
 
