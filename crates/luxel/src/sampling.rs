@@ -153,6 +153,8 @@ pub enum Sampler {
         seed: u32,
         /// The next dimension.
         dim: u32,
+        /// The second number of the current pair, once the first is taken.
+        pending: Option<f64>,
     },
     /// Independent numbers.
     Independent(Rng),
@@ -163,7 +165,7 @@ impl Sampler {
     #[must_use]
     pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, s: u32) -> Self {
         match kind {
-            SamplerKind::Sobol => Sampler::Sobol { index: s, seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y), dim: 0 },
+            SamplerKind::Sobol => Sampler::Sobol { index: s, seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y), dim: 0, pending: None },
             SamplerKind::Independent => Sampler::Independent(Rng::for_sample(seed, x, y, s)),
         }
     }
@@ -173,34 +175,46 @@ impl Sampler {
     pub fn next_f64(&mut self) -> f64 {
         match self {
             Sampler::Independent(r) => r.next_f64(),
-            Sampler::Sobol { index, seed, dim } => {
-                let pair = *dim / 2;
-                let component = *dim % 2;
+            Sampler::Sobol { index, seed, dim, pending } => {
                 *dim += 1;
+                if let Some(v) = pending.take() {
+                    return v;
+                }
+                let pair = (*dim - 1) / 2;
                 let pair_seed = (mix64(u64::from(*seed) << 32 | u64::from(pair)) >> 16) as u32;
                 let i = nested_uniform_scramble(*index, pair_seed);
-                let v = if component == 0 { i.reverse_bits() } else { sobol_dim1(i) };
-                let x = nested_uniform_scramble(v, pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(component + 1));
-                (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
+                let to_unit = |x: u32| (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON);
+                let x = nested_uniform_scramble(i.reverse_bits(), pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(1));
+                let y = nested_uniform_scramble(sobol_dim1(i), pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(2));
+                *pending = Some(to_unit(y));
+                to_unit(x)
             }
         }
     }
 }
 
-/// The second Sobol dimension of index `i` (as a 32-bit fraction).
+/// The second Sobol dimension of index `i` (as a 32-bit fraction): the
+/// generator matrix applied byte by byte through four 256-entry tables
+/// (the map is linear over GF(2)).
 #[inline]
 #[must_use]
-pub fn sobol_dim1(mut i: u32) -> u32 {
-    let mut r = 0u32;
-    let mut v = 1u32 << 31;
-    while i != 0 {
-        if i & 1 == 1 {
-            r ^= v;
+pub fn sobol_dim1(i: u32) -> u32 {
+    static TABLES: std::sync::OnceLock<[[u32; 256]; 4]> = std::sync::OnceLock::new();
+    let t = TABLES.get_or_init(|| {
+        let mut v = [0u32; 32];
+        v[0] = 1 << 31;
+        for k in 1..32 {
+            v[k] = v[k - 1] ^ (v[k - 1] >> 1);
         }
-        i >>= 1;
-        v ^= v >> 1;
-    }
-    r
+        let mut t = [[0u32; 256]; 4];
+        for (byte, table) in t.iter_mut().enumerate() {
+            for (b, entry) in table.iter_mut().enumerate() {
+                *entry = (0..8).filter(|bit| b >> bit & 1 == 1).fold(0, |acc, bit| acc ^ v[byte * 8 + bit]);
+            }
+        }
+        t
+    });
+    t[0][(i & 255) as usize] ^ t[1][(i >> 8 & 255) as usize] ^ t[2][(i >> 16 & 255) as usize] ^ t[3][(i >> 24) as usize]
 }
 
 /// Laine and Karras' hash, as refined by Burley: an Owen scramble of the
@@ -319,6 +333,24 @@ mod tests {
             cells[(y * 4.0) as usize * 4 + (x * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    #[test]
+    fn sobol_table_equals_the_bit_loop() {
+        let slow = |mut i: u32| {
+            let (mut r, mut v) = (0u32, 1u32 << 31);
+            while i != 0 {
+                if i & 1 == 1 {
+                    r ^= v;
+                }
+                i >>= 1;
+                v ^= v >> 1;
+            }
+            r
+        };
+        for i in [0u32, 1, 2, 3, 255, 256, 12345, 0xdead_beef, u32::MAX] {
+            assert_eq!(sobol_dim1(i), slow(i), "{i}");
+        }
     }
 
     #[test]

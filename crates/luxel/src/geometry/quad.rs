@@ -29,15 +29,25 @@ pub struct Quad {
     pub edge_u: Vec3,
     /// Second edge from the corner, metres.
     pub edge_v: Vec3,
+    /// `edge_u × edge_v` and its squared length, precomputed.
+    normal: Vec3,
+    inv_nn: f64,
 }
 
 impl Quad {
+    /// The parallelogram at `origin` spanned by `edge_u` and `edge_v`.
+    #[must_use]
+    pub fn new(origin: Vec3, edge_u: Vec3, edge_v: Vec3) -> Self {
+        let normal = edge_u.cross(edge_v);
+        Self { origin, edge_u, edge_v, normal, inv_nn: 1.0 / normal.length_squared() }
+    }
+
     /// Nearest hit in `(t_min, t_max)`. Edges are inclusive, so two quads
     /// sharing an edge leave no crack.
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
-        let n = self.edge_u.cross(self.edge_v);
+        let n = self.normal;
         let denom = n.dot(ray.dir);
         if denom == 0.0 {
             return None;
@@ -48,9 +58,8 @@ impl Quad {
         }
         // Coordinates of the hit in the (edge_u, edge_v) basis.
         let rel = ray.at(t) - self.origin;
-        let nn = n.length_squared();
-        let a = rel.cross(self.edge_v).dot(n) / nn;
-        let b = self.edge_u.cross(rel).dot(n) / nn;
+        let a = rel.cross(self.edge_v).dot(n) * self.inv_nn;
+        let b = self.edge_u.cross(rel).dot(n) * self.inv_nn;
         ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some(ShapeHit { t, normal: n, uv: [a, b] })
     }
 }
@@ -61,7 +70,7 @@ mod tests {
 
     #[test]
     fn quad_bounds_and_normal() {
-        let q = Quad { origin: Vec3::new(-1.0, 0.0, -1.0), edge_u: Vec3::new(0.0, 0.0, 2.0), edge_v: Vec3::new(2.0, 0.0, 0.0) };
+        let q = Quad::new(Vec3::new(-1.0, 0.0, -1.0), Vec3::new(0.0, 0.0, 2.0), Vec3::new(2.0, 0.0, 0.0));
         let hit = q.intersect(&Ray::new(Vec3::new(0.5, 1.0, 0.5), Vec3::NEG_Y), 0.0, 1e9).unwrap();
         assert!((hit.t - 1.0).abs() < 1e-15);
         assert!(hit.normal.normalize().abs_diff_eq(Vec3::Y, 1e-15));

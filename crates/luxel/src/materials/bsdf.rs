@@ -147,7 +147,8 @@ impl Bsdf {
         if co <= 0.0 || ci <= 0.0 {
             return Color::ZERO;
         }
-        lambert::eval(self.kd, co, ci) + self.glossy.eval(n, wo, wi)
+        let glossy = if self.p[1] > 0.0 { self.glossy.eval(n, wo, wi) } else { Color::ZERO };
+        lambert::eval(self.kd, co, ci) + glossy
     }
 
     /// The density with which [`Bsdf::sample`] picks `wi` by a smooth lobe.
@@ -157,7 +158,8 @@ impl Bsdf {
         if n.dot(wo) <= 0.0 || n.dot(wi) <= 0.0 {
             return 0.0;
         }
-        self.p[0] * lambert::pdf(n.dot(wi)) + self.p[1] * self.glossy.pdf(n, wo, wi)
+        let glossy = if self.p[1] > 0.0 { self.p[1] * self.glossy.pdf(n, wo, wi) } else { 0.0 };
+        self.p[0] * lambert::pdf(n.dot(wi)) + glossy
     }
 
     /// Samples a direction for the unit `wo` (toward where the path came from).

@@ -796,7 +796,7 @@ impl Reader<'_> {
                     self.err(&span, format!("{}: `edge_u` and `edge_v` are parallel (or zero), so the quad has no area", f.what), Some("give two edges that span a parallelogram".into()));
                     return None;
                 }
-                Some(Shape::Quad(Quad { origin, edge_u, edge_v }))
+                Some(Shape::Quad(Quad::new(origin, edge_u, edge_v)))
             }
             "triangle" => {
                 let a = self.required_vec3(f, "a");
