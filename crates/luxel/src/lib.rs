@@ -21,6 +21,10 @@
 //! | reflection (`reflect(d, n)`) and refraction (Snell, total internal reflection), recursively | [`integrators::whitted`], [`math::refract`] |
 //! | the Fresnel equations | [`materials::fresnel`] |
 //! | textures: images and checkerboards | [`textures`] |
+//! | the rendering equation by path tracing (NEE, MIS, Russian roulette) | [`integrators::path`] |
+//! | BRDFs: Lambert, normalised Phong and Blinn-Phong, GGX, glTF metallic-roughness, mirror, dielectric | [`materials::bsdf`] and one module each |
+//! | area lights and environment maps | [`lights::AreaLight`], [`lights::EnvironmentMap`] |
+//! | low-discrepancy sampling (Owen-scrambled Sobol) | [`sampling::Sampler`] |
 //! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
 //! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |

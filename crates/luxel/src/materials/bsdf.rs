@@ -16,9 +16,9 @@
 //! kd + ks + reflectivity would exceed 1 in a channel, the three are scaled
 //! down together so that the surface never reflects more than it receives.
 
-use super::{fresnel, ggx, gltf_pbr, lambert, normalized_blinn_phong, normalized_phong, Material, Model, SpecularModel};
+use super::{dielectric, ggx, gltf_pbr, lambert, mirror, normalized_blinn_phong, normalized_phong, Material, Model, SpecularModel};
 use crate::color::{luminance, Color};
-use crate::math::{reflect, refract, Vec3};
+use crate::math::{reflect, Vec3};
 use crate::sampling::{cosine_hemisphere, Frame};
 
 /// A sampled direction and what it carries.
@@ -176,20 +176,17 @@ impl Bsdf {
         } else if u_lobe < pd + ps {
             smooth(self.glossy.sample(&self.frame, wo, u1, u2))
         } else if u_lobe < pd + ps + pm {
-            Some(BsdfSample { wi: reflect(-wo, n), weight: self.mirror / pm, pdf: pm, delta: true })
+            let (wi, w) = mirror::sample(self.mirror, n, wo);
+            Some(BsdfSample { wi, weight: w / pm, pdf: pm, delta: true })
         } else if self.p[3] > 0.0 {
             let p = self.p[3];
-            let cos_o = n.dot(wo).clamp(0.0, 1.0);
-            let f = fresnel::dielectric(cos_o, 1.0, self.eta);
-            let r = reflect(-wo, n);
             if self.fresnel_mirror {
-                return Some(BsdfSample { wi: r, weight: Color::splat(f) / p, pdf: p, delta: true });
+                let (wi, f) = dielectric::coat(self.eta, n, wo);
+                return Some(BsdfSample { wi, weight: Color::splat(f) / p, pdf: p, delta: true });
             }
             // Choose reflection with probability F (the u1 dimension), else refraction.
-            match refract(-wo, n, 1.0 / self.eta) {
-                Some(t) if u1 >= f => Some(BsdfSample { wi: t, weight: self.transmission / (self.eta * self.eta) / p, pdf: p * (1.0 - f), delta: true }),
-                _ => Some(BsdfSample { wi: r, weight: Color::ONE / p, pdf: p * f.max(1e-12), delta: true }),
-            }
+            let (wi, w, branch) = dielectric::sample(self.transmission, self.eta, n, wo, u1);
+            Some(BsdfSample { wi, weight: w / p, pdf: p * branch, delta: true })
         } else {
             None
         }

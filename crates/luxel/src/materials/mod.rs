@@ -40,10 +40,12 @@
 
 pub mod blinn_phong;
 pub mod bsdf;
+pub mod dielectric;
 pub mod fresnel;
 pub mod ggx;
 pub mod gltf_pbr;
 pub mod lambert;
+pub mod mirror;
 pub mod normalized_blinn_phong;
 pub mod normalized_phong;
 pub mod phong;
