@@ -17,6 +17,8 @@ cd "$root"
 # The built-in scene and Whitted's picture (README).
 "$LUXEL" render -o "$out/default.png"
 "$LUXEL" render scenes/whitted.toml --width 480 --height 360 -o "$out/whitted.png"
+# The rendering equation: Mitsuba's Cornell box, path traced.
+"$LUXEL" render scenes/cornell-box.toml --width 256 --height 256 --spp 32 -o "$out/cornell-box.png"
 # The lecture's shininess figure, one command.
 "$LUXEL" sweep scenes/shininess.toml --set materials.teal.shininess=2,16,64 -o "$out/shininess-sweep.png"
 # Phong against Blinn-Phong at the same α: rows × columns.

@@ -70,7 +70,7 @@ impl EnvironmentMap {
         [u, 1.0 - theta / PI]
     }
 
-    fn from_uv(&self, u: f64, v: f64) -> Vec3 {
+    fn direction_at(&self, u: f64, v: f64) -> Vec3 {
         let phi = (u - 0.5) * 2.0 * PI + self.rotate;
         let theta = (1.0 - v) * PI;
         Vec3::new(theta.sin() * phi.sin(), theta.cos(), -theta.sin() * phi.cos())
@@ -114,7 +114,7 @@ impl EnvironmentMap {
         let x = row.partition_point(|&c| c <= u2 * row[w]).saturating_sub(1).min(w - 1);
         let u = (x as f64 + u3) / w as f64;
         let v = 1.0 - (y as f64 + u4) / h as f64;
-        let d = self.from_uv(u, v);
+        let d = self.direction_at(u, v);
         (d, self.pdf(d))
     }
 
@@ -145,7 +145,7 @@ mod tests {
         let env = EnvironmentMap::new(ImageTexture::new(w, h, texels, Wrap::Repeat), 30.0);
         for d in [Vec3::new(0.3, 0.4, -0.86).normalize(), Vec3::new(-0.7, -0.2, 0.68).normalize()] {
             let [u, v] = env.to_uv(d);
-            assert!((env.from_uv(u, v) - d).length() < 1e-9);
+            assert!((env.direction_at(u, v) - d).length() < 1e-9);
         }
         // ∫ pdf dω = 1 by a fine grid over the sphere.
         let n = 400;
