@@ -47,6 +47,7 @@ pub const LUMENS_PER_WATT: f64 = 683.0;
 pub fn load(path: &Path) -> Result<Model, ImportError> {
     let bytes = super::read(path)?;
     let fail = |m: String| ImportError::new(path, m);
+    check_glb_header(&bytes).map_err(&fail)?;
     let doc = gltf::Gltf::from_slice(&bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let buffers = load_buffers(&doc, path)?;
     let mut model = Model::default();
@@ -74,6 +75,25 @@ pub fn load(path: &Path) -> Result<Model, ImportError> {
         model.warnings.push(format!("{}: the scene has no triangle meshes", path.display()));
     }
     Ok(model)
+}
+
+/// The GLB container's header, checked before the parser reads it (it
+/// subtracts the header size from the declared length unchecked).
+fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
+    if !bytes.starts_with(b"glTF") {
+        return Ok(());
+    }
+    let word = |at: usize| bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+    let (Some(version), Some(length)) = (word(4), word(8)) else {
+        return Err(format!("the GLB header is cut short: {} bytes, 12 needed", bytes.len()));
+    };
+    if version != 2 {
+        return Err(format!("GLB version {version}; Luxel reads glTF 2.0 (version 2)"));
+    }
+    if (length as usize) < 20 || length as usize > bytes.len() {
+        return Err(format!("the GLB header declares {length} bytes, but a GLB needs at least 20 and the file has {}", bytes.len()));
+    }
+    Ok(())
 }
 
 fn load_buffers(doc: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, ImportError> {
