@@ -245,14 +245,21 @@ pub fn cosine_hemisphere(u1: f64, u2: f64) -> crate::math::Vec3 {
     crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), (1.0 - u1).max(0.0).sqrt())
 }
 
+/// The unit direction at `cos θ` from +z and azimuth `2π·u` (the last step
+/// of every warp that draws θ and φ separately).
+#[inline]
+#[must_use]
+pub fn spherical(cos_theta: f64, u: f64) -> crate::math::Vec3 {
+    let sin = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let phi = 2.0 * std::f64::consts::PI * u;
+    crate::math::Vec3::new(sin * phi.cos(), sin * phi.sin(), cos_theta)
+}
+
 /// A direction in the cone of half-angle acos(`cos_max`) around +z, uniform in solid angle.
 #[inline]
 #[must_use]
 pub fn uniform_cone(u1: f64, u2: f64, cos_max: f64) -> crate::math::Vec3 {
-    let cos = 1.0 - u1 * (1.0 - cos_max);
-    let sin = (1.0 - cos * cos).max(0.0).sqrt();
-    let phi = 2.0 * std::f64::consts::PI * u2;
-    crate::math::Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+    spherical(1.0 - u1 * (1.0 - cos_max), u2)
 }
 
 /// Veach's power heuristic (β = 2): the MIS weight of a sample drawn with

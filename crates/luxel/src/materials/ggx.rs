@@ -80,8 +80,5 @@ pub fn pdf(alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> f64 {
 #[must_use]
 pub fn sample_h(alpha: f64, u1: f64, u2: f64) -> Vec3 {
     let tan2 = alpha * alpha * u1 / (1.0 - u1).max(1e-300);
-    let cos = 1.0 / (1.0 + tan2).sqrt();
-    let sin = (1.0 - cos * cos).max(0.0).sqrt();
-    let phi = 2.0 * PI * u2;
-    Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+    crate::sampling::spherical(1.0 / (1.0 + tan2).sqrt(), u2)
 }

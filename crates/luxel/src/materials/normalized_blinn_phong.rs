@@ -41,10 +41,7 @@ pub fn pdf(alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> f64 {
 #[inline]
 #[must_use]
 pub fn sample_h(alpha: f64, u1: f64, u2: f64) -> Vec3 {
-    let cos = u1.powf(1.0 / (alpha + 1.0));
-    let sin = (1.0 - cos * cos).max(0.0).sqrt();
-    let phi = 2.0 * PI * u2;
-    Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+    crate::sampling::spherical(u1.powf(1.0 / (alpha + 1.0)), u2)
 }
 
 #[cfg(test)]

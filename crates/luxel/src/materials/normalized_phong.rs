@@ -28,8 +28,5 @@ pub fn pdf(alpha: f64, r: Vec3, wi: Vec3) -> f64 {
 #[inline]
 #[must_use]
 pub fn sample(alpha: f64, u1: f64, u2: f64) -> Vec3 {
-    let cos = u1.powf(1.0 / (alpha + 1.0));
-    let sin = (1.0 - cos * cos).max(0.0).sqrt();
-    let phi = 2.0 * PI * u2;
-    Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+    crate::sampling::spherical(u1.powf(1.0 / (alpha + 1.0)), u2)
 }
