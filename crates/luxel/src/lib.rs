@@ -78,6 +78,7 @@ pub mod integrators;
 pub mod lights;
 pub mod materials;
 pub mod math;
+pub mod raster;
 pub mod render;
 pub mod sampling;
 pub mod scene;

@@ -1,0 +1,3 @@
+//! Rasterisation: triangles to fragments, the way OpenGL does it.
+
+pub mod gl_exact;

@@ -1,0 +1,76 @@
+//! The lecture's shader through Luxel's OpenGL-exact rasteriser against the
+//! frames llvmpipe rendered (../shared/reference/gl): zero coverage
+//! mismatches, float output within 1e-4, 8-bit output identical but for at
+//! most 0.01 % of values off by one.
+
+mod common;
+
+use luxel::raster::gl_exact::{render, Frame, Mat4f};
+
+fn f32s(bytes: &[u8]) -> Vec<f32> {
+    bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
+}
+
+fn matrix(v: &serde_json::Value) -> Mat4f {
+    std::array::from_fn(|r| std::array::from_fn(|c| v[r][c].as_f64().unwrap() as f32))
+}
+
+fn check(frame: &str, mesh: &str) {
+    let Some(dir) = common::shared("reference/gl") else { return };
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{frame}.json"))).unwrap()).unwrap();
+    let read = |suffix: &str| std::fs::read(dir.join(format!("{mesh}.{suffix}"))).unwrap();
+    let pos: Vec<[f32; 3]> = f32s(&read("pos.f32le.bin")).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let nrm: Vec<[f32; 3]> = f32s(&read("nrm.f32le.bin")).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let idx: Vec<[u32; 3]> = read("idx.u32le.bin").chunks_exact(12).map(|c| std::array::from_fn(|k| u32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]]))).collect();
+    let m = &json["matrices_float32"];
+    let light = &json["light_position_world_float32"];
+    let (w, h) = (json["width"].as_u64().unwrap() as u32, json["height"].as_u64().unwrap() as u32);
+    let got = render(&Frame {
+        positions: &pos,
+        normals: &nrm,
+        indices: &idx,
+        m: matrix(&m["M"]),
+        v: matrix(&m["V"]),
+        mvp: matrix(&m["MVP"]),
+        light: std::array::from_fn(|k| light[k].as_f64().unwrap() as f32),
+        width: w,
+        height: h,
+    });
+    let want: Vec<f32> = f32s(&std::fs::read(dir.join(format!("{frame}.rgba.f32le.bin"))).unwrap());
+    let (mut coverage_mismatch, mut worst, mut off_by_one, mut off_more, mut covered) = (0, 0f32, 0, 0, 0);
+    let q = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round_ties_even() as i32;
+    for (i, g) in got.iter().enumerate() {
+        let r = &want[4 * i..4 * i + 4];
+        if (g[3] > 0.0) != (r[3] > 0.0) {
+            coverage_mismatch += 1;
+            continue;
+        }
+        if r[3] == 0.0 {
+            continue;
+        }
+        covered += 1;
+        for c in 0..3 {
+            worst = worst.max((g[c] - r[c]).abs());
+            match (q(g[c]) - q(r[c])).abs() {
+                0 => {}
+                1 => off_by_one += 1,
+                _ => off_more += 1,
+            }
+        }
+    }
+    assert!(covered > 10_000, "{covered}");
+    assert_eq!(coverage_mismatch, 0, "{frame}: coverage differs from llvmpipe's on {coverage_mismatch} pixels");
+    assert!(worst < 1e-4, "{frame}: float output differs by up to {worst}");
+    assert_eq!(off_more, 0, "{frame}: 8-bit values off by more than one");
+    assert!(off_by_one as f64 <= 1e-4 * (w * h * 3) as f64, "{frame}: {off_by_one} 8-bit values off by one");
+}
+
+#[test]
+fn matches_llvmpipe_on_960_triangles() {
+    check("phong_uv960_512x512", "mesh_uv_S16_L32");
+}
+
+#[test]
+fn matches_llvmpipe_on_9800_triangles() {
+    check("phong_uv9800_512x512", "mesh_uv_S50_L100");
+}
