@@ -25,6 +25,7 @@
 //! | BRDFs: Lambert, normalised Phong and Blinn-Phong, GGX, glTF metallic-roughness, mirror, dielectric | [`materials::bsdf`] and one module each |
 //! | area lights and environment maps | [`lights::AreaLight`], [`lights::EnvironmentMap`] |
 //! | low-discrepancy sampling (Owen-scrambled Sobol) | [`sampling::Sampler`] |
+//! | the lecture's GLSL shader, rasterised exactly as OpenGL does | [`raster::gl_exact`] |
 //! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
 //! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |
