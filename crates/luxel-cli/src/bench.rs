@@ -33,11 +33,15 @@ enum BenchCommand {
         #[arg(long, default_value_t = 2_000_000)]
         incoherent: usize,
     },
-    /// Write the benchmark mesh: a displaced geodesic sphere of about N triangles.
+    /// Write a benchmark mesh: a displaced geodesic sphere of about N
+    /// triangles, or with --uv-sphere the UV sphere of ../shared/reference/gl.
     Mesh {
         /// About how many triangles (exactly 20·f² for the nearest f).
-        #[arg(long)]
-        triangles: usize,
+        #[arg(long, required_unless_present = "uv_sphere")]
+        triangles: Option<usize>,
+        /// The unit UV sphere with this many stacks (and twice as many slices).
+        #[arg(long, conflicts_with = "triangles")]
+        uv_sphere: Option<u32>,
         /// Output PLY file.
         #[arg(short, long, default_value = "mesh.ply")]
         output: PathBuf,
@@ -53,15 +57,18 @@ enum BenchCommand {
 
 pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     match &args.what {
-        BenchCommand::Mesh { triangles, output } => {
+        BenchCommand::Mesh { triangles, uv_sphere, output } => {
             if !output.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply")) {
                 return Err(Failure::Input(format!("error: {}: the benchmark mesh is written as .ply", output.display())));
             }
-            if *triangles == 0 || *triangles > 200_000_000 {
-                return Err(Failure::Input(format!("error: --triangles must be between 1 and 200000000, got {triangles}")));
-            }
+            let mesh = match (triangles, uv_sphere) {
+                (_, Some(s)) if !(2..=10_000).contains(s) => return Err(Failure::Input(format!("error: --uv-sphere must be between 2 and 10000 stacks, got {s}"))),
+                (_, Some(s)) => luxel::geometry::uv_sphere::uv_sphere(*s),
+                (Some(t), None) if *t == 0 || *t > 200_000_000 => return Err(Failure::Input(format!("error: --triangles must be between 1 and 200000000, got {t}"))),
+                (Some(t), None) => geodesic::displaced_sphere(*t),
+                (None, None) => return Err(Failure::Input("error: give --triangles N or --uv-sphere STACKS".into())),
+            };
             check_folder(output)?;
-            let mesh = geodesic::displaced_sphere(*triangles);
             let bytes = import::ply::to_binary(&mesh);
             write_atomically(output, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string())).map_err(|e| Failure::Run(e.to_string()))?;
             eprintln!("{}: {} triangles, {} vertices → {}", mesh.name, mesh.triangles.len(), mesh.positions.len(), output.display());

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 
 /// Luxel: the Phong reflection model and its lights, exact and fast.
 #[derive(Parser)]
-#[command(name = "luxel", version, about, long_about = None)]
+#[command(name = "luxel", version, about = "Luxel: the lighting models of a first graphics course (Phong, Blinn-Phong, Whitted, path tracing), exact and fast", long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

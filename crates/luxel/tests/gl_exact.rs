@@ -74,3 +74,16 @@ fn matches_llvmpipe_on_960_triangles() {
 fn matches_llvmpipe_on_9800_triangles() {
     check("phong_uv9800_512x512", "mesh_uv_S50_L100");
 }
+
+#[test]
+fn uv_sphere_recipe_reproduces_the_shared_buffers_bit_for_bit() {
+    let Some(dir) = common::shared("reference/gl") else { return };
+    for (stacks, name) in [(16, "mesh_uv_S16_L32"), (50, "mesh_uv_S50_L100")] {
+        let mesh = luxel::geometry::uv_sphere::uv_sphere(stacks);
+        let pos: Vec<u8> = mesh.positions.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
+        let idx: Vec<u8> = mesh.triangles.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
+        assert!(pos == std::fs::read(dir.join(format!("{name}.pos.f32le.bin"))).unwrap(), "{name}: positions differ");
+        assert!(pos == std::fs::read(dir.join(format!("{name}.nrm.f32le.bin"))).unwrap(), "{name}: normals differ");
+        assert!(idx == std::fs::read(dir.join(format!("{name}.idx.u32le.bin"))).unwrap(), "{name}: indices differ");
+    }
+}

@@ -10,6 +10,7 @@ mod aabb;
 pub mod bvh;
 mod cuboid;
 pub mod geodesic;
+pub mod uv_sphere;
 mod mesh;
 mod object;
 mod plane;
