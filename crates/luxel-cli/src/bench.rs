@@ -46,6 +46,23 @@ enum BenchCommand {
         #[arg(short, long, default_value = "mesh.ply")]
         output: PathBuf,
     },
+    /// Frames per second of the lecture's GLSL shader through the
+    /// OpenGL-exact rasteriser (vertex stage, rasterisation, shading and the
+    /// resolve into RGBA8; no file writing), the camera of ../shared/reference/gl
+    /// scaled to the mesh.
+    Raster {
+        /// A model file (.obj, .ply, .gltf, .glb).
+        mesh: PathBuf,
+        /// Resolution, WIDTHxHEIGHT.
+        #[arg(long, default_value = "1920x1080", value_parser = parse_res)]
+        res: (u32, u32),
+        /// Frames to time.
+        #[arg(long, default_value_t = 20)]
+        frames: u32,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Samples per second of a whole render.
     Render {
         /// Scene or model file; the built-in scene when omitted.
@@ -75,6 +92,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             Ok(())
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
+        BenchCommand::Raster { mesh, res, frames, threads } => raster(mesh, *res, *frames, *threads),
         BenchCommand::Render { scene, overrides } => {
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
@@ -133,5 +151,75 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
             );
         }
     });
+    Ok(())
+}
+
+fn parse_res(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT, e.g. 1920x1080"))?;
+    let n = |v: &str| v.parse::<u32>().ok().filter(|&x| (1..=16384).contains(&x)).ok_or_else(|| format!("`{v}` is not a size from 1 to 16384"));
+    Ok((n(w)?, n(h)?))
+}
+
+fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Option<usize>) -> Result<(), Failure> {
+    use luxel::raster::gl_exact::{look_at, mul, perspective, render, to_rgba8, Frame};
+    if threads == Some(0) || frames == 0 {
+        return Err(Failure::Input("error: --threads and --frames must be at least 1".into()));
+    }
+    let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
+    let (mut positions, mut normals, mut indices) = (Vec::new(), Vec::new(), Vec::new());
+    for part in &model.parts {
+        let base = positions.len() as u32;
+        positions.extend_from_slice(&part.mesh.positions);
+        if part.mesh.normals.len() == part.mesh.positions.len() {
+            normals.extend_from_slice(&part.mesh.normals);
+        } else {
+            // No vertex normals: area-weighted ones.
+            let mut acc = vec![[0f32; 3]; part.mesh.positions.len()];
+            for t in &part.mesh.triangles {
+                let p = t.map(|i| part.mesh.positions[i as usize]);
+                let (u, v) = ([p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]], [p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]]);
+                let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+                for &i in t {
+                    for k in 0..3 {
+                        acc[i as usize][k] += n[k];
+                    }
+                }
+            }
+            normals.extend(acc);
+        }
+        indices.extend(part.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+    let b = positions.iter().fold(luxel::geometry::Aabb::EMPTY, |b, p| b.with_point(*p));
+    let c = b.centroid();
+    let r = positions.iter().map(|p| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt()).fold(1e-6f32, f32::max);
+    // The reference frame's set-up (unit sphere, eye (2, 1.5, 1.5), light (−1, 4, 4)), scaled.
+    let eye = [c[0] + 2.0 * r, c[1] + 1.5 * r, c[2] + 1.5 * r];
+    let light = [c[0] - r, c[1] + 4.0 * r, c[2] + 4.0 * r];
+    let v = look_at(eye, c, [0.0, 1.0, 0.0]);
+    let p = perspective(45.0, w as f32 / h as f32, 0.1 * r, 100.0 * r);
+    let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), light, width: w, height: h };
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| Failure::Run(e.to_string()))?;
+    let (fps, covered) = pool.install(|| {
+        let warm = to_rgba8(&render(&frame));
+        let covered = warm.chunks_exact(4).filter(|p| p[3] > 0).count();
+        let start = Instant::now();
+        for _ in 0..frames {
+            std::hint::black_box(to_rgba8(&render(&frame)));
+        }
+        (f64::from(frames) / start.elapsed().as_secs_f64(), covered)
+    });
+    println!(
+        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s); {covered} pixels covered",
+        path.display(),
+        indices.len(),
+        1000.0 / fps,
+        fps * indices.len() as f64 / 1e6,
+        pool.current_num_threads()
+    );
     Ok(())
 }

@@ -95,3 +95,17 @@ fn bench_rays_and_render_report_their_figures() {
         assert_eq!(output(luxel().current_dir(&dir).args(&args)).0, Some(2), "{args:?}");
     }
 }
+
+#[test]
+fn bench_raster_covers_what_llvmpipe_covers() {
+    let dir = temp_dir("models-raster");
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--uv-sphere", "16", "-o", "uv.ply"]));
+    assert_eq!(code, Some(0), "{err}");
+    let (code, out, err) = output(luxel().current_dir(&dir).args(["bench", "raster", "uv.ply", "--res", "512x512", "--frames", "2"]));
+    assert_eq!(code, Some(0), "{err}");
+    // The reference frame (../shared/reference/gl/phong_uv960_512x512.json) covers 158,529 pixels.
+    assert!(out.contains("960 triangles at 512×512") && out.contains("frames/s") && out.contains("158529 pixels covered"), "{out}");
+    for args in [vec!["bench", "raster", "uv.ply", "--res", "0x5"], vec!["bench", "raster", "uv.ply", "--frames", "0"], vec!["bench", "mesh", "--uv-sphere", "1", "-o", "a.ply"]] {
+        assert_eq!(output(luxel().current_dir(&dir).args(&args)).0, Some(2), "{args:?}");
+    }
+}

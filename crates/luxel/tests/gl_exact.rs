@@ -87,3 +87,33 @@ fn uv_sphere_recipe_reproduces_the_shared_buffers_bit_for_bit() {
         assert!(idx == std::fs::read(dir.join(format!("{name}.idx.u32le.bin"))).unwrap(), "{name}: indices differ");
     }
 }
+
+#[test]
+fn frames_do_not_depend_on_threads_and_helpers_match_the_shared_matrices() {
+    let Some(dir) = common::shared("reference/gl") else { return };
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("phong_uv960_512x512.json")).unwrap()).unwrap();
+    // look_at and perspective give the matrices the reference used.
+    let v = luxel::raster::gl_exact::look_at([2.0, 1.5, 1.5], [0.0; 3], [0.0, 1.0, 0.0]);
+    let p = luxel::raster::gl_exact::perspective(45.0, 1.0, 0.1, 100.0);
+    let (vr, pr) = (matrix(&json["matrices_float32"]["V"]), matrix(&json["matrices_float32"]["P"]));
+    for r in 0..4 {
+        for c in 0..4 {
+            assert!((v[r][c] - vr[r][c]).abs() < 1e-6 && (p[r][c] - pr[r][c]).abs() < 1e-6, "V or P differs at [{r}][{c}]");
+        }
+    }
+    let mesh = luxel::geometry::uv_sphere::uv_sphere(16);
+    let frame = Frame {
+        positions: &mesh.positions,
+        normals: &mesh.normals,
+        indices: &mesh.triangles,
+        m: matrix(&json["matrices_float32"]["M"]),
+        v: vr,
+        mvp: matrix(&json["matrices_float32"]["MVP"]),
+        light: [-1.0, 4.0, 4.0],
+        width: 200,
+        height: 120,
+    };
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| render(&frame));
+    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| render(&frame));
+    assert!(one == two);
+}
