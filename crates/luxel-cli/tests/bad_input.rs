@@ -165,6 +165,20 @@ fn mirrors_glass_and_textures() {
 }
 
 #[test]
+fn path_tracing_keys() {
+    let m = |extra: &str| GOOD.replace("diffuse = [0, 1, 1]", &format!("diffuse = [0, 1, 1]\n{extra}"));
+    refuse("model", "test.toml", &m("model = \"ggxx\""), &["`model` of [materials.teal] cannot be \"ggxx\"", "did you mean \"ggx\"?"]);
+    refuse("roughness", "test.toml", &m("model = \"ggx\"\nroughness = 2"), &["`roughness` of [materials.teal] must be in [0, 1], got 2"]);
+    refuse("metallic", "test.toml", &m("model = \"gltf\"\nmetallic = -0.5"), &["`metallic` of [materials.teal] must be in [0, 1]"]);
+    refuse("sampler", "test.toml", &GOOD.replace("width = 8", "width = 8\nsampler = \"halton\""), &["`sampler` of [render] cannot be \"halton\""]);
+    refuse("rr-depth", "test.toml", &GOOD.replace("width = 8", "width = 8\nrr_depth = 0"), &["`rr_depth` of [render] must be between 1 and 1024"]);
+    let env = |extra: &str| format!("{GOOD}\n[[lights]]\ntype = \"environment\"\n{extra}");
+    refuse("env-missing", "test.toml", &env("file = \"sky.exr\""), &["lights[1] (environment)", "sky.exr", "equirectangular"]);
+    refuse("env-no-file", "test.toml", &env(""), &["lights[1] (environment) needs `file`"]);
+    refuse("env-key", "test.toml", &env("file = \"sky.exr\"\nrotation = 90"), &["unknown key `rotation`", "the keys of lights[1] (environment) are:", "rotate"]);
+}
+
+#[test]
 fn several_errors_are_all_reported() {
     let scene = GOOD.replace("radius = 1", "radius = -2").replace("material = \"teal\"", "material = \"nope\"");
     refuse("several", "test.toml", &scene, &["test.toml:9:10:", "test.toml:10:12:"]);
