@@ -205,7 +205,11 @@ pub fn lecture_frag(normal: [f64; 3], eye: [f64; 3], light: [f64; 3]) -> [f32; 4
     let nl = dot(n, [-l[0], -l[1], -l[2]]);
     let r = [-l[0] - 2.0 * nl * n[0], -l[1] - 2.0 * nl * n[1], -l[2] - 2.0 * nl * n[2]];
     let cos_alpha = dot(e, r).clamp(0.0, 1.0);
-    let s = cos_alpha.powf(64.0);
+    // pow(cosα, 64) by six squarings (exact to f64 rounding, unlike llvmpipe's approximation).
+    let mut s = cos_alpha;
+    for _ in 0..6 {
+        s *= s;
+    }
     [(0.2 + 0.7 * s) as f32, (0.2 + cos_theta + 0.7 * s) as f32, (0.2 + cos_theta + 0.7 * s) as f32, (1.0 + cos_theta + s) as f32]
 }
 
