@@ -4,7 +4,6 @@
 mod common;
 
 use common::*;
-use std::path::PathBuf;
 use std::process::Command;
 
 #[test]
@@ -54,19 +53,8 @@ fn components_are_written_as_linear_exr() {
     let mut names: Vec<String> = std::fs::read_dir(dir.join("parts")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     names.sort();
     assert_eq!(names, ["albedo.exr", "ambient.exr", "background.exr", "depth.exr", "diffuse.exr", "emission.exr", "light-1-sun.exr", "light-2-bulb.exr", "light-3-spot.exr", "normal.exr", "specular.exr"]);
-    let read = |p: PathBuf| {
-        exr::prelude::read_first_rgba_layer_from_file(
-            p,
-            |res, _| vec![[0f32; 3]; res.width() * res.height()],
-            |px: &mut Vec<[f32; 3]>, pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * 40 + pos.x()] = [r, g, b],
-        )
-        .unwrap()
-        .layer_data
-        .channel_data
-        .pixels
-    };
-    let picture = read(dir.join("p.exr"));
-    let parts: Vec<Vec<[f32; 3]>> = ["emission", "ambient", "diffuse", "specular", "background"].iter().map(|n| read(dir.join("parts").join(format!("{n}.exr")))).collect();
+    let picture = read_exr(&dir.join("p.exr"));
+    let parts: Vec<Vec<[f32; 3]>> = ["emission", "ambient", "diffuse", "specular", "background"].iter().map(|n| read_exr(&dir.join("parts").join(format!("{n}.exr")))).collect();
     for (i, px) in picture.iter().enumerate() {
         for c in 0..3 {
             let sum: f32 = parts.iter().map(|p| p[i][c]).sum();

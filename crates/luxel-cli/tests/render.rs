@@ -76,20 +76,9 @@ fn png_exr_and_pfm_hold_the_same_render() {
     assert_eq!((w, h), (24, 16));
     // Row 0 of the PFM (after flipping) is the top: the background.
     assert_eq!(pfm[0], [0.1, 0.2, 0.3]);
-    let exr = exr::prelude::read_first_rgba_layer_from_file(
-        dir.join("a.exr"),
-        |res, _| vec![[0f32; 3]; res.width() * res.height()],
-        move |px: &mut Vec<[f32; 3]>, pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * 24 + pos.x()] = [r, g, b],
-    )
-    .unwrap();
-    assert_eq!(exr.layer_data.channel_data.pixels, pfm, "EXR and PFM must hold the same linear values");
-    let half = exr::prelude::read_first_rgba_layer_from_file(
-        dir.join("h.exr"),
-        |res, _| vec![[0f32; 3]; res.width() * res.height()],
-        move |px: &mut Vec<[f32; 3]>, pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * 24 + pos.x()] = [r, g, b],
-    )
-    .unwrap();
-    for (a, b) in half.layer_data.channel_data.pixels.iter().zip(&pfm) {
+    assert_eq!(read_exr(&dir.join("a.exr")), pfm, "EXR and PFM must hold the same linear values");
+    let half = read_exr(&dir.join("h.exr"));
+    for (a, b) in half.iter().zip(&pfm) {
         for c in 0..3 {
             assert!((a[c] - b[c]).abs() <= b[c].abs() * 1e-3 + 1e-4, "half {a:?} vs float {b:?}");
         }

@@ -41,13 +41,7 @@ material = "sphere"
 /// The reference image, top row first.
 fn reference(name: &str) -> Option<Vec<[f32; 3]>> {
     let path = common::shared(&format!("testdata/reference/mitsuba/ad_integrators/{name}"))?;
-    let img = exr::prelude::read_first_rgba_layer_from_file(
-        path,
-        |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
-        |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * *w + pos.x()] = [r, g, b],
-    )
-    .unwrap();
-    Some(img.layer_data.channel_data.pixels.1)
+    Some(common::read_exr(&path))
 }
 
 /// Mean relative error and the fraction of values off by more than 20 %.
@@ -100,20 +94,6 @@ fn directly_visible_area_light() {
 fn diffuse_albedo_under_a_constant_environment() {
     let toml = format!("{SETUP}{PLANE_AND_SPHERE}[materials.plane]\ndiffuse = 0.5\nspecular = 0\n[[lights]]\ntype = \"ambient\"\nintensity = 1\n");
     check("test_diffuse_albedo_image_primal_ref.exr", &toml, 0.01);
-}
-
-/// An EXR as (width, RGB pixels top row first).
-fn read_exr(path: std::path::PathBuf) -> Vec<[f32; 3]> {
-    exr::prelude::read_first_rgba_layer_from_file(
-        path,
-        |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
-        |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * *w + pos.x()] = [r, g, b],
-    )
-    .unwrap()
-    .layer_data
-    .channel_data
-    .pixels
-    .1
 }
 
 /// The complementary error function (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7).
@@ -173,7 +153,7 @@ fn floating_sphere_passes_mitsubas_z_test() {
     );
     let scene = common::scene(&toml);
     let film = common::render_with(&scene, None);
-    let (reference, variance) = (read_exr(mean_path), read_exr(var_path));
+    let (reference, variance) = (common::read_exr(&mean_path), common::read_exr(&var_path));
     let n = reference.len() * 3;
     let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / n as f64);
     let mut accepted = 0;

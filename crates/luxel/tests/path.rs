@@ -185,18 +185,8 @@ fn closed_room_of_emitting_walls_converges_to_le_over_one_minus_kd() {
 #[test]
 fn cornell_box_mean_radiance_within_one_percent_of_mitsuba() {
     let Some(reference) = common::shared("reference/cornell/reference-4096spp-box.exr") else { return };
-    let img = exr::prelude::read_first_rgba_layer_from_file(
-        reference,
-        |res, _| (res.width() * res.height(), [0f64; 3]),
-        |(_, sum): &mut (usize, [f64; 3]), _pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-            sum[0] += f64::from(r);
-            sum[1] += f64::from(g);
-            sum[2] += f64::from(b);
-        },
-    )
-    .unwrap();
-    let (n, sum) = img.layer_data.channel_data.pixels;
-    let want = sum.map(|s| s / n as f64);
+    let pixels = common::read_exr(&reference);
+    let want: [f64; 3] = std::array::from_fn(|c| pixels.iter().map(|p| f64::from(p[c])).sum::<f64>() / pixels.len() as f64);
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
     let mut scene = luxel::scene::load(&path).unwrap();
     // The mean over the image is resolution-independent: 128² at 64 spp.

@@ -46,3 +46,18 @@ pub fn read_pfm(path: &Path) -> (usize, usize, Vec<[f32; 3]>) {
     rows.reverse(); // PFM runs bottom to top
     (w, h, rows.concat())
 }
+
+/// The RGB pixels of an EXR file, top row first (read with the `exr` crate,
+/// independently of Luxel's own loaders).
+pub fn read_exr(path: &std::path::Path) -> Vec<[f32; 3]> {
+    exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
+        |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * *w + pos.x()] = [r, g, b],
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    .layer_data
+    .channel_data
+    .pixels
+    .1
+}
