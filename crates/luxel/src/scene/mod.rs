@@ -28,6 +28,27 @@ use crate::lights::{Light, LightKind};
 use crate::materials::Material;
 use crate::math::{surface_epsilon, Ray, Vec3};
 
+/// A shadow ray's origin: `p` moved off its surface (geometric normal
+/// `normal`) to the side the ray leaves toward (`l`), so it cannot hit the
+/// surface it starts on.
+#[inline]
+fn leave_surface(p: Vec3, normal: Vec3, l: Vec3) -> Vec3 {
+    p + normal * (surface_epsilon(p) * normal.dot(l).signum())
+}
+
+/// The `t_max` that stops a ray from `origin` along `l` just short of the
+/// point `distance` from `from` (the un-offset start): measured from where
+/// the ray really starts, so the target surface itself never blocks.
+#[inline]
+fn short_of(from: Vec3, origin: Vec3, l: Vec3, distance: f64) -> f64 {
+    if distance.is_finite() {
+        let target = from + l * distance;
+        (target - origin).dot(l) - surface_epsilon(target)
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Which integrator computes the light reaching the eye.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum IntegratorKind {
@@ -280,17 +301,9 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn occluder(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64) -> Option<usize> {
-        let eps = surface_epsilon(from);
-        // Leave the surface on the side the light is on, and stop just short
-        // of the target, measured from where the ray really starts.
-        let origin = from + normal * (eps * normal.dot(l).signum());
+        let origin = leave_surface(from, normal, l);
         let ray = Ray::new(origin, l);
-        let t_max = if distance.is_finite() {
-            let target = from + l * distance;
-            (target - origin).dot(l) - surface_epsilon(target)
-        } else {
-            f64::INFINITY
-        };
+        let t_max = short_of(from, origin, l, distance);
         let n_tri = self.meshes.triangles.len() as u32;
         let frame = RayFrame::new(&ray);
         let hit = self.bvh.any(&ray, 0.0, t_max, |id| {
@@ -317,18 +330,17 @@ impl Scene {
     pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, rays: &mut crate::integrators::RayCount) -> (Option<usize>, Color) {
         let mut first = None;
         let mut through = Color::ONE;
-        let mut origin = from + normal * (surface_epsilon(from) * normal.dot(l).signum());
-        let target = from + l * distance;
+        let mut origin = leave_surface(from, normal, l);
         for _ in 0..32 {
             rays.shadow += 1;
-            let t_max = if distance.is_finite() { (target - origin).dot(l) - surface_epsilon(target) } else { f64::INFINITY };
+            let t_max = short_of(from, origin, l, distance);
             let Some(hit) = self.intersect(&Ray::new(origin, l), 0.0, t_max) else { return (first, through) };
             first.get_or_insert(hit.object);
             through *= self.materials[self.objects[hit.object].material].transmission;
             if through == Color::ZERO {
                 return (first, Color::ZERO);
             }
-            origin = hit.point + hit.normal * (surface_epsilon(hit.point) * hit.normal.dot(l).signum());
+            origin = leave_surface(hit.point, hit.normal, l);
         }
         (first, Color::ZERO)
     }
