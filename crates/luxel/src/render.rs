@@ -83,16 +83,22 @@ pub fn sample_position(scene: &Scene, x: u32, y: u32, s: u32) -> (f64, f64) {
     (cx + dx, cy + dy)
 }
 
+/// The radiance of sample `s` of pixel (x, y), taken at film point `at`:
+/// its camera ray through the scene's integrator, with that sample's sampler.
+#[inline]
+fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> Color {
+    let ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height);
+    let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
+    radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
+}
+
 /// The value of pixel (x, y): the mean of its samples' radiance.
 #[must_use]
 pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color {
-    let (w, h) = (scene.render.width, scene.render.height);
     let spp = scene.render.spp.max(1);
     let mut sum = Color::ZERO;
     for s in 0..spp {
-        let (fx, fy) = sample_position(scene, x, y, s);
-        let mut rng = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-        sum += radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays, &mut rng);
+        sum += sample_radiance(scene, x, y, s, sample_position(scene, x, y, s), rays);
     }
     sum / f64::from(spp)
 }
@@ -198,9 +204,7 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
                 let pattern = pixel_pattern(scene.render.seed, x, y);
                 let (u, v) = if s == 0 { (0.5, 0.5) } else { (hash_float(s, pattern), hash_float(s, pattern ^ 0x5bd1_e995)) };
                 let (dx, dy) = scene.render.filter.offset(u, v);
-                let (fx, fy) = (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy);
-                let mut rng = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-                let c = radiance(scene.render.integrator, scene, &scene.camera.ray(fx, fy, w, h), rays, &mut rng);
+                let c = sample_radiance(scene, x, y, s, (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy), rays);
                 let l = luminance(c);
                 *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
             }

@@ -442,17 +442,8 @@ impl Reader<'_> {
         };
         let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), lights: Vec::new(), warnings: Vec::new(), textures };
         if let Some(n) = top.get("objects") {
-            // Lists are read by `list`; objects may expand to several (a mesh file).
-            let items: Vec<Node> = match &n.value {
-                Value::Array(items) => items.clone(),
-                _ => {
-                    self.list(n, "objects", |_, _, _| None::<()>);
-                    Vec::new()
-                }
-            };
-            for (i, item) in items.iter().enumerate() {
-                self.object(item, i, base, &mut out);
-            }
+            // One entry may add several objects (a mesh file's parts) to `out`.
+            self.list(n, "objects", |r, item, i| r.object(item, i, base, &mut out));
         }
         lights.append(&mut out.lights);
         let mut scene = Scene::new(file.to_string(), render?, camera?, out.materials, out.objects, lights, out.meshes);
