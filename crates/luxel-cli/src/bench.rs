@@ -161,7 +161,7 @@ fn parse_res(s: &str) -> Result<(u32, u32), String> {
 }
 
 fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Option<usize>) -> Result<(), Failure> {
-    use luxel::raster::gl_exact::{look_at, mul, perspective, render, to_rgba8, Frame};
+    use luxel::raster::gl_exact::{look_at, mul, perspective, Frame, GlExact};
     if threads == Some(0) || frames == 0 {
         return Err(Failure::Input("error: --threads and --frames must be at least 1".into()));
     }
@@ -205,11 +205,14 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
     }
     let pool = builder.build().map_err(|e| Failure::Run(e.to_string()))?;
     let (fps, covered) = pool.install(|| {
-        let warm = to_rgba8(&render(&frame));
-        let covered = warm.chunks_exact(4).filter(|p| p[3] > 0).count();
+        let mut pipeline = GlExact::new();
+        let mut image = vec![[0u8; 4]; w as usize * h as usize];
+        pipeline.draw(&frame, &mut image);
+        let covered = image.iter().filter(|p| p[3] > 0).count();
         let start = Instant::now();
         for _ in 0..frames {
-            std::hint::black_box(to_rgba8(&render(&frame)));
+            pipeline.draw(&frame, &mut image);
+            std::hint::black_box(&image);
         }
         (f64::from(frames) / start.elapsed().as_secs_f64(), covered)
     });

@@ -18,6 +18,10 @@
 //! centre from the unsnapped window coordinates, corrected by 1/w, and the
 //! fragment shader runs in `f64`.
 
+use super::setup::{Cull, ScreenVertex};
+use super::tiles::{FragmentShader, Fragments, Lanes, Pixel, Rasterizer, Target, LANES};
+use rayon::prelude::*;
+
 /// Column vectors, row-major storage: `m[row][col]`.
 pub type Mat4f = [[f32; 4]; 4];
 
@@ -43,174 +47,156 @@ pub struct Frame<'a> {
     pub height: u32,
 }
 
+/// The vertex shader's outputs: camera-space `Normal` and `EyeDirection`
+/// (`LightDirection` is `LightPosition_cameraspace + EyeDirection`, so it
+/// interpolates to the light plus the interpolated eye direction).
+#[derive(Clone, Copy, Debug, Default)]
+struct Varyings {
+    normal: [f32; 3],
+    eye: [f32; 3],
+}
+
+/// The lecture's pipeline with its buffers, reused from frame to frame.
+#[derive(Default)]
+pub struct GlExact {
+    raster: Rasterizer,
+    screen: Vec<ScreenVertex>,
+    varyings: Vec<Varyings>,
+}
+
+impl GlExact {
+    /// An empty pipeline.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Draws `f` into `image` (top row first, cleared to transparent black).
+    ///
+    /// # Panics
+    /// When `image` is not `width × height` pixels.
+    pub fn draw<P: Pixel>(&mut self, f: &Frame<'_>, image: &mut [P]) {
+        let col = |c: usize| [f.mvp[0][c], f.mvp[1][c], f.mvp[2][c], f.mvp[3][c]];
+        let (c0, c1, c2, c3) = (col(0), col(1), col(2), col(3));
+        let mv = mul(&f.v, &f.m);
+        let transform = |m: &Mat4f, p: [f32; 3], w: f32| -> [f32; 3] { std::array::from_fn(|r| ((m[r][0] * p[0] + m[r][1] * p[1]) + m[r][2] * p[2]) + m[r][3] * w) };
+        let light = transform(&f.v, f.light, 1.0);
+        let n = f.positions.len();
+        self.screen.resize(n, ScreenVertex::default());
+        self.varyings.resize(n, Varyings::default());
+        // Vertex stage.
+        self.screen.par_chunks_mut(4096).zip(self.varyings.par_chunks_mut(4096)).enumerate().for_each(|(chunk, (screen, varyings))| {
+            for (k, (s, v)) in screen.iter_mut().zip(varyings.iter_mut()).enumerate() {
+                let i = chunk * 4096 + k;
+                let (p, nm) = (f.positions[i], f.normals[i]);
+                let clip: [f32; 4] = std::array::from_fn(|k| ((c0[k] * p[0] + c1[k] * p[1]) + c2[k] * p[2]) + c3[k]);
+                *s = ScreenVertex::new(clip, f.width, f.height);
+                let pc = transform(&mv, p, 1.0);
+                *v = Varyings { normal: transform(&mv, nm, 0.0), eye: [-pc[0], -pc[1], -pc[2]] };
+            }
+        });
+        let target = Target { width: f.width, height: f.height, cull: Cull::Back, samples: 1, background: [0.0; 4] };
+        let shader = LectureShader { varyings: &self.varyings, light };
+        self.raster.draw(&self.screen, f.indices, &target, &shader, image);
+    }
+}
+
 /// One shaded frame: RGBA per pixel, top row first, alpha 0 where nothing
 /// was drawn (the lecture's alpha is 1 + cosθ + cosα⁶⁴ elsewhere).
 #[must_use]
 pub fn render(f: &Frame<'_>) -> Vec<[f32; 4]> {
-    let (w, h) = (f.width as usize, f.height as usize);
-    let mut color = vec![[0f32; 4]; w * h];
-    // Vertex stage.
-    let col = |c: usize| [f.mvp[0][c], f.mvp[1][c], f.mvp[2][c], f.mvp[3][c]];
-    let (c0, c1, c2, c3) = (col(0), col(1), col(2), col(3));
-    let (hw, hh) = (f.width as f32 / 2.0, f.height as f32 / 2.0);
-    let mul = |m: &Mat4f, p: [f64; 4]| -> [f64; 4] {
-        let mut o = [0.0; 4];
-        for (r, out) in o.iter_mut().enumerate() {
-            *out = (0..4).map(|c| f64::from(m[r][c]) * p[c]).sum();
+    let mut image = vec![[0f32; 4]; f.width as usize * f.height as usize];
+    GlExact::new().draw(f, &mut image);
+    image
+}
+
+/// lecture.frag over groups of fragments, lane by lane.
+struct LectureShader<'a> {
+    varyings: &'a [Varyings],
+    light: [f32; 3],
+}
+
+impl FragmentShader for LectureShader<'_> {
+    #[inline]
+    fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
+        // Gather the interpolated varyings into lanes (structure of arrays).
+        let mut v = [[0f32; LANES]; 6];
+        for lane in 0..f.len {
+            let [a, b, c] = f.vertices[lane].map(|i| &self.varyings[i as usize]);
+            let (wa, wb, wc) = (f.weights[0][lane], f.weights[1][lane], f.weights[2][lane]);
+            for k in 0..3 {
+                v[k][lane] = wa * a.normal[k] + wb * b.normal[k] + wc * c.normal[k];
+                v[3 + k][lane] = wa * a.eye[k] + wb * b.eye[k] + wc * c.eye[k];
+            }
+        }
+        let [nx, ny, nz, ex, ey, ez] = v;
+        *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], self.light);
+    }
+}
+
+
+/// lecture.frag on [`LANES`] fragments at once, every step a loop over the
+/// lanes (which the compiler turns into SIMD): the same operations, in the
+/// same order, as [`lecture_frag_f32`].
+#[inline]
+fn lecture_frag_lanes(normal: [Lanes; 3], eye: [Lanes; 3], light: [f32; 3]) -> [Lanes; 4] {
+    #[inline(always)]
+    fn norm(v: [Lanes; 3]) -> [Lanes; 3] {
+        let mut o = v;
+        for i in 0..LANES {
+            let s = 1.0 / (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt();
+            o[0][i] = v[0][i] * s;
+            o[1][i] = v[1][i] * s;
+            o[2][i] = v[2][i] * s;
         }
         o
-    };
-    let mv = {
-        let mut o = [[0f32; 4]; 4];
-        for r in 0..4 {
-            for c in 0..4 {
-                o[r][c] = ((0..4).map(|k| f64::from(f.v[r][k]) * f64::from(f.m[k][c])).sum::<f64>()) as f32;
-            }
-        }
-        o
-    };
-    let light_cam = mul(&f.v, [f64::from(f.light[0]), f64::from(f.light[1]), f64::from(f.light[2]), 1.0]);
-    let verts: Vec<V> = f
-        .positions
-        .iter()
-        .zip(f.normals)
-        .map(|(p, n)| {
-            let clip: [f32; 4] = std::array::from_fn(|k| ((c0[k] * p[0] + c1[k] * p[1]) + c2[k] * p[2]) + c3[k]);
-            let rw = 1.0 / clip[3];
-            let ndc = [clip[0] * rw, clip[1] * rw];
-            let win = [ndc[0].mul_add(hw, hw), ndc[1].mul_add(hh, hh)];
-            let fixed = [((win[0] - 0.5) * 256.0).round_ties_even() as i64, ((win[1] - 0.5) * 256.0).round_ties_even() as i64];
-            let pc = mul(&mv, [f64::from(p[0]), f64::from(p[1]), f64::from(p[2]), 1.0]);
-            let nc = mul(&mv, [f64::from(n[0]), f64::from(n[1]), f64::from(n[2]), 0.0]);
-            let eye = [-pc[0], -pc[1], -pc[2]];
-            V {
-                fixed,
-                win: [f64::from(win[0]), f64::from(win[1])],
-                rw: f64::from(rw),
-                z: f64::from(clip[2] * rw),
-                normal: [nc[0], nc[1], nc[2]],
-                eye,
-                light: [light_cam[0] + eye[0], light_cam[1] + eye[1], light_cam[2] + eye[2]],
-            }
-        })
-        .collect();
-    // Bin triangles into bands of rows, then rasterise the bands in parallel:
-    // each pixel is written by the one band that owns its row, in triangle
-    // order, so the image does not depend on the thread count.
-    const BAND: i64 = 16;
-    let bands = (h as i64 + BAND - 1) / BAND;
-    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands as usize];
-    for (t, tri) in f.indices.iter().enumerate() {
-        let ys = tri.map(|i| verts[i as usize].fixed[1]);
-        let (lo, hi) = (ys.iter().min().copied().unwrap_or(0), ys.iter().max().copied().unwrap_or(0));
-        let (b0, b1) = (((lo + 255).div_euclid(256)).div_euclid(BAND).max(0), (hi.div_euclid(256)).div_euclid(BAND).min(bands - 1));
-        for b in b0..=b1 {
-            bins[b as usize].push(t as u32);
+    }
+    let mut l = eye;
+    for k in 0..3 {
+        for i in 0..LANES {
+            l[k][i] = light[k] + eye[k][i];
         }
     }
-    use rayon::prelude::*;
-    // Output rows are top first; band k covers GL rows [k·BAND, (k+1)·BAND).
-    let mut band_bufs: Vec<(Vec<[f32; 4]>, Vec<f64>)> = (0..bands).map(|k| {
-        let rows = (BAND.min(h as i64 - k * BAND)) as usize;
-        (vec![[0f32; 4]; rows * w], vec![f64::INFINITY; rows * w])
-    }).collect();
-    band_bufs.par_iter_mut().enumerate().for_each(|(k, (color, depth))| {
-        let (row0, rows) = (k as i64 * BAND, (color.len() / w) as i64);
-        for &t in &bins[k] {
-            let [a, b, c] = f.indices[t as usize].map(|i| &verts[i as usize]);
-            raster_triangle(a, b, c, w, row0, rows, color, depth);
+    let (n, l, e) = (norm(normal), norm(l), norm(eye));
+    let mut out = [[0f32; LANES]; 4];
+    for i in 0..LANES {
+        let d = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
+        let cos_theta = d.clamp(0.0, 1.0);
+        let nl = -d;
+        let r = [-l[0][i] - 2.0 * nl * n[0][i], -l[1][i] - 2.0 * nl * n[1][i], -l[2][i] - 2.0 * nl * n[2][i]];
+        let mut s = (e[0][i] * r[0] + e[1][i] * r[1] + e[2][i] * r[2]).clamp(0.0, 1.0);
+        for _ in 0..6 {
+            s *= s;
         }
-    });
-    for (k, (band, _)) in band_bufs.iter().enumerate() {
-        for (r, row) in band.chunks_exact(w).enumerate() {
-            let gl_row = k * BAND as usize + r;
-            let out = (h - 1 - gl_row) * w;
-            color[out..out + w].copy_from_slice(row);
-        }
+        out[0][i] = 0.2 + 0.7 * s;
+        out[1][i] = 0.2 + cos_theta + 0.7 * s;
+        out[2][i] = out[1][i];
+        out[3][i] = 1.0 + cos_theta + s;
     }
-    color
+    out
 }
 
-/// A vertex after the vertex stage.
-struct V {
-    fixed: [i64; 2],
-    win: [f64; 2],
-    rw: f64,
-    z: f64,
-    normal: [f64; 3],
-    eye: [f64; 3],
-    light: [f64; 3],
-}
-
-/// Rasterises one triangle into a band of GL rows `[row0, row0 + rows)`
-/// (buffers row-major, band row 0 = GL row `row0`).
-#[allow(clippy::too_many_arguments)]
-fn raster_triangle(a: &V, b: &V, c: &V, w: usize, row0: i64, rows: i64, color: &mut [[f32; 4]], depth: &mut [f64]) {
-    let e = |p: &V, q: &V, x: i64, y: i64| (q.fixed[0] - p.fixed[0]) * (y - p.fixed[1]) - (q.fixed[1] - p.fixed[1]) * (x - p.fixed[0]);
-    let area = e(a, b, c.fixed[0], c.fixed[1]);
-    if area <= 0 {
-        return;
-    }
-    // An edge owns the pixels on it when it is a left edge (going down)
-    // or a horizontal edge with the interior above (going right).
-    let owns = |p: &V, q: &V| {
-        let (dx, dy) = (q.fixed[0] - p.fixed[0], q.fixed[1] - p.fixed[1]);
-        dy < 0 || (dy == 0 && dx > 0)
-    };
-    let edges = [(a, b, owns(a, b)), (b, c, owns(b, c)), (c, a, owns(c, a))];
-    let lo_x = a.fixed[0].min(b.fixed[0]).min(c.fixed[0]);
-    let hi_x = a.fixed[0].max(b.fixed[0]).max(c.fixed[0]);
-    let lo_y = a.fixed[1].min(b.fixed[1]).min(c.fixed[1]);
-    let hi_y = a.fixed[1].max(b.fixed[1]).max(c.fixed[1]);
-    let (px0, px1) = ((lo_x + 255).div_euclid(256).max(0), hi_x.div_euclid(256).min(w as i64 - 1));
-    let (py0, py1) = ((lo_y + 255).div_euclid(256).max(row0), hi_y.div_euclid(256).min(row0 + rows - 1));
-    for py in py0..=py1 {
-        for px in px0..=px1 {
-            let (x, y) = (px * 256, py * 256);
-            if !edges.iter().all(|(p, q, own)| {
-                let v = e(p, q, x, y);
-                v > 0 || (v == 0 && *own)
-            }) {
-                continue;
-            }
-            // Screen-space barycentrics from the unsnapped window coordinates.
-            let (cx, cy) = (px as f64 + 0.5, py as f64 + 0.5);
-            let ew = |p: &V, q: &V| (q.win[0] - p.win[0]) * (cy - p.win[1]) - (q.win[1] - p.win[1]) * (cx - p.win[0]);
-            let total = ew(a, b) + ew(b, c) + ew(c, a);
-            let (la, lb, lc) = (ew(b, c) / total, ew(c, a) / total, ew(a, b) / total);
-            let z = la * a.z + lb * b.z + lc * c.z;
-            let idx = (py - row0) as usize * w + px as usize;
-            if !(z < depth[idx]) {
-                continue;
-            }
-            depth[idx] = z;
-            let (pa, pb, pc) = (la * a.rw, lb * b.rw, lc * c.rw);
-            let s = pa + pb + pc;
-            let lerp = |fa: &[f64; 3], fb: &[f64; 3], fc: &[f64; 3]| -> [f64; 3] { std::array::from_fn(|k| (pa * fa[k] + pb * fb[k] + pc * fc[k]) / s) };
-            color[idx] = lecture_frag(lerp(&a.normal, &b.normal, &c.normal), lerp(&a.eye, &b.eye, &c.eye), lerp(&a.light, &b.light, &c.light));
-        }
-    }
-}
-
-/// lecture.frag, in `f64`: RGBA.
+/// lecture.frag in `f32`, as a GPU runs it: RGBA.
+#[inline]
 #[must_use]
-pub fn lecture_frag(normal: [f64; 3], eye: [f64; 3], light: [f64; 3]) -> [f32; 4] {
-    let norm = |v: [f64; 3]| {
-        let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        [v[0] / l, v[1] / l, v[2] / l]
+pub fn lecture_frag_f32(normal: [f32; 3], eye: [f32; 3], light: [f32; 3]) -> [f32; 4] {
+    let norm = |v: [f32; 3]| {
+        let s = 1.0 / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        [v[0] * s, v[1] * s, v[2] * s]
     };
-    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let dot = |a: [f32; 3], b: [f32; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let (n, l, e) = (norm(normal), norm(light), norm(eye));
-    let cos_theta = dot(n, l).clamp(0.0, 1.0);
-    let nl = dot(n, [-l[0], -l[1], -l[2]]);
+    let d = dot(n, l);
+    let cos_theta = d.clamp(0.0, 1.0);
+    let nl = -d;
     let r = [-l[0] - 2.0 * nl * n[0], -l[1] - 2.0 * nl * n[1], -l[2] - 2.0 * nl * n[2]];
     let cos_alpha = dot(e, r).clamp(0.0, 1.0);
-    // pow(cosα, 64) by six squarings (exact to f64 rounding, unlike llvmpipe's approximation).
+    // pow(cosα, 64) by six squarings.
     let mut s = cos_alpha;
     for _ in 0..6 {
         s *= s;
     }
-    [(0.2 + 0.7 * s) as f32, (0.2 + cos_theta + 0.7 * s) as f32, (0.2 + cos_theta + 0.7 * s) as f32, (1.0 + cos_theta + s) as f32]
+    [0.2 + 0.7 * s, 0.2 + cos_theta + 0.7 * s, 0.2 + cos_theta + 0.7 * s, 1.0 + cos_theta + s]
 }
 
 /// OpenGL's `lookAt` view matrix (`gluLookAt`), in `f32`.

@@ -1,0 +1,233 @@
+//! From clip space to the screen, and triangle set-up: OpenGL's
+//! rasterisation rules as ../shared/reference/gl/README.md gives them for
+//! llvmpipe.
+//!
+//! 1. `rw = 1/clip.w`, `ndc = clip.xy · rw` (float32);
+//! 2. viewport with a fused multiply-add: `win = fma(ndc, W/2, W/2)`;
+//! 3. snap to 8 sub-pixel bits: `round_half_even((win − ½)·256)`, so that
+//!    pixel centres lie at multiples of 256;
+//! 4. the signed fixed-point area decides the facing (counter-clockwise,
+//!    positive area, is front);
+//! 5. a pixel (or sample) is covered when every exact integer edge function
+//!    is > 0; on a tie (= 0) the top-left rule applies in GL's y-up window
+//!    space: left edges and horizontal edges with the interior above own it.
+//!
+//! Interpolation uses screen-space barycentrics at the pixel centre from the
+//! *unsnapped* window coordinates, corrected by 1/w.
+
+/// Sub-pixel steps per pixel (8 bits).
+pub const SUBPIXEL: i64 = 256;
+
+/// A vertex in window space: GL's y-up pixels, (0, 0) the lower-left corner.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ScreenVertex {
+    /// Snapped position, 1/256 pixel, relative to pixel centres.
+    pub fixed: [i64; 2],
+    /// Unsnapped window position.
+    pub win: [f32; 2],
+    /// Normalised-device depth `clip.z/clip.w`.
+    pub z: f32,
+    /// `1/clip.w`.
+    pub rw: f32,
+}
+
+impl ScreenVertex {
+    /// Rules 1–3 for a clip-space position in a `width × height` viewport.
+    #[inline]
+    #[must_use]
+    pub fn new(clip: [f32; 4], width: u32, height: u32) -> Self {
+        let (hw, hh) = (width as f32 / 2.0, height as f32 / 2.0);
+        let rw = 1.0 / clip[3];
+        let ndc = [clip[0] * rw, clip[1] * rw];
+        let win = [ndc[0].mul_add(hw, hw), ndc[1].mul_add(hh, hh)];
+        let snap = |v: f32| ((v - 0.5) * SUBPIXEL as f32).round_ties_even() as i64;
+        Self { fixed: [snap(win[0]), snap(win[1])], win, z: clip[2] * rw, rw }
+    }
+}
+
+/// Which triangles are drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cull {
+    /// Both faces (back faces are turned round for rasterisation).
+    None,
+    /// Only counter-clockwise (front) faces, as `glCullFace(GL_BACK)`.
+    Back,
+}
+
+/// A triangle ready for the tiles: exact edge functions, its pixel bounds,
+/// a depth plane and the barycentric plane.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Setup {
+    /// Index of the triangle in the drawn list.
+    pub triangle: u32,
+    /// The vertex indices, in the (counter-clockwise) order used below.
+    pub vertices: [u32; 3],
+    /// Whether the triangle was turned round (it is back-facing).
+    pub back: bool,
+    /// Edge functions `E = a·x + b·y + c` in sub-pixel units, `c` already
+    /// lowered by one on edges that do not own their ties, so that a sample
+    /// is inside when `E ≥ 0` on all three.
+    pub edges: [[i64; 3]; 3],
+    /// Pixel bounds (GL window pixels, inclusive): x0, x1, y0, y1.
+    pub bounds: [i32; 4],
+    /// First vertex's window position.
+    pub origin: [f32; 2],
+    /// Depth at `origin` and its slopes per pixel in x and y.
+    pub depth: [f32; 3],
+    /// `λ1 = bary[0]·dx + bary[1]·dy`, `λ2 = bary[2]·dx + bary[3]·dy` with
+    /// `(dx, dy)` from `origin`.
+    pub bary: [f32; 4],
+    /// `1/w` of the three vertices.
+    pub rw: [f32; 3],
+}
+
+impl Setup {
+    /// Sets up triangle `triangle` over `vertices` (indices `v`) clipped to
+    /// the pixel rectangle `[0, width) × [0, height)`; `None` when it is
+    /// culled, has no area or covers no pixel centre.
+    #[inline]
+    #[must_use]
+    pub fn new(triangle: u32, v: [u32; 3], vertices: &[ScreenVertex], cull: Cull, width: u32, height: u32) -> Option<Self> {
+        let [mut a, mut b, c] = v.map(|i| &vertices[i as usize]);
+        let mut order = v;
+        let edge = |p: &ScreenVertex, q: &ScreenVertex, x: i64, y: i64| (q.fixed[0] - p.fixed[0]) * (y - p.fixed[1]) - (q.fixed[1] - p.fixed[1]) * (x - p.fixed[0]);
+        let mut area = edge(a, b, c.fixed[0], c.fixed[1]);
+        let back = area < 0;
+        if area == 0 || (back && cull == Cull::Back) {
+            return None;
+        }
+        if back {
+            std::mem::swap(&mut a, &mut b);
+            order.swap(0, 1);
+            area = -area;
+        }
+        let _ = area;
+        let lo_x = a.fixed[0].min(b.fixed[0]).min(c.fixed[0]);
+        let hi_x = a.fixed[0].max(b.fixed[0]).max(c.fixed[0]);
+        let lo_y = a.fixed[1].min(b.fixed[1]).min(c.fixed[1]);
+        let hi_y = a.fixed[1].max(b.fixed[1]).max(c.fixed[1]);
+        let x0 = (lo_x + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
+        let x1 = hi_x.div_euclid(SUBPIXEL).min(i64::from(width) - 1);
+        let y0 = (lo_y + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
+        let y1 = hi_y.div_euclid(SUBPIXEL).min(i64::from(height) - 1);
+        if x0 > x1 || y0 > y1 {
+            return None;
+        }
+        // E(x, y) for the edge p → q: (qx − px)(y − py) − (qy − py)(x − px).
+        let coefficients = |p: &ScreenVertex, q: &ScreenVertex| {
+            let (dx, dy) = (q.fixed[0] - p.fixed[0], q.fixed[1] - p.fixed[1]);
+            // A left edge (going down) or a horizontal edge with the interior
+            // above (going right) owns the samples on it.
+            let owns = dy < 0 || (dy == 0 && dx > 0);
+            [-dy, dx, dy * p.fixed[0] - dx * p.fixed[1] - i64::from(!owns)]
+        };
+        let edges = [coefficients(a, b), coefficients(b, c), coefficients(c, a)];
+        // Barycentrics and depth from the unsnapped window coordinates.
+        let (d1, d2) = ([b.win[0] - a.win[0], b.win[1] - a.win[1]], [c.win[0] - a.win[0], c.win[1] - a.win[1]]);
+        let det = d1[0] * d2[1] - d1[1] * d2[0];
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let inv = 1.0 / det;
+        let bary = [d2[1] * inv, -d2[0] * inv, -d1[1] * inv, d1[0] * inv];
+        let (dz1, dz2) = (b.z - a.z, c.z - a.z);
+        let depth = [a.z, dz1 * bary[0] + dz2 * bary[2], dz1 * bary[1] + dz2 * bary[3]];
+        Some(Self {
+            triangle,
+            vertices: order,
+            back,
+            edges,
+            bounds: [x0 as i32, x1 as i32, y0 as i32, y1 as i32],
+            origin: a.win,
+            depth,
+            bary,
+            rw: [a.rw, b.rw, c.rw],
+        })
+    }
+
+    /// The covered pixels of GL row `y` within `[x_lo, x_hi]` for a sample
+    /// offset `(ox, oy)` in sub-pixel units from the pixel centre: the
+    /// half-open range of x, empty when `start ≥ end`.
+    #[inline]
+    #[must_use]
+    pub fn span(&self, y: i32, x_lo: i32, x_hi: i32, (ox, oy): (i64, i64)) -> (i32, i32) {
+        let (mut lo, mut hi) = (i64::from(x_lo), i64::from(x_hi));
+        let sy = i64::from(y) * SUBPIXEL + oy;
+        for [a, b, c] in self.edges {
+            // a·(x·256 + ox) + b·sy + c ≥ 0, as a bound on the pixel index x.
+            let step = a * SUBPIXEL;
+            let rest = a * ox + b * sy + c;
+            match step.signum() {
+                1 => lo = lo.max(-rest.div_euclid(step)),
+                -1 => hi = hi.min(rest.div_euclid(-step)),
+                _ if rest < 0 => return (0, 0),
+                _ => {}
+            }
+        }
+        (lo as i32, (hi + 1).max(lo) as i32)
+    }
+
+    /// Depth at the centre of pixel `(x, y)`.
+    #[inline]
+    #[must_use]
+    pub fn depth_at(&self, x: i32, y: i32) -> f32 {
+        let (dx, dy) = (x as f32 + 0.5 - self.origin[0], y as f32 + 0.5 - self.origin[1]);
+        self.depth[0] + self.depth[1] * dx + self.depth[2] * dy
+    }
+
+    /// Perspective-correct weights of the three vertices at window point
+    /// `(x, y)` (they sum to one).
+    #[inline]
+    #[must_use]
+    pub fn weights(&self, x: f32, y: f32) -> [f32; 3] {
+        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+        let l1 = self.bary[0] * dx + self.bary[1] * dy;
+        let l2 = self.bary[2] * dx + self.bary[3] * dy;
+        let p = [(1.0 - l1 - l2) * self.rw[0], l1 * self.rw[1], l2 * self.rw[2]];
+        let s = 1.0 / (p[0] + p[1] + p[2]);
+        [p[0] * s, p[1] * s, p[2] * s]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(x: f32, y: f32) -> ScreenVertex {
+        ScreenVertex { fixed: [((x - 0.5) * 256.0) as i64, ((y - 0.5) * 256.0) as i64], win: [x, y], z: 0.0, rw: 1.0 }
+    }
+
+    #[test]
+    fn two_triangles_sharing_an_edge_cover_each_pixel_once() {
+        // A square split along its diagonal, corners on pixel centres.
+        let v = [vertex(0.5, 0.5), vertex(8.5, 0.5), vertex(8.5, 8.5), vertex(0.5, 8.5)];
+        let tris = [[0, 1, 2], [0, 2, 3]];
+        let mut count = [[0; 10]; 10];
+        for (t, tri) in tris.iter().enumerate() {
+            let s = Setup::new(t as u32, *tri, &v, Cull::Back, 10, 10).unwrap();
+            for y in 0..10 {
+                let (x0, x1) = s.span(y, 0, 9, (0, 0));
+                for x in x0..x1 {
+                    count[y as usize][x as usize] += 1;
+                }
+            }
+        }
+        // Top-left rule: the left and bottom edges (y-up) own their pixels.
+        for y in 0..10 {
+            for x in 0..10 {
+                let want = i32::from((0..8).contains(&x) && (0..8).contains(&y));
+                assert_eq!(count[y][x], want, "pixel ({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn back_faces_are_culled_or_turned_round() {
+        let v = [vertex(0.5, 0.5), vertex(4.5, 4.5), vertex(4.5, 0.5)];
+        assert!(Setup::new(0, [0, 1, 2], &v, Cull::Back, 8, 8).is_none());
+        let s = Setup::new(0, [0, 1, 2], &v, Cull::None, 8, 8).unwrap();
+        assert!(s.back);
+        let w = s.weights(3.0, 1.5);
+        assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6 && w.iter().all(|&x| x > 0.0));
+    }
+}
