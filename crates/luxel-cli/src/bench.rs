@@ -161,7 +161,7 @@ fn parse_res(s: &str) -> Result<(u32, u32), String> {
 }
 
 fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Option<usize>) -> Result<(), Failure> {
-    use luxel::raster::gl_exact::{look_at, mul, perspective, Frame, GlExact};
+    use luxel::raster::gl_exact::{look_at, mul, perspective, Frame, GlExact, LectureLight, LectureMaterial};
     if threads == Some(0) || frames == 0 {
         return Err(Failure::Input("error: --threads and --frames must be at least 1".into()));
     }
@@ -198,7 +198,8 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
     let v = look_at(eye, c, [0.0, 1.0, 0.0]);
     let p = perspective(45.0, w as f32 / h as f32, 0.1 * r, 100.0 * r);
     let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
-    let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), light, width: w, height: h };
+    let lights = [LectureLight::Point { position: light, color: [1.0; 3] }];
+    let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), lights: &lights, materials: &[LectureMaterial::LECTURE], triangle_material: &[], width: w, height: h };
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         builder = builder.num_threads(n);

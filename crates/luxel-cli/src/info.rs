@@ -39,6 +39,7 @@ pub fn describe(scene: &Scene) -> String {
     let projection = match c.projection {
         luxel::camera::Projection::Perspective { fov } => format!("perspective, vertical fov {}°", fov.to_degrees()),
         luxel::camera::Projection::Orthographic { height } => format!("orthographic, {height} m high"),
+        luxel::camera::Projection::Matrices { .. } => "OpenGL view and projection matrices".to_string(),
     };
     let _ = writeln!(s, "camera: {projection}, position {}, look_at {}, up {}", v(c.position), v(c.look_at), v(c.up));
     let _ = writeln!(s, "materials ({}):", scene.materials.len());

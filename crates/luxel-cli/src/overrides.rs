@@ -4,6 +4,7 @@
 use crate::Failure;
 use clap::{Args, ValueEnum};
 use luxel::film::Tonemap;
+use luxel::raster::pipeline::Shading;
 use luxel::scene::{check_image_size, IntegratorKind, Scene, MAX_SPP};
 
 #[derive(Args, Clone, Default)]
@@ -32,6 +33,30 @@ pub struct Overrides {
     /// Tone map for PNG output (overrides [render] tonemap).
     #[arg(long, value_enum)]
     pub tonemap: Option<TonemapArg>,
+    /// Rasteriser: where lighting is evaluated (overrides [render] shading).
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
+    /// Rasteriser: shadow maps for directional and spot lights ([render] shadow_maps = true).
+    #[arg(long)]
+    pub shadows: bool,
+    /// Rasteriser: coverage samples per pixel, 1 or 4 (overrides [render] msaa).
+    #[arg(long)]
+    pub msaa: Option<u32>,
+    /// Rasteriser: run the lecture's GLSL shaders as OpenGL does ([render]
+    /// glsl_exact = true); PNG output then holds the linear values, as an
+    /// OpenGL framebuffer does.
+    #[arg(long)]
+    pub glsl_exact: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ShadingArg {
+    /// Lighting once per face.
+    Flat,
+    /// Lighting per vertex, colours interpolated.
+    Gouraud,
+    /// Lighting per fragment, normals interpolated.
+    Phong,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -42,6 +67,8 @@ pub enum IntegratorArg {
     Whitted,
     /// Monte Carlo path tracing of the rendering equation.
     Path,
+    /// The rasteriser (vertex and fragment stages, as OpenGL draws).
+    Raster,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -67,6 +94,11 @@ impl Overrides {
                 return Err(Failure::Input(format!("error: --exposure must be a finite number of stops, got {e}")));
             }
         }
+        if let Some(m) = self.msaa {
+            if m != 1 && m != 4 {
+                return Err(Failure::Input(format!("error: --msaa must be 1 or 4 samples per pixel, got {m}")));
+            }
+        }
         if self.threads == Some(0) {
             return Err(Failure::Input("error: --threads must be at least 1".into()));
         }
@@ -86,8 +118,19 @@ impl Overrides {
             Some(IntegratorArg::Phong) => r.integrator = IntegratorKind::Phong,
             Some(IntegratorArg::Whitted) => r.integrator = IntegratorKind::Whitted,
             Some(IntegratorArg::Path) => r.integrator = IntegratorKind::Path,
+            Some(IntegratorArg::Raster) => r.integrator = IntegratorKind::Raster,
             None => {}
         }
+        if let Some(s) = self.shading {
+            r.raster.shading = match s {
+                ShadingArg::Flat => Shading::Flat,
+                ShadingArg::Gouraud => Shading::Gouraud,
+                ShadingArg::Phong => Shading::Phong,
+            };
+        }
+        r.raster.shadow_maps |= self.shadows;
+        r.raster.msaa = self.msaa.unwrap_or(r.raster.msaa);
+        r.raster.glsl_exact |= self.glsl_exact;
         r.exposure = self.exposure.unwrap_or(r.exposure);
         if let Some(t) = self.tonemap {
             r.tonemap = match t {

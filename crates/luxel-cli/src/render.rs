@@ -85,6 +85,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
             ExrPrecisionArg::Half => ExrPrecision::Half,
             ExrPrecisionArg::Float => ExrPrecision::Float,
         },
+        linear_png: scene.render.raster.glsl_exact && scene.render.integrator == luxel::scene::IntegratorKind::Raster,
     };
 
     let bar = progress_bar(u64::from(scene.render.height), "rendering");

@@ -8,6 +8,23 @@
 //! | `up`       | `[x, y, z]`, not parallel to the view direction | — | `[0, 1, 0]` |
 //! | `fov`      | 0 < fov < 180 (perspective) | degrees, vertical | `45` |
 //! | `height`   | number > 0 (orthographic) | metres seen vertically | `2` |
+//! | `near`     | number > 0    | metres  | `0.01`       |
+//! | `far`      | number > `near` | metres | `10000`     |
+//!
+//! `near` and `far` are the rasteriser's clip planes (what the ray tracers
+//! see is not clipped).
+//!
+//! A camera may instead be given as OpenGL matrices, to reproduce any
+//! OpenGL program's frame: `view` and `projection`, each 4 rows of 4
+//! numbers (row-major, column vectors, clip z in [−w, w]); camera rays are
+//! then the unprojected pixel centres, from the near plane toward the far
+//! plane.
+//!
+//! ```toml
+//! [camera]
+//! view = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -5], [0, 0, 0, 1]]
+//! projection = [[2.414, 0, 0, 0], [0, 2.414, 0, 0], [0, 0, -1.002, -0.2002], [0, 0, -1, 0]]
+//! ```
 //!
 //! Film coordinates run from (0, 0) at the top-left corner of the image to
 //! (width, height) at the bottom-right; the centre of pixel (i, j) is
@@ -22,7 +39,7 @@
 //! fov = 40
 //! ```
 
-use crate::math::{Ray, Vec3};
+use crate::math::{Mat4, Ray, Vec3, Vec4};
 
 /// The projection of a camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +54,13 @@ pub enum Projection {
         /// Height of the view, metres.
         height: f64,
     },
+    /// Explicit OpenGL view and projection matrices.
+    Matrices {
+        /// World to camera.
+        view: Mat4,
+        /// Camera to clip space.
+        projection: Mat4,
+    },
 }
 
 /// A camera with its orthonormal frame and the film it exposes.
@@ -48,8 +72,14 @@ pub struct Camera {
     pub look_at: Vec3,
     /// The up hint.
     pub up: Vec3,
-    /// Perspective or orthographic.
+    /// Perspective, orthographic or explicit matrices.
     pub projection: Projection,
+    /// Near clip distance, metres.
+    pub near: f64,
+    /// Far clip distance, metres.
+    pub far: f64,
+    /// Clip space to world (matrix cameras).
+    unproject: Mat4,
     /// Camera right (+x), world space.
     right: Vec3,
     /// Camera up (+y), world space.
@@ -66,7 +96,89 @@ impl Camera {
         let forward = (look_at - position).try_normalize()?;
         let right = forward.cross(up).try_normalize()?;
         let true_up = right.cross(forward);
-        Some(Self { position, look_at, up, projection, right, true_up, forward })
+        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, unproject: Mat4::IDENTITY, right, true_up, forward })
+    }
+
+    /// A camera given by OpenGL `view` and `projection` matrices; `None`
+    /// when `projection · view` is singular or the view is degenerate.
+    #[must_use]
+    pub fn from_matrices(view: Mat4, projection: Mat4) -> Option<Self> {
+        let vp = projection * view;
+        if !vp.is_finite() || vp.determinant().abs() < 1e-300 || view.determinant().abs() < 1e-300 {
+            return None;
+        }
+        let inv_view = view.inverse();
+        let position = inv_view.transform_point3(Vec3::ZERO);
+        let forward = inv_view.transform_vector3(Vec3::NEG_Z).try_normalize()?;
+        let true_up = inv_view.transform_vector3(Vec3::Y).try_normalize()?;
+        let right = forward.cross(true_up).try_normalize()?;
+        // Near and far from where the clip planes cross the view axis.
+        let depth = |z_ndc: f64| {
+            let p = projection.inverse() * Vec4::new(0.0, 0.0, z_ndc, 1.0);
+            -p.z / p.w
+        };
+        Some(Self {
+            position,
+            look_at: position + forward,
+            up: true_up,
+            projection: Projection::Matrices { view, projection },
+            near: depth(-1.0),
+            far: depth(1.0),
+            unproject: vp.inverse(),
+            right,
+            true_up,
+            forward,
+        })
+    }
+
+    /// The camera ray that reaches world point `p` (for shading a point the
+    /// rasteriser found): from the eye, or along the view direction for
+    /// parallel projections.
+    #[must_use]
+    pub fn ray_to(&self, p: Vec3) -> Ray {
+        let parallel = match self.projection {
+            Projection::Orthographic { .. } => true,
+            Projection::Matrices { projection, .. } => projection.row(3) == Vec4::new(0.0, 0.0, 0.0, 1.0),
+            Projection::Perspective { .. } => false,
+        };
+        if parallel {
+            let back = (p - self.position).dot(self.forward);
+            Ray::new(p - back * self.forward, self.forward)
+        } else {
+            Ray::new(self.position, (p - self.position).normalize())
+        }
+    }
+
+    /// The same camera with clip distances `near < far`.
+    #[must_use]
+    pub fn with_clip(mut self, near: f64, far: f64) -> Self {
+        self.near = near;
+        self.far = far;
+        self
+    }
+
+    /// OpenGL's view matrix (world to camera, looking down −z).
+    #[must_use]
+    pub fn view_matrix(&self) -> Mat4 {
+        match self.projection {
+            Projection::Matrices { view, .. } => view,
+            _ => Mat4::look_at_rh(self.position, self.position + self.forward, self.true_up),
+        }
+    }
+
+    /// OpenGL's projection matrix for a `width × height` film (clip z in
+    /// [−w, w], `near` and `far` the clip planes).
+    #[must_use]
+    pub fn projection_matrix(&self, width: u32, height: u32) -> Mat4 {
+        let aspect = f64::from(width) / f64::from(height);
+        match self.projection {
+            Projection::Perspective { fov } => Mat4::perspective_rh_gl(fov, aspect, self.near, self.far),
+            Projection::Orthographic { height } => {
+                let (h, w) = (0.5 * height, 0.5 * height * aspect);
+                Mat4::orthographic_rh_gl(-w, w, -h, h, self.near, self.far)
+            }
+            Projection::Matrices { projection, .. } => projection,
+        }
     }
 
     /// The unit viewing direction.
@@ -94,6 +206,14 @@ impl Camera {
                 let half = 0.5 * height;
                 let origin = self.position + (sx * half) * self.right + (sy * half) * self.true_up;
                 Ray::new(origin, self.forward)
+            }
+            Projection::Matrices { .. } => {
+                // The pixel centre on the near and far planes.
+                let (nx, ny) = (2.0 * x / w - 1.0, sy);
+                let near = self.unproject * Vec4::new(nx, ny, -1.0, 1.0);
+                let far = self.unproject * Vec4::new(nx, ny, 1.0, 1.0);
+                let (a, b) = (near.truncate() / near.w, far.truncate() / far.w);
+                Ray::new(a, (b - a).normalize())
             }
         }
     }
@@ -124,6 +244,21 @@ mod tests {
         assert_eq!(a.dir, b.dir);
         assert!(a.origin.abs_diff_eq(Vec3::new(-4.0, 2.0, 5.0), 1e-12));
         assert!(b.origin.abs_diff_eq(Vec3::new(4.0, -2.0, 5.0), 1e-12));
+    }
+
+    #[test]
+    fn matrix_cameras_cast_the_rays_of_the_camera_they_describe() {
+        let cam = Camera::new(Vec3::new(1.0, 2.0, 5.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Y, Projection::Perspective { fov: 0.8 }).unwrap().with_clip(0.1, 100.0);
+        let m = Camera::from_matrices(cam.view_matrix(), cam.projection_matrix(64, 48)).unwrap();
+        assert!((m.near - 0.1).abs() < 1e-9 && (m.far - 100.0).abs() < 1e-6);
+        assert!(m.position.abs_diff_eq(cam.position, 1e-9));
+        for (x, y) in [(0.0, 0.0), (32.0, 24.0), (63.5, 10.25)] {
+            let (a, b) = (cam.ray(x, y, 64, 48), m.ray(x, y, 64, 48));
+            assert!(a.dir.abs_diff_eq(b.dir, 1e-9), "{:?} vs {:?}", a.dir, b.dir);
+            // b starts on the near plane, on a's line.
+            let t = (b.origin - a.origin).dot(a.dir);
+            assert!((a.at(t) - b.origin).length() < 1e-9 && t > 0.0);
+        }
     }
 
     #[test]

@@ -108,6 +108,9 @@ pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color
 /// # Errors
 /// [`RenderError`] when the film or the threads cannot be had.
 pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, RenderStats), RenderError> {
+    if scene.render.integrator == crate::scene::IntegratorKind::Raster {
+        return crate::raster::pipeline::render(scene, options);
+    }
     let w = scene.render.width;
     let mut film = Film::new(w, scene.render.height).map_err(RenderError::Film)?;
     let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |y, row, rays| {

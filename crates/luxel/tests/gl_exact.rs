@@ -5,7 +5,7 @@
 
 mod common;
 
-use luxel::raster::gl_exact::{render, Frame, Mat4f};
+use luxel::raster::gl_exact::{render, Frame, LectureLight, LectureMaterial, Mat4f};
 
 fn f32s(bytes: &[u8]) -> Vec<f32> {
     bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
@@ -32,7 +32,9 @@ fn check(frame: &str, mesh: &str) {
         m: matrix(&m["M"]),
         v: matrix(&m["V"]),
         mvp: matrix(&m["MVP"]),
-        light: std::array::from_fn(|k| light[k].as_f64().unwrap() as f32),
+        lights: &[LectureLight::Point { position: std::array::from_fn(|k| light[k].as_f64().unwrap() as f32), color: [1.0; 3] }],
+        materials: &[LectureMaterial::LECTURE],
+        triangle_material: &[],
         width: w,
         height: h,
     });
@@ -109,7 +111,9 @@ fn frames_do_not_depend_on_threads_and_helpers_match_the_shared_matrices() {
         m: matrix(&json["matrices_float32"]["M"]),
         v: vr,
         mvp: matrix(&json["matrices_float32"]["MVP"]),
-        light: [-1.0, 4.0, 4.0],
+        lights: &[LectureLight::Point { position: [-1.0, 4.0, 4.0], color: [1.0; 3] }],
+        materials: &[LectureMaterial::LECTURE],
+        triangle_material: &[],
         width: 200,
         height: 120,
     };

@@ -53,6 +53,9 @@ pub struct OutputOptions {
     pub tonemap: Tonemap,
     /// EXR channel precision.
     pub exr_precision: ExrPrecision,
+    /// PNG holds the linear values, `round(clamp(x)·255)`, as an OpenGL
+    /// framebuffer without sRGB conversion does (the exact-GLSL mode).
+    pub linear_png: bool,
 }
 
 /// Writing an image failed.
@@ -85,7 +88,17 @@ pub fn to_srgb8(film: &Film, options: &OutputOptions) -> Vec<u8> {
     let scale = options.exposure.exp2();
     film.pixels()
         .iter()
-        .flat_map(|px| px.map(|c| encode8(options.tonemap.apply(f64::from(c) * scale))))
+        .flat_map(|px| {
+            px.map(|c| {
+                let v = options.tonemap.apply(f64::from(c) * scale);
+                if options.linear_png {
+                    // In f32, as the GL conversion.
+                    ((v as f32).clamp(0.0, 1.0) * 255.0).round_ties_even() as u8
+                } else {
+                    encode8(v)
+                }
+            })
+        })
         .collect()
 }
 

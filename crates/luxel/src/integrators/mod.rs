@@ -46,7 +46,9 @@ impl RayCount {
 #[must_use]
 pub fn radiance(kind: IntegratorKind, scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut crate::sampling::Sampler) -> Color {
     match kind {
-        IntegratorKind::Phong => phong::radiance(scene, ray, rays),
+        // Per-pixel tools (explain, components) see the rasteriser's
+        // lighting as the `phong` model it evaluates.
+        IntegratorKind::Phong | IntegratorKind::Raster => phong::radiance(scene, ray, rays),
         IntegratorKind::Whitted => whitted::radiance(scene, ray, rays),
         IntegratorKind::Path => path::radiance(scene, ray, rays, rng),
     }

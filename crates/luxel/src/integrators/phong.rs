@@ -71,13 +71,17 @@ impl ShadingPoint {
     }
 }
 
-/// How shadow rays treat what they meet.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shadows {
-    /// Anything blocks the light (the lecture's model).
+/// How a light's visibility from a shading point is found.
+#[derive(Clone, Copy, Debug)]
+pub enum Shadows<'a> {
+    /// A shadow ray; anything blocks the light (the lecture's model).
     Opaque,
-    /// Transmissive surfaces let their `transmission` through.
+    /// A shadow ray; transmissive surfaces let their `transmission` through.
     Transmissive,
+    /// Shadow maps (the rasteriser's); lights without one are unshadowed.
+    Maps(&'a crate::raster::shadow_map::ShadowMaps),
+    /// No shadows: every light reaches every point that faces it.
+    Off,
 }
 
 /// The radiance the `phong` integrator assigns to `ray`.
@@ -109,7 +113,7 @@ pub fn shade(
     scene: &Scene,
     point: &ShadingPoint,
     material: &Material,
-    shadows: Shadows,
+    shadows: Shadows<'_>,
     rays: &mut RayCount,
     mut visit: impl FnMut(&LightTerm),
 ) -> Color {
@@ -127,6 +131,8 @@ pub fn shade(
                 (o, if o.is_some() { Color::ZERO } else { Color::ONE })
             }
             (true, Shadows::Transmissive) => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, rays),
+            (true, Shadows::Maps(maps)) => (None, maps.visibility(index, point.hit.point, point.n, incident.l)),
+            (true, Shadows::Off) => (None, Color::ONE),
         };
         let (diffuse, specular) = if lit && visibility != Color::ZERO {
             let i = incident.intensity * visibility;

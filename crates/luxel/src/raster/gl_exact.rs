@@ -18,6 +18,7 @@
 //! centre from the unsnapped window coordinates, corrected by 1/w, and the
 //! fragment shader runs in `f64`.
 
+use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
 use super::tiles::{FragmentShader, Fragments, Lanes, Pixel, Rasterizer, Target, LANES};
 use rayon::prelude::*;
@@ -39,12 +40,53 @@ pub struct Frame<'a> {
     pub v: Mat4f,
     /// Model-view-projection matrix.
     pub mvp: Mat4f,
-    /// The light, world space.
-    pub light: [f32; 3],
+    /// The lights (the lecture has one point light of colour 1).
+    pub lights: &'a [LectureLight],
+    /// The materials (the lecture's is [`LectureMaterial::LECTURE`]).
+    pub materials: &'a [LectureMaterial],
+    /// Each triangle's material; empty when all use material 0.
+    pub triangle_material: &'a [u32],
     /// Framebuffer width.
     pub width: u32,
     /// Framebuffer height.
     pub height: u32,
+}
+
+/// A light as the shader sees it, world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LectureLight {
+    /// `LightDirection = LightPosition_cameraspace + EyeDirection`.
+    Point {
+        /// Position, world space.
+        position: [f32; 3],
+        /// Colour × intensity.
+        color: [f32; 3],
+    },
+    /// `LightDirection = −direction` (camera space).
+    Directional {
+        /// The way the light travels, world space.
+        direction: [f32; 3],
+        /// Colour × intensity.
+        color: [f32; 3],
+    },
+}
+
+/// The shader's material constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LectureMaterial {
+    /// `ambient` (already times the ambient light).
+    pub ambient: [f32; 3],
+    /// `diffuse`.
+    pub diffuse: [f32; 3],
+    /// `specular`.
+    pub specular: [f32; 3],
+    /// `alpha`, the shininess.
+    pub shininess: f32,
+}
+
+impl LectureMaterial {
+    /// lecture.frag's constants.
+    pub const LECTURE: Self = Self { ambient: [0.2; 3], diffuse: [0.0, 1.0, 1.0], specular: [0.7; 3], shininess: 64.0 };
 }
 
 /// The vertex shader's outputs: camera-space `Normal` and `EyeDirection`
@@ -62,6 +104,16 @@ pub struct GlExact {
     raster: Rasterizer,
     screen: Vec<ScreenVertex>,
     varyings: Vec<Varyings>,
+    clip: Vec<[f32; 4]>,
+    clipped: Vec<[u32; 3]>,
+    source: Vec<u32>,
+}
+
+impl Lerp for Varyings {
+    fn lerp(&self, o: &Self, t: f32) -> Self {
+        let l = |a: [f32; 3], b: [f32; 3]| std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t);
+        Self { normal: l(self.normal, o.normal), eye: l(self.eye, o.eye) }
+    }
 }
 
 impl GlExact {
@@ -80,25 +132,64 @@ impl GlExact {
         let (c0, c1, c2, c3) = (col(0), col(1), col(2), col(3));
         let mv = mul(&f.v, &f.m);
         let transform = |m: &Mat4f, p: [f32; 3], w: f32| -> [f32; 3] { std::array::from_fn(|r| ((m[r][0] * p[0] + m[r][1] * p[1]) + m[r][2] * p[2]) + m[r][3] * w) };
-        let light = transform(&f.v, f.light, 1.0);
+        let lights: Vec<ShaderLight> = f
+            .lights
+            .iter()
+            .map(|l| match *l {
+                LectureLight::Point { position, color } => ShaderLight { vector: transform(&f.v, position, 1.0), point: true, color },
+                LectureLight::Directional { direction, color } => {
+                    let d = transform(&f.v, direction, 0.0);
+                    ShaderLight { vector: [-d[0], -d[1], -d[2]], point: false, color }
+                }
+            })
+            .collect();
         let n = f.positions.len();
         self.screen.resize(n, ScreenVertex::default());
         self.varyings.resize(n, Varyings::default());
+        self.clip.resize(n, [0.0; 4]);
         // Vertex stage.
-        self.screen.par_chunks_mut(4096).zip(self.varyings.par_chunks_mut(4096)).enumerate().for_each(|(chunk, (screen, varyings))| {
-            for (k, (s, v)) in screen.iter_mut().zip(varyings.iter_mut()).enumerate() {
-                let i = chunk * 4096 + k;
-                let (p, nm) = (f.positions[i], f.normals[i]);
-                let clip: [f32; 4] = std::array::from_fn(|k| ((c0[k] * p[0] + c1[k] * p[1]) + c2[k] * p[2]) + c3[k]);
-                *s = ScreenVertex::new(clip, f.width, f.height);
-                let pc = transform(&mv, p, 1.0);
-                *v = Varyings { normal: transform(&mv, nm, 0.0), eye: [-pc[0], -pc[1], -pc[2]] };
-            }
-        });
+        let (width, height) = (f.width, f.height);
+        let outside = self
+            .screen
+            .par_chunks_mut(4096)
+            .zip(self.varyings.par_chunks_mut(4096))
+            .zip(self.clip.par_chunks_mut(4096))
+            .enumerate()
+            .map(|(chunk, ((screen, varyings), clips))| {
+                let mut outside = false;
+                for (k, ((s, v), cl)) in screen.iter_mut().zip(varyings.iter_mut()).zip(clips.iter_mut()).enumerate() {
+                    let i = chunk * 4096 + k;
+                    let (p, nm) = (f.positions[i], f.normals[i]);
+                    let clip: [f32; 4] = std::array::from_fn(|k| ((c0[k] * p[0] + c1[k] * p[1]) + c2[k] * p[2]) + c3[k]);
+                    *s = ScreenVertex::new(clip, width, height);
+                    *cl = clip;
+                    outside |= outcode(clip) != 0;
+                    let pc = transform(&mv, p, 1.0);
+                    *v = Varyings { normal: transform(&mv, nm, 0.0), eye: [-pc[0], -pc[1], -pc[2]] };
+                }
+                outside
+            })
+            .reduce(|| false, |a, b| a | b);
         let target = Target { width: f.width, height: f.height, cull: Cull::Back, samples: 1, background: [0.0; 4] };
-        let shader = LectureShader { varyings: &self.varyings, light };
-        self.raster.draw(&self.screen, f.indices, &target, &shader, image);
+        if !outside {
+            let shader = LectureShader { varyings: &self.varyings, lights: &lights, materials: f.materials, triangle_material: f.triangle_material, source: &[] };
+            self.raster.draw(&self.screen, f.indices, &target, &shader, image);
+            return;
+        }
+        // Some triangle crosses a clip plane: clip, then set up the new corners.
+        clip_triangles(&mut self.clip, &mut self.varyings, f.indices, &mut self.clipped, &mut self.source);
+        self.screen.extend(self.clip[n..].iter().map(|&c| ScreenVertex::new(c, width, height)));
+        let shader = LectureShader { varyings: &self.varyings, lights: &lights, materials: f.materials, triangle_material: f.triangle_material, source: &self.source };
+        self.raster.draw(&self.screen, &self.clipped, &target, &shader, image);
     }
+}
+
+/// A light in camera space: a position (point) or the direction to it.
+#[derive(Clone, Copy, Debug)]
+struct ShaderLight {
+    vector: [f32; 3],
+    point: bool,
+    color: [f32; 3],
 }
 
 /// One shaded frame: RGBA per pixel, top row first, alpha 0 where nothing
@@ -113,7 +204,11 @@ pub fn render(f: &Frame<'_>) -> Vec<[f32; 4]> {
 /// lecture.frag over groups of fragments, lane by lane.
 struct LectureShader<'a> {
     varyings: &'a [Varyings],
-    light: [f32; 3],
+    lights: &'a [ShaderLight],
+    materials: &'a [LectureMaterial],
+    triangle_material: &'a [u32],
+    /// The input triangle of each drawn one (empty when none was clipped).
+    source: &'a [u32],
 }
 
 impl FragmentShader for LectureShader<'_> {
@@ -130,10 +225,38 @@ impl FragmentShader for LectureShader<'_> {
             }
         }
         let [nx, ny, nz, ex, ey, ez] = v;
-        *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], self.light);
+        let material = |lane: usize| {
+            let t = f.triangle[lane] as usize;
+            let t = self.source.get(t).map_or(t, |&s| s as usize);
+            self.triangle_material.get(t).map_or(0, |&m| m as usize)
+        };
+        // Usually every fragment of a group has the same material.
+        let m0 = material(0);
+        let uniform = (1..f.len).all(|lane| material(lane) == m0);
+        if uniform && self.lights.len() == 1 && self.materials[m0] == LectureMaterial::LECTURE && self.lights[0].point && self.lights[0].color == [1.0; 3] {
+            *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], self.lights[0].vector);
+            return;
+        }
+        for lane in 0..f.len {
+            let m = &self.materials[material(lane)];
+            let (n, e) = ([nx[lane], ny[lane], nz[lane]], [ex[lane], ey[lane], ez[lane]]);
+            let mut rgb = m.ambient;
+            let mut alpha = 1.0;
+            for l in self.lights {
+                let dir = if l.point { [l.vector[0] + e[0], l.vector[1] + e[1], l.vector[2] + e[2]] } else { l.vector };
+                let (cos_theta, spec) = lecture_terms(n, e, dir, m.shininess);
+                for k in 0..3 {
+                    rgb[k] += m.diffuse[k] * l.color[k] * cos_theta + m.specular[k] * l.color[k] * spec;
+                }
+                alpha += cos_theta + spec;
+            }
+            colors[0][lane] = rgb[0];
+            colors[1][lane] = rgb[1];
+            colors[2][lane] = rgb[2];
+            colors[3][lane] = alpha;
+        }
     }
 }
-
 
 /// lecture.frag on [`LANES`] fragments at once, every step a loop over the
 /// lanes (which the compiler turns into SIMD): the same operations, in the
@@ -176,10 +299,9 @@ fn lecture_frag_lanes(normal: [Lanes; 3], eye: [Lanes; 3], light: [f32; 3]) -> [
     out
 }
 
-/// lecture.frag in `f32`, as a GPU runs it: RGBA.
+/// lecture.frag's `cosTheta` and `pow(cosAlpha, alpha)` for one light.
 #[inline]
-#[must_use]
-pub fn lecture_frag_f32(normal: [f32; 3], eye: [f32; 3], light: [f32; 3]) -> [f32; 4] {
+fn lecture_terms(normal: [f32; 3], eye: [f32; 3], light: [f32; 3], shininess: f32) -> (f32, f32) {
     let norm = |v: [f32; 3]| {
         let s = 1.0 / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         [v[0] * s, v[1] * s, v[2] * s]
@@ -187,15 +309,32 @@ pub fn lecture_frag_f32(normal: [f32; 3], eye: [f32; 3], light: [f32; 3]) -> [f3
     let dot = |a: [f32; 3], b: [f32; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let (n, l, e) = (norm(normal), norm(light), norm(eye));
     let d = dot(n, l);
-    let cos_theta = d.clamp(0.0, 1.0);
     let nl = -d;
     let r = [-l[0] - 2.0 * nl * n[0], -l[1] - 2.0 * nl * n[1], -l[2] - 2.0 * nl * n[2]];
     let cos_alpha = dot(e, r).clamp(0.0, 1.0);
-    // pow(cosα, 64) by six squarings.
-    let mut s = cos_alpha;
-    for _ in 0..6 {
-        s *= s;
+    (d.clamp(0.0, 1.0), pow(cos_alpha, shininess))
+}
+
+/// GLSL `pow(x, a)` for `x` in [0, 1]: by squaring when `a` is a power of
+/// two up to 1024 (exact to rounding), else `powf`.
+#[inline]
+fn pow(x: f32, a: f32) -> f32 {
+    let k = a as u32;
+    if k as f32 == a && k.is_power_of_two() && k <= 1024 {
+        let mut s = x;
+        for _ in 0..k.trailing_zeros() {
+            s *= s;
+        }
+        s
+    } else {
+        x.powf(a)
     }
+}
+
+/// lecture.frag in `f32`, as a GPU runs it: RGBA.
+#[must_use]
+pub fn lecture_frag_f32(normal: [f32; 3], eye: [f32; 3], light: [f32; 3]) -> [f32; 4] {
+    let (cos_theta, s) = lecture_terms(normal, eye, light, 64.0);
     [0.2 + 0.7 * s, 0.2 + cos_theta + 0.7 * s, 0.2 + cos_theta + 0.7 * s, 1.0 + cos_theta + s]
 }
 
@@ -242,4 +381,40 @@ pub fn mul(a: &Mat4f, b: &Mat4f) -> Mat4f {
 #[must_use]
 pub fn to_rgba8(frame: &[[f32; 4]]) -> Vec<u8> {
     frame.iter().flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lanes_compute_what_the_scalar_shader_does() {
+        let mut n = [[0f32; LANES]; 3];
+        let mut e = [[0f32; LANES]; 3];
+        for i in 0..LANES {
+            let t = i as f32 * 0.37;
+            n[0][i] = t.cos();
+            n[1][i] = 0.5 + t.sin();
+            n[2][i] = 0.3;
+            e[0][i] = 1.0 - t;
+            e[1][i] = 2.0;
+            e[2][i] = 3.0 * t;
+        }
+        let light = [-1.0, 4.0, 4.0];
+        let lanes = lecture_frag_lanes(n, e, light);
+        for i in 0..LANES {
+            let l = [light[0] + e[0][i], light[1] + e[1][i], light[2] + e[2][i]];
+            let one = lecture_frag_f32([n[0][i], n[1][i], n[2][i]], [e[0][i], e[1][i], e[2][i]], l);
+            for k in 0..4 {
+                assert_eq!(lanes[k][i], one[k], "lane {i}, channel {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn pow_by_squaring_where_it_can() {
+        assert_eq!(pow(0.5, 64.0), 0.5f32.powi(64));
+        assert!((pow(0.9, 10.0) - 0.9f32.powf(10.0)).abs() < 1e-7);
+        assert_eq!(pow(0.0, 1.0), 0.0);
+    }
 }

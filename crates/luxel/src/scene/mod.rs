@@ -59,6 +59,9 @@ pub enum IntegratorKind {
     Whitted,
     /// Monte Carlo path tracing of the rendering equation.
     Path,
+    /// The rasteriser: the scene's triangles through vertex and fragment
+    /// stages, as OpenGL draws them ([`crate::raster::pipeline`]).
+    Raster,
 }
 
 impl IntegratorKind {
@@ -69,6 +72,7 @@ impl IntegratorKind {
             IntegratorKind::Phong => "phong",
             IntegratorKind::Whitted => "whitted",
             IntegratorKind::Path => "path",
+            IntegratorKind::Raster => "raster",
         }
     }
 }
@@ -103,6 +107,8 @@ pub struct RenderSettings {
     pub rr_depth: u32,
     /// `path`: the sequence its random decisions come from.
     pub sampler: crate::sampling::SamplerKind,
+    /// The rasteriser's settings (`shading`, `shadow_maps`, `msaa`, …).
+    pub raster: crate::raster::pipeline::RasterSettings,
 }
 
 impl Default for RenderSettings {
@@ -121,6 +127,7 @@ impl Default for RenderSettings {
             transmissive_shadows: true,
             rr_depth: 5,
             sampler: crate::sampling::SamplerKind::Sobol,
+            raster: crate::raster::pipeline::RasterSettings::default(),
         }
     }
 }

@@ -135,10 +135,11 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
 const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
 const RENDER_KEYS: &[&str] = &[
     "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
-    "rr_depth", "sampler",
+    "rr_depth", "sampler", "shading", "shadow_maps", "shadow_map_size", "msaa", "glsl_exact", "sphere_stacks",
 ];
-const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov"];
-const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height"];
+const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov", "near", "far"];
+const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height", "near", "far"];
+const MATRIX_CAMERA_KEYS: &[&str] = &["type", "view", "projection"];
 const MATERIAL_KEYS: &[&str] = &[
     "ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission", "reflectivity", "transmission", "ior",
     "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture", "two_sided_emission", "model",
@@ -152,7 +153,6 @@ const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
 const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
 const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box", "mesh"];
 const LIGHT_TYPES: &[&str] = &["ambient", "directional", "point", "spot", "environment"];
-const LATER_INTEGRATORS: &[&str] = &["raster"];
 
 fn shape_keys(kind: &str) -> &'static [&'static str] {
     match kind {
@@ -470,20 +470,12 @@ impl Reader<'_> {
         if let Err(message) = check_image_size(width, height) {
             self.err(&f.get("height").map_or(f.span.clone(), |n| n.span.clone()), message, Some("lower width or height".into()));
         }
-        let integrator = match f.get("integrator").and_then(|n| match &n.value {
-            Value::Str(s) => Some((s.as_str(), n.span.clone())),
-            _ => None,
-        }) {
-            Some((name, span)) if LATER_INTEGRATORS.contains(&name) => {
-                self.err(&span, format!("the `{name}` integrator is not available in this version of Luxel"), Some("use integrator = \"phong\", \"whitted\" or \"path\"".into()));
-                None
-            }
-            _ => self.choice(&f, "integrator", &["phong", "whitted", "path"]).map(|s| match s {
+        let integrator = self.choice(&f, "integrator", &["phong", "whitted", "path", "raster"]).map(|s| match s {
                 "whitted" => IntegratorKind::Whitted,
                 "path" => IntegratorKind::Path,
+                "raster" => IntegratorKind::Raster,
                 _ => IntegratorKind::Phong,
-            }),
-        };
+            });
         let filter = self.choice(&f, "filter", &["box", "tent"]).map(|s| if s == "tent" { PixelFilter::Tent } else { PixelFilter::Box });
         let tonemap = self.choice(&f, "tonemap", &["clamp", "reinhard", "aces"]).map(|s| match s {
             "reinhard" => Tonemap::Reinhard,
@@ -507,7 +499,32 @@ impl Reader<'_> {
                 Some("independent") => crate::sampling::SamplerKind::Independent,
                 _ => d.sampler,
             },
+            raster: self.raster_settings(&f),
         })
+    }
+
+    fn raster_settings(&mut self, f: &Fields<'_>) -> crate::raster::pipeline::RasterSettings {
+        use crate::raster::pipeline::Shading;
+        let d = crate::raster::pipeline::RasterSettings::default();
+        let msaa = self.integer(f, "msaa", 1, 4).map(|v| v as u32);
+        if let (Some(m), Some(node)) = (msaa, f.get("msaa")) {
+            if m != 1 && m != 4 {
+                self.err(&node.span, format!("`msaa` of {} must be 1 or 4 samples per pixel, found {m}", f.what), Some("write msaa = 4 for 4× multisampling".into()));
+            }
+        }
+        crate::raster::pipeline::RasterSettings {
+            shading: match self.choice(f, "shading", &["flat", "gouraud", "phong"]) {
+                Some("flat") => Shading::Flat,
+                Some("gouraud") => Shading::Gouraud,
+                Some(_) => Shading::Phong,
+                None => d.shading,
+            },
+            shadow_maps: self.boolean(f, "shadow_maps").unwrap_or(d.shadow_maps),
+            shadow_map_size: self.integer(f, "shadow_map_size", 16, 16384).map_or(d.shadow_map_size, |v| v as u32),
+            msaa: msaa.filter(|m| *m == 1 || *m == 4).unwrap_or(d.msaa),
+            glsl_exact: self.boolean(f, "glsl_exact").unwrap_or(d.glsl_exact),
+            sphere_stacks: self.integer(f, "sphere_stacks", 2, 4096).map_or(d.sphere_stacks, |v| v as u32),
+        }
     }
 
     fn camera(&mut self, node: &Node) -> Option<Camera> {
@@ -515,17 +532,33 @@ impl Reader<'_> {
             Value::Table(ref t) => t.iter().find(|e| e.key == "type").map(|e| &e.node),
             _ => None,
         };
+        let has = |key: &str| matches!(node.value, Value::Table(ref t) if t.iter().any(|e| e.key == key));
         let kind = match kind.map(|n| &n.value) {
             Some(Value::Str(s)) if s == "orthographic" => "orthographic",
+            Some(Value::Str(s)) if s == "matrices" => "matrices",
+            _ if has("view") || has("projection") => "matrices",
             _ => "perspective",
         };
-        let (allowed, elsewhere): (&[&str], &[(&str, &str)]) = if kind == "orthographic" {
-            (ORTHOGRAPHIC_KEYS, &[("fov", "perspective cameras")])
-        } else {
-            (PERSPECTIVE_KEYS, &[("height", "orthographic cameras (the image height is [render] height)")])
+        let (allowed, elsewhere): (&[&str], &[(&str, &str)]) = match kind {
+            "orthographic" => (ORTHOGRAPHIC_KEYS, &[("fov", "perspective cameras"), ("view", "matrix cameras"), ("projection", "matrix cameras")]),
+            "matrices" => (MATRIX_CAMERA_KEYS, &[("position", "perspective and orthographic cameras (a matrix camera's eye is in `view`)"), ("look_at", "perspective and orthographic cameras"), ("up", "perspective and orthographic cameras"), ("fov", "perspective cameras (a matrix camera's is in `projection`)"), ("height", "orthographic cameras"), ("near", "perspective and orthographic cameras (a matrix camera's are in `projection`)"), ("far", "perspective and orthographic cameras (a matrix camera's are in `projection`)")]),
+            _ => (PERSPECTIVE_KEYS, &[("height", "orthographic cameras (the image height is [render] height)"), ("view", "matrix cameras"), ("projection", "matrix cameras")]),
         };
         let f = self.table(node, &format!("[camera] ({kind})"), allowed, elsewhere)?;
-        self.choice(&f, "type", &["perspective", "orthographic"]);
+        self.choice(&f, "type", &["perspective", "orthographic", "matrices"]);
+        if kind == "matrices" {
+            let (Some(v), Some(p)) = (f.get("view"), f.get("projection")) else {
+                self.err(&f.span, format!("{} needs both `view` and `projection`", f.what), Some("give both 4×4 matrices (row-major, column vectors), or a position, look_at and fov".into()));
+                return None;
+            };
+            let view = Mat4::from_cols_array_2d(&self.matrix_rows(v, &f, "view")?).transpose();
+            let projection = Mat4::from_cols_array_2d(&self.matrix_rows(p, &f, "projection")?).transpose();
+            let camera = Camera::from_matrices(view, projection);
+            if camera.is_none() {
+                self.err(&f.span, format!("{}: `projection · view` is singular, so no ray can be cast through the pixels", f.what), Some("check the matrices are row-major with the translation in the last column".into()));
+            }
+            return camera;
+        }
         let position = self.vec3(&f, "position").unwrap_or(Vec3::new(0.0, 0.0, 5.0));
         let look_at = self.vec3(&f, "look_at").unwrap_or(Vec3::ZERO);
         let up = self.direction(&f, "up").unwrap_or(Vec3::Y);
@@ -535,7 +568,9 @@ impl Reader<'_> {
             let fov = self.number_where(&f, "fov", |v| v > 0.0 && v < 180.0, "between 0 and 180 degrees (exclusive)").unwrap_or(45.0);
             Projection::Perspective { fov: fov.to_radians() }
         };
-        let camera = Camera::new(position, look_at, up, projection);
+        let near = self.number_where(&f, "near", |v| v > 0.0, "> 0 (metres)").unwrap_or(0.01);
+        let far = self.number_where(&f, "far", |v| v > near, "greater than `near` (metres)").unwrap_or(1e4_f64.max(2.0 * near));
+        let camera = Camera::new(position, look_at, up, projection).map(|c| c.with_clip(near, far));
         if camera.is_none() {
             let (message, help) = if (look_at - position).length_squared() == 0.0 {
                 ("`look_at` equals `position`: the camera has no viewing direction", "move `look_at` away from `position`")
@@ -841,7 +876,7 @@ impl Reader<'_> {
                 self.err(&m.span, format!("{}: `matrix` cannot be combined with `{other}`", f.what), Some("give either a 4×4 matrix or translate/rotate/scale".into()));
                 return None;
             }
-            let rows = self.matrix_rows(m, &f)?;
+            let rows = self.matrix_rows(m, &f, "matrix")?;
             let mat = Mat4::from_cols_array_2d(&rows).transpose();
             if mat.row(3) != crate::math::Vec4::new(0.0, 0.0, 0.0, 1.0) {
                 self.err(&m.span, format!("{}: the last row of `matrix` must be [0, 0, 0, 1] (an affine transform)", f.what), None);
@@ -869,19 +904,19 @@ impl Reader<'_> {
         t
     }
 
-    fn matrix_rows(&mut self, m: &Node, f: &Fields<'_>) -> Option<[[f64; 4]; 4]> {
+    fn matrix_rows(&mut self, m: &Node, f: &Fields<'_>, key: &str) -> Option<[[f64; 4]; 4]> {
         let want = "4 rows of 4 numbers";
         let Value::Array(rows) = &m.value else {
-            self.type_error(m, "matrix", f, want, "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]");
+            self.type_error(m, key, f, want, "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]");
             return None;
         };
         if rows.len() != 4 {
-            self.err(&m.span, format!("`matrix` of {} must have 4 rows, found {}", f.what, rows.len()), None);
+            self.err(&m.span, format!("`{key}` of {} must have 4 rows, found {}", f.what, rows.len()), None);
             return None;
         }
         let mut out = [[0.0; 4]; 4];
         for (i, row) in rows.iter().enumerate() {
-            let v = self.numbers(row, "matrix", f, 4, "a row of 4 numbers", "[1, 0, 0, 0]")?;
+            let v = self.numbers(row, key, f, 4, "a row of 4 numbers", "[1, 0, 0, 0]")?;
             out[i].copy_from_slice(&v);
         }
         Some(out)

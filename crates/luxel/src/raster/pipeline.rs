@@ -1,0 +1,328 @@
+//! `--integrator raster`: the scene through the rasteriser — its triangles
+//! ([`super::tessellate`]) through a vertex stage (the camera's OpenGL view
+//! and projection matrices), clipping, the tiled rasteriser and a fragment
+//! stage that evaluates the same lights and materials as the `phong`
+//! integrator ([`crate::integrators::phong::shade`]).
+//!
+//! | `--shading` | the lecture's comparison |
+//! |---|---|
+//! | `flat` | lighting once per face, at its centroid, with the face normal |
+//! | `gouraud` | lighting per vertex, the colour interpolated |
+//! | `phong` (default) | lighting per fragment, normal and texture coordinates interpolated |
+//!
+//! A fragment's position is where its pixel's camera ray crosses the
+//! triangle's plane (exact, as a ray caster finds it, however large the
+//! triangle); the normal and texture coordinates are interpolated
+//! perspective-correctly. Shadows are off unless `[render] shadow_maps`
+//! (`--shadows`) turns on [`super::shadow_map`]s; `[render] msaa = 4`
+//! (`--msaa 4`) takes four coverage samples per pixel. `[render]
+//! glsl_exact` (`--glsl-exact`) runs the lecture's shaders instead
+//! ([`super::gl_exact`]).
+
+use super::clip::{clip_triangles, Lerp};
+use super::gl_exact::{self, LectureLight, LectureMaterial};
+use super::setup::{Cull, ScreenVertex};
+use super::shadow_map::ShadowMaps;
+use super::tessellate::{tessellate, SceneTriangles};
+use super::tiles::{FragmentShader, Fragments, Lanes, Rasterizer, Target};
+use crate::color::Color;
+use crate::film::Film;
+use crate::geometry::Hit;
+use crate::integrators::phong::{shade, ShadingPoint, Shadows};
+use crate::integrators::RayCount;
+use crate::lights::LightKind;
+use crate::math::{Mat4, Ray, Vec3, Vec4};
+use crate::render::{RenderError, RenderOptions, RenderStats};
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Where lighting is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Shading {
+    /// Once per face.
+    Flat,
+    /// Once per vertex, colours interpolated.
+    Gouraud,
+    /// Once per fragment, normals interpolated.
+    #[default]
+    Phong,
+}
+
+impl Shading {
+    /// The scene-file spelling.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+        }
+    }
+}
+
+/// The rasteriser's `[render]` settings.
+///
+/// | key | type | default |
+/// |---|---|---|
+/// | `shading` | `"flat"`, `"gouraud"` or `"phong"` | `"phong"` |
+/// | `shadow_maps` | boolean | `false` |
+/// | `shadow_map_size` | 16 to 16384 pixels | `2048` |
+/// | `msaa` | 1 or 4 samples per pixel | `1` |
+/// | `glsl_exact` | boolean | `false` |
+/// | `sphere_stacks` | 2 to 4096 | `64` |
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RasterSettings {
+    /// Where lighting is evaluated.
+    pub shading: Shading,
+    /// Shadow maps for directional and spot lights.
+    pub shadow_maps: bool,
+    /// Shadow map side in pixels.
+    pub shadow_map_size: u32,
+    /// Coverage samples per pixel (1 or 4).
+    pub msaa: u32,
+    /// Run the lecture's GLSL shaders exactly (see [`super::gl_exact`]).
+    pub glsl_exact: bool,
+    /// Stacks of tessellated spheres (slices are twice as many).
+    pub sphere_stacks: u32,
+}
+
+impl Default for RasterSettings {
+    fn default() -> Self {
+        Self { shading: Shading::Phong, shadow_maps: false, shadow_map_size: 2048, msaa: 1, glsl_exact: false, sphere_stacks: 64 }
+    }
+}
+
+/// What is interpolated across a triangle.
+#[derive(Clone, Copy, Debug, Default)]
+struct Varyings {
+    position: Vec3,
+    normal: Vec3,
+    uv: [f64; 2],
+    color: Color,
+}
+
+impl Lerp for Varyings {
+    fn lerp(&self, o: &Self, t: f32) -> Self {
+        let t = f64::from(t);
+        Self {
+            position: self.position.lerp(o.position, t),
+            normal: self.normal.lerp(o.normal, t),
+            uv: [self.uv[0] + (o.uv[0] - self.uv[0]) * t, self.uv[1] + (o.uv[1] - self.uv[1]) * t],
+            color: self.color.lerp(o.color, t),
+        }
+    }
+}
+
+/// Renders `scene` with the rasteriser at its `[render]` settings.
+///
+/// # Errors
+/// [`RenderError`] when the film or the threads cannot be had.
+pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, RenderStats), RenderError> {
+    let (w, h) = (scene.render.width, scene.render.height);
+    let mut film = Film::new(w, h).map_err(RenderError::Film)?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = options.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    let pool = builder.build().map_err(|e| RenderError::Threads(e.to_string()))?;
+    let start = Instant::now();
+    let image = pool.install(|| draw(scene));
+    // Uncovered (or partly covered) pixels show what their camera ray escapes to.
+    film.pixels_mut().par_chunks_mut(w as usize).zip(image.par_chunks(w as usize)).enumerate().for_each(|(y, (row, src))| {
+        for (x, (px, c)) in row.iter_mut().zip(src).enumerate() {
+            let mut rgb = Color::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]));
+            let uncovered = 1.0 - f64::from(c[3]);
+            if uncovered > 1e-6 {
+                let ray = scene.camera.ray(x as f64 + 0.5, y as f64 + 0.5, w, h);
+                rgb += scene.escaped(ray.dir) * uncovered;
+            }
+            *px = [rgb.x as f32, rgb.y as f32, rgb.z as f32];
+        }
+    });
+    if let Some(progress) = options.progress {
+        progress(h, h);
+    }
+    let stats = RenderStats {
+        seconds: start.elapsed().as_secs_f64(),
+        samples: u64::from(w) * u64::from(h) * u64::from(scene.render.raster.msaa.max(1)),
+        rays: RayCount::default(),
+        threads: pool.current_num_threads(),
+    };
+    Ok((film, stats))
+}
+
+/// The frame as RGBA (alpha = coverage), top row first.
+fn draw(scene: &Scene) -> Vec<[f32; 4]> {
+    let settings = scene.render.raster;
+    let tris = tessellate(scene, settings.sphere_stacks);
+    if settings.glsl_exact {
+        return draw_glsl_exact(scene, &tris);
+    }
+    let (w, h) = (scene.render.width, scene.render.height);
+    let view_projection = scene.camera.projection_matrix(w, h) * scene.camera.view_matrix();
+    let mut clip: Vec<[f32; 4]> = tris.positions.par_iter().map(|p| to_clip(&view_projection, *p)).collect();
+    let maps = settings.shadow_maps.then(|| ShadowMaps::build(scene, &tris, settings.shadow_map_size));
+    let shadows = maps.as_ref().map_or(Shadows::Off, Shadows::Maps);
+    // Per-vertex lighting for Gouraud shading: each corner belongs to one object.
+    let mut corner_object = vec![0u32; tris.positions.len()];
+    for (t, tri) in tris.triangles.iter().enumerate() {
+        for &i in tri {
+            corner_object[i as usize] = tris.faces[t].object;
+        }
+    }
+    let mut varyings: Vec<Varyings> = (0..tris.positions.len())
+        .into_par_iter()
+        .map(|i| {
+            let (p, n) = (tris.positions[i], tris.normals[i]);
+            let color = if settings.shading == Shading::Gouraud { shade_at(scene, corner_object[i] as usize, p, n, n, tris.uvs[i], shadows) } else { Color::ZERO };
+            Varyings { position: p, normal: n, uv: tris.uvs[i], color }
+        })
+        .collect();
+    let flat: Vec<Color> = if settings.shading == Shading::Flat {
+        (0..tris.triangles.len())
+            .into_par_iter()
+            .map(|t| {
+                let f = &tris.faces[t];
+                let [a, b, c] = tris.triangles[t].map(|i| i as usize);
+                let p = (tris.positions[a] + tris.positions[b] + tris.positions[c]) / 3.0;
+                let uv = [(tris.uvs[a][0] + tris.uvs[b][0] + tris.uvs[c][0]) / 3.0, (tris.uvs[a][1] + tris.uvs[b][1] + tris.uvs[c][1]) / 3.0];
+                shade_at(scene, f.object as usize, p, f.plane, f.plane, uv, shadows)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let (mut triangles, mut source) = (Vec::new(), Vec::new());
+    clip_triangles(&mut clip, &mut varyings, &tris.triangles, &mut triangles, &mut source);
+    let screen: Vec<ScreenVertex> = clip.par_iter().map(|&c| ScreenVertex::new(c, w, h)).collect();
+    let shader = SceneShader { scene, tris: &tris, varyings: &varyings, source: &source, flat: &flat, shading: settings.shading, shadows, width: w, height: h };
+    let target = Target { width: w, height: h, cull: Cull::None, samples: settings.msaa, background: [0.0; 4] };
+    let mut image = vec![[0f32; 4]; w as usize * h as usize];
+    Rasterizer::new().draw(&screen, &triangles, &target, &shader, &mut image);
+    image
+}
+
+/// `m · (p, 1)` rounded to `f32`.
+fn to_clip(m: &Mat4, p: Vec3) -> [f32; 4] {
+    let c = *m * Vec4::new(p.x, p.y, p.z, 1.0);
+    [c.x as f32, c.y as f32, c.z as f32, c.w as f32]
+}
+
+/// The `phong` integrator's colour at a point of object `object` seen from
+/// the camera (for vertices and face centroids).
+fn shade_at(scene: &Scene, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Shadows<'_>) -> Color {
+    let ray = scene.camera.ray_to(p);
+    shade_hit(scene, &ray, object, p, normal.normalize_or_zero(), shading_normal.normalize_or_zero(), uv, shadows)
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn shade_hit(scene: &Scene, ray: &Ray, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Shadows<'_>) -> Color {
+    let material = &scene.materials[scene.objects[object].material];
+    let hit = Hit { t: (p - ray.origin).length(), point: p, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object };
+    let point = ShadingPoint::new(hit, ray, material, scene);
+    shade(scene, &point, material, shadows, &mut RayCount::default(), |_| {})
+}
+
+/// The fragment stage of the scene's materials and lights.
+struct SceneShader<'a> {
+    scene: &'a Scene,
+    tris: &'a SceneTriangles,
+    varyings: &'a [Varyings],
+    source: &'a [u32],
+    flat: &'a [Color],
+    shading: Shading,
+    shadows: Shadows<'a>,
+    width: u32,
+    height: u32,
+}
+
+impl FragmentShader for SceneShader<'_> {
+    fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
+        for i in 0..f.len {
+            let src = self.source[f.triangle[i] as usize] as usize;
+            let w = [f.weights[0][i], f.weights[1][i], f.weights[2][i]].map(f64::from);
+            let v = f.vertices[i].map(|k| &self.varyings[k as usize]);
+            let c = match self.shading {
+                Shading::Flat => self.flat[src],
+                Shading::Gouraud => v[0].color * w[0] + v[1].color * w[1] + v[2].color * w[2],
+                Shading::Phong => {
+                    let face = &self.tris.faces[src];
+                    let ray = self.scene.camera.ray(f64::from(f.window[0][i]), f64::from(self.height as f32 - f.window[1][i]), self.width, self.height);
+                    let interpolated = v[0].position * w[0] + v[1].position * w[1] + v[2].position * w[2];
+                    let denom = ray.dir.dot(face.plane);
+                    let t = (face.point - ray.origin).dot(face.plane) / denom;
+                    let p = if denom.abs() > 1e-12 && t.is_finite() && t > 0.0 { ray.at(t) } else { interpolated };
+                    let n = (v[0].normal * w[0] + v[1].normal * w[1] + v[2].normal * w[2]).try_normalize().unwrap_or(face.plane);
+                    let uv = match face.plane_uv {
+                        Some((o, a, b)) => [(p - o).dot(a), (p - o).dot(b)],
+                        None => [0, 1].map(|k| v[0].uv[k] * w[0] + v[1].uv[k] * w[1] + v[2].uv[k] * w[2]),
+                    };
+                    shade_hit(self.scene, &ray, face.object as usize, p, face.normal.unwrap_or(n), n, uv, self.shadows)
+                }
+            };
+            colors[0][i] = c.x as f32;
+            colors[1][i] = c.y as f32;
+            colors[2][i] = c.z as f32;
+            colors[3][i] = 1.0;
+        }
+    }
+}
+
+/// The lecture's shaders over the scene: its triangles in `f32` through the
+/// classic camera-space vertex shader, the fragment shader's formula with
+/// each object's `ka`, `kd`, `ks`, `shininess` and the scene's lights.
+fn draw_glsl_exact(scene: &Scene, tris: &SceneTriangles) -> Vec<[f32; 4]> {
+    let (w, h) = (scene.render.width, scene.render.height);
+    let to_f32 = |m: Mat4| -> gl_exact::Mat4f { std::array::from_fn(|r| std::array::from_fn(|c| m.row(r)[c] as f32)) };
+    let v = to_f32(scene.camera.view_matrix());
+    let p = to_f32(scene.camera.projection_matrix(w, h));
+    let positions: Vec<[f32; 3]> = tris.positions.iter().map(|q| q.as_vec3().to_array()).collect();
+    let normals: Vec<[f32; 3]> = tris.normals.iter().map(|q| q.as_vec3().to_array()).collect();
+    let ambient = scene.ambient_light();
+    let lights: Vec<LectureLight> = scene
+        .lights
+        .iter()
+        .filter_map(|l| {
+            let color = (l.color * l.intensity).as_vec3().to_array();
+            match &l.kind {
+                LightKind::Point(pt) => Some(LectureLight::Point { position: pt.position.as_vec3().to_array(), color }),
+                LightKind::Directional(d) => Some(LectureLight::Directional { direction: d.direction.as_vec3().to_array(), color }),
+                _ => None,
+            }
+        })
+        .collect();
+    let materials: Vec<LectureMaterial> = scene
+        .materials
+        .iter()
+        .map(|m| LectureMaterial {
+            ambient: (m.ambient * ambient).as_vec3().to_array(),
+            diffuse: m.diffuse.as_vec3().to_array(),
+            specular: m.specular.as_vec3().to_array(),
+            shininess: m.shininess as f32,
+        })
+        .collect();
+    let triangle_material: Vec<u32> = tris.faces.iter().map(|f| scene.objects[f.object as usize].material as u32).collect();
+    let identity = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let frame = gl_exact::Frame {
+        positions: &positions,
+        normals: &normals,
+        indices: &tris.triangles,
+        m: identity,
+        v,
+        mvp: gl_exact::mul(&p, &v),
+        lights: &lights,
+        materials: &materials,
+        triangle_material: &triangle_material,
+        width: w,
+        height: h,
+    };
+    let mut image = vec![[0f32; 4]; w as usize * h as usize];
+    gl_exact::GlExact::new().draw(&frame, &mut image);
+    // Coverage: the lecture's alpha is not a coverage value.
+    for px in &mut image {
+        px[3] = if px[3] > 0.0 { 1.0 } else { 0.0 };
+    }
+    image
+}

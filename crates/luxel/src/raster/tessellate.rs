@@ -1,0 +1,213 @@
+//! A scene's surfaces as triangles for the rasteriser.
+//!
+//! | shape | triangles |
+//! |---|---|
+//! | mesh | its own (world space, as loaded) |
+//! | triangle, quad, box | 1, 2 and 12 |
+//! | sphere | a UV sphere: `[render] sphere_stacks` stacks (default 64) × twice as many slices, vertex normals radial |
+//! | plane | a square of side 2 × the camera's `far`, centred below the camera, clipped to the view like any triangle |
+//!
+//! Each triangle keeps its object, its plane (so a fragment's position is
+//! the exact crossing of its camera ray with that plane, as a ray caster
+//! finds it) and whether its geometric normal is the interpolated one
+//! (curved analytic shapes) or the face's.
+
+use crate::geometry::{Shape, Transform};
+use crate::math::Vec3;
+use crate::scene::Scene;
+
+/// One rasterised triangle's constant data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Face {
+    /// Index of the object in [`Scene::objects`].
+    pub object: u32,
+    /// Unit face normal, the shape's outward side (`None` on curved
+    /// analytic shapes, whose geometric normal is the interpolated one).
+    pub normal: Option<Vec3>,
+    /// A point of the face's plane (its first corner).
+    pub point: Vec3,
+    /// The plane's unit normal (for the camera ray's crossing).
+    pub plane: Vec3,
+    /// Texture coordinates follow the plane's own formula, `[(p − o)·a,
+    /// (p − o)·b]` for `(o, a, b)` (untransformed infinite planes, whose
+    /// triangles are too large to interpolate them precisely).
+    pub plane_uv: Option<(Vec3, Vec3, Vec3)>,
+}
+
+/// The scene as triangles: shared corners with shading normals and texture
+/// coordinates, and per-triangle faces.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneTriangles {
+    /// Corner positions, world space.
+    pub positions: Vec<Vec3>,
+    /// Unit shading normals.
+    pub normals: Vec<Vec3>,
+    /// Texture coordinates.
+    pub uvs: Vec<[f64; 2]>,
+    /// Corner indices, counter-clockwise seen from the outward side.
+    pub triangles: Vec<[u32; 3]>,
+    /// One per triangle.
+    pub faces: Vec<Face>,
+}
+
+impl SceneTriangles {
+    fn push_triangle(&mut self, corners: [(Vec3, Vec3, [f64; 2]); 3], object: u32, curved: bool, plane_uv: Option<(Vec3, Vec3, Vec3)>) {
+        let base = self.positions.len() as u32;
+        for (p, n, uv) in corners {
+            self.positions.push(p);
+            self.normals.push(n);
+            self.uvs.push(uv);
+        }
+        self.triangles.push([base, base + 1, base + 2]);
+        self.finish_face(object, curved, plane_uv);
+    }
+
+    /// Records the face of the last triangle pushed.
+    fn finish_face(&mut self, object: u32, curved: bool, plane_uv: Option<(Vec3, Vec3, Vec3)>) {
+        let [a, b, c] = self.triangles[self.triangles.len() - 1].map(|i| self.positions[i as usize]);
+        let mut plane = (b - a).cross(c - a).normalize_or_zero();
+        // Faces agree with their corners' normals about which side is out.
+        let [na, nb, nc] = self.triangles[self.triangles.len() - 1].map(|i| self.normals[i as usize]);
+        if plane.dot(na + nb + nc) < 0.0 {
+            plane = -plane;
+        }
+        self.faces.push(Face { object, normal: (!curved).then_some(plane), point: a, plane, plane_uv });
+    }
+}
+
+/// Triangulates every object of `scene` (spheres with `stacks` stacks).
+#[must_use]
+pub fn tessellate(scene: &Scene, stacks: u32) -> SceneTriangles {
+    let mut out = SceneTriangles::default();
+    let place = |xf: &Option<Transform>, p: Vec3| xf.as_ref().map_or(p, |t| t.point_to_world(p));
+    let turn = |xf: &Option<Transform>, n: Vec3| xf.as_ref().map_or(n, |t| t.normal_to_world(n)).normalize_or_zero();
+    for (index, object) in scene.objects.iter().enumerate() {
+        let id = index as u32;
+        let xf = &object.transform;
+        match &object.shape {
+            Shape::Sphere(s) => {
+                let (st, sl) = (stacks.max(2), 2 * stacks.max(2));
+                let base = out.positions.len() as u32;
+                for i in 0..=st {
+                    let phi = std::f64::consts::PI * f64::from(i) / f64::from(st);
+                    for j in 0..=sl {
+                        let theta = 2.0 * std::f64::consts::PI * f64::from(j) / f64::from(sl);
+                        let n = Vec3::new(phi.sin() * theta.cos(), phi.cos(), -phi.sin() * theta.sin());
+                        out.positions.push(place(xf, s.center + s.radius * n));
+                        out.normals.push(turn(xf, n));
+                        out.uvs.push([f64::from(j) / f64::from(sl), 1.0 - f64::from(i) / f64::from(st)]);
+                    }
+                }
+                let at = |i: u32, j: u32| base + i * (sl + 1) + j;
+                for i in 0..st {
+                    for j in 0..sl {
+                        let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                        let quads: &[[u32; 3]] = if i == 0 {
+                            &[[a, b, c]]
+                        } else if i == st - 1 {
+                            &[[a, b, d]]
+                        } else {
+                            &[[a, b, c], [a, c, d]]
+                        };
+                        for &t in quads {
+                            out.triangles.push(t);
+                            out.finish_face(id, true, None);
+                        }
+                    }
+                }
+            }
+            Shape::Plane(p) => {
+                let (u, v) = p.normal.any_orthonormal_pair();
+                let (u, v) = if u.cross(v).dot(p.normal) > 0.0 { (u, v) } else { (v, u) };
+                let n = turn(xf, p.normal);
+                let eye = scene.camera.position;
+                // The square around the camera's foot on the plane.
+                let local_eye = xf.as_ref().map_or(eye, |t| t.world_from_object.inverse().transform_point3(eye));
+                let foot = local_eye - (local_eye - p.point).dot(p.normal) * p.normal;
+                let r = scene.camera.far.max(1.0) * 2.0;
+                let corner = |a: f64, b: f64| {
+                    let q = foot + a * r * u + b * r * v;
+                    let rel = q - p.point;
+                    let (ua, ub) = p.normal.any_orthonormal_pair();
+                    (place(xf, q), n, [rel.dot(ua), rel.dot(ub)])
+                };
+                let plane_uv = xf.is_none().then(|| {
+                    let (a, b) = p.normal.any_orthonormal_pair();
+                    (p.point, a, b)
+                });
+                let (c00, c10, c11, c01) = (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
+                out.push_triangle([c00, c10, c11], id, false, plane_uv);
+                out.push_triangle([c00, c11, c01], id, false, plane_uv);
+            }
+            Shape::Quad(q) => {
+                let n = turn(xf, q.edge_u.cross(q.edge_v));
+                let c = |a: f64, b: f64| (place(xf, q.origin + a * q.edge_u + b * q.edge_v), n, [a, b]);
+                out.push_triangle([c(0.0, 0.0), c(1.0, 0.0), c(1.0, 1.0)], id, false, None);
+                out.push_triangle([c(0.0, 0.0), c(1.0, 1.0), c(0.0, 1.0)], id, false, None);
+            }
+            Shape::Triangle(t) => {
+                let n = turn(xf, (t.b - t.a).cross(t.c - t.a));
+                out.push_triangle([(place(xf, t.a), n, [0.0, 0.0]), (place(xf, t.b), n, [1.0, 0.0]), (place(xf, t.c), n, [0.0, 1.0])], id, false, None);
+            }
+            Shape::Cuboid(b) => {
+                // Each face as the ray caster parametrises it: uv from the
+                // corner-relative position along two axes.
+                let size = b.max - b.min;
+                for axis in 0..3 {
+                    for side in [0.0, 1.0] {
+                        let mut normal = Vec3::ZERO;
+                        normal[axis] = if side > 0.0 { 1.0 } else { -1.0 };
+                        let (ua, va) = match axis {
+                            0 => (2, 1),
+                            1 => (0, 2),
+                            _ => (0, 1),
+                        };
+                        let point = |a: f64, c: f64| {
+                            let mut f = Vec3::ZERO;
+                            f[axis] = side;
+                            f[ua] = a;
+                            f[va] = c;
+                            let p = b.min + f * size;
+                            (place(xf, p), turn(xf, normal), [f[ua], f[va]])
+                        };
+                        let (p00, p10, p11, p01) = (point(0.0, 0.0), point(1.0, 0.0), point(1.0, 1.0), point(0.0, 1.0));
+                        // Counter-clockwise seen from outside.
+                        let outward = (p10.0 - p00.0).cross(p11.0 - p00.0).dot(p00.1) > 0.0;
+                        if outward {
+                            out.push_triangle([p00, p10, p11], id, false, None);
+                            out.push_triangle([p00, p11, p01], id, false, None);
+                        } else {
+                            out.push_triangle([p00, p11, p10], id, false, None);
+                            out.push_triangle([p00, p01, p11], id, false, None);
+                        }
+                    }
+                }
+            }
+            Shape::Mesh(_) => {}
+        }
+    }
+    // Mesh triangles, as the scene stores them (already in world space).
+    let m = scene.meshes();
+    for (t, tri) in m.triangles.iter().enumerate() {
+        let object = m.owner(t as u32);
+        let smooth = matches!(scene.objects[object as usize].shape, Shape::Mesh(r) if r.smooth);
+        let p = tri.map(|i| {
+            let q = m.positions[i as usize];
+            Vec3::new(q[0].into(), q[1].into(), q[2].into())
+        });
+        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+        let corners = std::array::from_fn(|k| {
+            let i = tri[k] as usize;
+            let n = if smooth {
+                let n = m.normals[i];
+                Vec3::new(n[0].into(), n[1].into(), n[2].into()).try_normalize().unwrap_or(face)
+            } else {
+                face
+            };
+            let uv = m.uvs.get(i).map_or([0.0; 2], |w| [f64::from(w[0]), f64::from(w[1])]);
+            (p[k], n, uv)
+        });
+        out.push_triangle(corners, object, false, None);
+    }
+    out
+}
