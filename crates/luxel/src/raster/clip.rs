@@ -82,9 +82,13 @@ pub fn clip_triangles<V: Lerp>(clip: &mut Vec<[f32; 4]>, varyings: &mut Vec<V>, 
                     next.push(*p);
                 }
                 if (dp >= 0.0) != (dq >= 0.0) {
-                    let s = dp / (dp - dq);
-                    let c = std::array::from_fn(|j| p.0[j] + (q.0[j] - p.0[j]) * s);
-                    next.push((c, p.1.lerp(&q.1, s)));
+                    // From the inside corner, so that the two triangles
+                    // sharing an edge cut it at bit-identical points (no
+                    // cracks).
+                    let (a, b, da, db) = if dp >= 0.0 { (p, q, dp, dq) } else { (q, p, dq, dp) };
+                    let s = da / (da - db);
+                    let c = std::array::from_fn(|j| a.0[j] + (b.0[j] - a.0[j]) * s);
+                    next.push((c, a.1.lerp(&b.1, s)));
                 }
             }
             std::mem::swap(&mut poly, &mut next);

@@ -84,10 +84,11 @@ pub struct Setup {
 impl Setup {
     /// Sets up triangle `triangle` over `vertices` (indices `v`) clipped to
     /// the pixel rectangle `[0, width) × [0, height)`; `None` when it is
-    /// culled, has no area or covers no pixel centre.
+    /// culled, has no area or covers no sample. `margin` (sub-pixel units)
+    /// is how far samples lie from pixel centres (0 without multisampling).
     #[inline]
     #[must_use]
-    pub fn new(triangle: u32, v: [u32; 3], vertices: &[ScreenVertex], cull: Cull, width: u32, height: u32) -> Option<Self> {
+    pub fn new(triangle: u32, v: [u32; 3], vertices: &[ScreenVertex], cull: Cull, width: u32, height: u32, margin: i64) -> Option<Self> {
         let [mut a, mut b, c] = v.map(|i| &vertices[i as usize]);
         let mut order = v;
         let edge = |p: &ScreenVertex, q: &ScreenVertex, x: i64, y: i64| (q.fixed[0] - p.fixed[0]) * (y - p.fixed[1]) - (q.fixed[1] - p.fixed[1]) * (x - p.fixed[0]);
@@ -106,10 +107,10 @@ impl Setup {
         let hi_x = a.fixed[0].max(b.fixed[0]).max(c.fixed[0]);
         let lo_y = a.fixed[1].min(b.fixed[1]).min(c.fixed[1]);
         let hi_y = a.fixed[1].max(b.fixed[1]).max(c.fixed[1]);
-        let x0 = (lo_x + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
-        let x1 = hi_x.div_euclid(SUBPIXEL).min(i64::from(width) - 1);
-        let y0 = (lo_y + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
-        let y1 = hi_y.div_euclid(SUBPIXEL).min(i64::from(height) - 1);
+        let x0 = (lo_x - margin + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
+        let x1 = (hi_x + margin).div_euclid(SUBPIXEL).min(i64::from(width) - 1);
+        let y0 = (lo_y - margin + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
+        let y1 = (hi_y + margin).div_euclid(SUBPIXEL).min(i64::from(height) - 1);
         if x0 > x1 || y0 > y1 {
             return None;
         }
@@ -204,7 +205,7 @@ mod tests {
         let tris = [[0, 1, 2], [0, 2, 3]];
         let mut count = [[0; 10]; 10];
         for (t, tri) in tris.iter().enumerate() {
-            let s = Setup::new(t as u32, *tri, &v, Cull::Back, 10, 10).unwrap();
+            let s = Setup::new(t as u32, *tri, &v, Cull::Back, 10, 10, 0).unwrap();
             for y in 0..10 {
                 let (x0, x1) = s.span(y, 0, 9, (0, 0));
                 for x in x0..x1 {
@@ -224,8 +225,8 @@ mod tests {
     #[test]
     fn back_faces_are_culled_or_turned_round() {
         let v = [vertex(0.5, 0.5), vertex(4.5, 4.5), vertex(4.5, 0.5)];
-        assert!(Setup::new(0, [0, 1, 2], &v, Cull::Back, 8, 8).is_none());
-        let s = Setup::new(0, [0, 1, 2], &v, Cull::None, 8, 8).unwrap();
+        assert!(Setup::new(0, [0, 1, 2], &v, Cull::Back, 8, 8, 0).is_none());
+        let s = Setup::new(0, [0, 1, 2], &v, Cull::None, 8, 8, 0).unwrap();
         assert!(s.back);
         let w = s.weights(3.0, 1.5);
         assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6 && w.iter().all(|&x| x > 0.0));

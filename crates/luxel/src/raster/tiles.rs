@@ -206,6 +206,7 @@ impl Rasterizer {
         self.setups.resize_with(CHUNKS, Vec::new);
         self.bins.resize_with(CHUNKS, Vec::new);
         let per_chunk = triangles.len().div_ceil(CHUNKS).max(1);
+        let margin = if target.samples == 4 { 96 } else { 0 };
         // Set-up and binning, a contiguous range of triangles per chunk.
         self.setups.par_iter_mut().zip(self.bins.par_iter_mut()).enumerate().for_each(|(chunk, (setups, bins))| {
             setups.clear();
@@ -215,7 +216,7 @@ impl Rasterizer {
             let start = (chunk * per_chunk).min(triangles.len());
             let end = (start + per_chunk).min(triangles.len());
             for (t, tri) in triangles[start..end].iter().enumerate() {
-                let Some(s) = Setup::new((start + t) as u32, *tri, vertices, target.cull, target.width, target.height) else { continue };
+                let Some(s) = Setup::new((start + t) as u32, *tri, vertices, target.cull, target.width, target.height, margin) else { continue };
                 let index = setups.len() as u32;
                 let [x0, x1, y0, y1] = s.bounds;
                 // GL rows y0..=y1 are output rows h−1−y1..=h−1−y0.
