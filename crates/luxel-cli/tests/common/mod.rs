@@ -61,3 +61,19 @@ pub fn read_exr(path: &std::path::Path) -> Vec<[f32; 3]> {
     .pixels
     .1
 }
+
+/// The shared data folder `../shared` beside the repository. Fails when it
+/// is missing and CI=true; otherwise says why the test is skipped.
+#[allow(dead_code)]
+pub fn shared(rel: &str) -> Option<PathBuf> {
+    let path = repo().join("../shared").join(rel);
+    if path.exists() {
+        return Some(path);
+    }
+    let msg = format!("{} is missing: this test needs ../shared beside the repository", path.display());
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("{msg}");
+    }
+    eprintln!("SKIPPED: {msg}");
+    None
+}
