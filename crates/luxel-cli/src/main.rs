@@ -10,6 +10,7 @@ mod overrides;
 mod plot;
 mod render;
 mod sweep;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -36,6 +37,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Measure: rays per second of the BVH, samples per second of a render.
     Bench(bench::BenchArgs),
+    /// Show the rasterised scene in a window: orbit, pan, zoom, switch shading and lights.
+    View(view::ViewArgs),
 }
 
 /// A failure with the exit status it deserves.
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::Plot(args) => plot::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::View(args) => view::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,105 @@
+//! `luxel view` under a plain X server: Xvfb is started, the viewer opens
+//! its window, `xwd` takes a screenshot of the screen and the window's
+//! pixels must be the rasterised scene (the same frame `luxel render
+//! --integrator raster` writes).
+//!
+//! Needs Xvfb, xwd and xdotool (`.ci/run` installs them); without them the
+//! test says so and is skipped, or fails when CI=true.
+
+mod common;
+
+use common::{luxel, output, temp_dir};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn have(tool: &str) -> bool {
+    Command::new("sh").arg("-c").arg(format!("command -v {tool}")).stdout(Stdio::null()).status().is_ok_and(|s| s.success())
+}
+
+/// Kills the child when dropped.
+struct Guard(std::process::Child);
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// An XWD screenshot (ZPixmap, 32 bits per pixel) as RGB rows.
+fn read_xwd(bytes: &[u8]) -> (usize, usize, Vec<[u8; 3]>) {
+    let field = |i: usize| u32::from_be_bytes(bytes[4 * i..4 * i + 4].try_into().unwrap()) as usize;
+    let (header, format, width, height, order, bpp, stride, ncolors) = (field(0), field(2), field(4), field(5), field(7), field(11), field(12), field(19));
+    let (rmask, gmask, bmask) = (field(14), field(15), field(16));
+    assert_eq!((format, bpp), (2, 32), "expected a 32-bit ZPixmap");
+    let data = &bytes[header + 12 * ncolors..];
+    let shift = |m: usize| m.trailing_zeros();
+    let mut out = Vec::with_capacity(width * height);
+    for y in 0..height {
+        for x in 0..width {
+            let p: [u8; 4] = data[y * stride + 4 * x..y * stride + 4 * x + 4].try_into().unwrap();
+            let v = if order == 0 { u32::from_le_bytes(p) } else { u32::from_be_bytes(p) } as usize;
+            out.push([((v & rmask) >> shift(rmask)) as u8, ((v & gmask) >> shift(gmask)) as u8, ((v & bmask) >> shift(bmask)) as u8]);
+        }
+    }
+    (width, height, out)
+}
+
+#[test]
+fn the_viewer_shows_the_rasterised_scene_under_xvfb() {
+    let missing: Vec<&str> = ["Xvfb", "xwd", "xdotool"].into_iter().filter(|t| !have(t)).collect();
+    if !missing.is_empty() {
+        let msg = format!("{} not installed: this test needs a plain X server (apt-get install xvfb x11-apps xdotool)", missing.join(", "));
+        assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{msg}");
+        eprintln!("SKIPPED: {msg}");
+        return;
+    }
+    let display = format!(":{}", 40 + std::process::id() % 200);
+    let _xvfb = Guard(Command::new("Xvfb").args([display.as_str(), "-screen", "0", "640x480x24", "-nolisten", "tcp"]).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap());
+    let scene = common::repo().join("scenes/default.toml");
+    // Wait for the server, then open the viewer.
+    let start = Instant::now();
+    while !Command::new("xdotool").arg("getmouselocation").env("DISPLAY", &display).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success()) {
+        assert!(start.elapsed() < Duration::from_secs(20), "Xvfb did not start");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let _viewer = Guard(luxel().args(["view", "--width", "320", "--height", "180", "--frames", "100000"]).arg(&scene).env("DISPLAY", &display).stdout(Stdio::null()).spawn().unwrap());
+    let geometry = loop {
+        let out = Command::new("xdotool").args(["search", "--name", "luxel view", "getwindowgeometry", "--shell"]).env("DISPLAY", &display).output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        if text.contains("WIDTH") {
+            break text;
+        }
+        assert!(start.elapsed() < Duration::from_secs(30), "no `luxel view` window appeared");
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let get = |key: &str| geometry.lines().find_map(|l| l.strip_prefix(&format!("{key}="))).unwrap().trim().parse::<usize>().unwrap();
+    let (x0, y0, ww, wh) = (get("X"), get("Y"), get("WIDTH"), get("HEIGHT"));
+    assert_eq!((ww, wh), (320, 180));
+    // Let a few frames be drawn, and check the title reports the frame rate.
+    std::thread::sleep(Duration::from_millis(1500));
+    let name = Command::new("xdotool").args(["search", "--name", "luxel view", "getwindowname"]).env("DISPLAY", &display).output().unwrap();
+    let title = String::from_utf8_lossy(&name.stdout).into_owned();
+    assert!(title.contains("fps") && title.contains("phong shading"), "{title}");
+    let shot = Command::new("xwd").args(["-root", "-silent"]).env("DISPLAY", &display).output().unwrap();
+    assert!(shot.status.success());
+    let (sw, _, screen) = read_xwd(&shot.stdout);
+    // The frame `luxel render` draws with the rasteriser from the same camera.
+    let dir = temp_dir("view");
+    let png = dir.join("frame.png");
+    let (code, _, err) = output(luxel().arg("render").arg(&scene).args(["--integrator", "raster", "--width", "320", "--height", "180", "-o"]).arg(&png));
+    assert_eq!(code, Some(0), "{err}");
+    let want = image::open(&png).unwrap().to_rgb8();
+    let (mut close, mut total) = (0, 0);
+    for y in 0..wh {
+        for x in 0..ww {
+            let got = screen[(y0 + y) * sw + x0 + x];
+            let w = want.get_pixel(x as u32, y as u32).0;
+            total += 1;
+            if (0..3).all(|k| (i32::from(got[k]) - i32::from(w[k])).abs() <= 1) {
+                close += 1;
+            }
+        }
+    }
+    assert!(close as f64 >= 0.999 * total as f64, "only {close} of {total} window pixels show the scene");
+}
