@@ -161,7 +161,7 @@ fn mirrors_glass_and_textures() {
     refuse("texture-key", "test.toml", &m("diffuse_texture = { file = \"a.png\", warp = \"clamp\" }"), &["unknown key `warp`", "did you mean `wrap`?"]);
     refuse("checker", "test.toml", &m("diffuse_texture = { checker = [1] }"), &["`checker` must be two colours"]);
     refuse("depth", "test.toml", &GOOD.replace("width = 8", "width = 8\nmax_depth = 0"), &["`max_depth` of [render] must be between 1 and 64"]);
-    refuse("integrator", "test.toml", &GOOD.replace("width = 8", "width = 8\nintegrator = \"raster\""), &["the `raster` integrator is not available", "\"path\""]);
+    refuse("integrator", "test.toml", &GOOD.replace("width = 8", "width = 8\nintegrator = \"bidir\""), &["integrator", "\"raster\"", "\"path\""]);
 }
 
 #[test]

@@ -264,10 +264,10 @@ impl Rasterizer {
                                     let dy = y as f32 + 0.5 + oy as f32 / 256.0 - s.origin[1];
                                     let z_row = s.depth[0] + s.depth[2] * dy;
                                     let fx = 0.5 + ox as f32 / 256.0 - s.origin[0];
-                                    let base = k * plane + row - x0;
+                                    let base = k * plane + row;
                                     for x in a..b {
                                         let z = z_row + s.depth[1] * (x as f32 + fx);
-                                        let i = base + x as usize;
+                                        let i = base + (x as usize - x0);
                                         if z < scratch.depth[i] {
                                             scratch.depth[i] = z;
                                             scratch.id[i] = id;
