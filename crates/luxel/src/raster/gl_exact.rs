@@ -237,6 +237,14 @@ impl FragmentShader for LectureShader<'_> {
             *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], self.lights[0].vector);
             return;
         }
+        self.shade_general(f, [nx, ny, nz], [ex, ey, ez], material, colors);
+    }
+}
+
+impl LectureShader<'_> {
+    /// Any materials and lights, lane by lane.
+    #[inline(never)]
+    fn shade_general(&self, f: &Fragments, [nx, ny, nz]: [Lanes; 3], [ex, ey, ez]: [Lanes; 3], material: impl Fn(usize) -> usize, colors: &mut [Lanes; 4]) {
         for lane in 0..f.len {
             let m = &self.materials[material(lane)];
             let (n, e) = ([nx[lane], ny[lane], nz[lane]], [ex[lane], ey[lane], ez[lane]]);
@@ -261,7 +269,7 @@ impl FragmentShader for LectureShader<'_> {
 /// lecture.frag on [`LANES`] fragments at once, every step a loop over the
 /// lanes (which the compiler turns into SIMD): the same operations, in the
 /// same order, as [`lecture_frag_f32`].
-#[inline]
+#[inline(always)]
 fn lecture_frag_lanes(normal: [Lanes; 3], eye: [Lanes; 3], light: [f32; 3]) -> [Lanes; 4] {
     #[inline(always)]
     fn norm(v: [Lanes; 3]) -> [Lanes; 3] {
