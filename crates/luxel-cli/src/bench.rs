@@ -120,11 +120,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
     let load_start = Instant::now();
     let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| Failure::Run(e.to_string()))?;
+    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
     let n = pool.current_num_threads();
     pool.install(|| {
         let build_start = Instant::now();
@@ -200,11 +196,7 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
     let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
     let lights = [LectureLight::Point { position: light, color: [1.0; 3] }];
     let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), lights: &lights, materials: &[LectureMaterial::LECTURE], triangle_material: &[], width: w, height: h };
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| Failure::Run(e.to_string()))?;
+    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
     let (fps, covered) = pool.install(|| {
         let mut pipeline = GlExact::new();
         let mut image = vec![[0u8; 4]; w as usize * h as usize];

@@ -136,11 +136,7 @@ pub fn for_each_row<T: Send>(
     work: impl Fn(u32, &mut [T], &mut RayCount) + Sync,
 ) -> Result<RenderStats, RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = options.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    let pool = builder.build().map_err(|e| RenderError::Threads(e.to_string()))?;
+    let pool = thread_pool(options)?;
     let start = Instant::now();
     let primary = AtomicU64::new(0);
     let shadow = AtomicU64::new(0);
@@ -165,6 +161,18 @@ pub fn for_each_row<T: Send>(
         rays: RayCount { primary: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
         threads: pool.current_num_threads(),
     })
+}
+
+/// The render's thread pool: `options.threads` workers, or every core.
+///
+/// # Errors
+/// [`RenderError::Threads`] when the pool cannot start.
+pub fn thread_pool(options: &RenderOptions<'_>) -> Result<rayon::ThreadPool, RenderError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = options.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    builder.build().map_err(|e| RenderError::Threads(e.to_string()))
 }
 
 /// A time-budgeted render and what it reached.

@@ -6,13 +6,22 @@
 //! from outside.
 
 use super::TriangleMesh;
+use crate::math::Vec3;
 use std::f64::consts::PI;
 
-/// The UV sphere with `stacks` stacks and `2 × stacks` slices.
+/// Stacks and slices of the sphere with `stacks` stacks (at least 2).
 #[must_use]
-pub fn uv_sphere(stacks: u32) -> TriangleMesh {
-    let (s, l) = (stacks.max(2), 2 * stacks.max(2));
-    let mut positions = Vec::with_capacity(((s + 1) * (l + 1)) as usize);
+pub fn size(stacks: u32) -> (u32, u32) {
+    (stacks.max(2), 2 * stacks.max(2))
+}
+
+/// The unit directions of the vertices, ring by ring from the north pole,
+/// `(stacks + 1) × (slices + 1)` of them (the seam column repeated), in
+/// `f64`; vertex `(i, j)` is at index `i·(slices + 1) + j`.
+#[must_use]
+pub fn directions(stacks: u32) -> Vec<Vec3> {
+    let (s, l) = size(stacks);
+    let mut out = Vec::with_capacity(((s + 1) * (l + 1)) as usize);
     for i in 0..=s {
         let phi = PI * f64::from(i) / f64::from(s);
         let (sin_phi, cos_phi) = match i {
@@ -22,23 +31,39 @@ pub fn uv_sphere(stacks: u32) -> TriangleMesh {
         };
         for j in 0..=l {
             let theta = 2.0 * PI * f64::from(j) / f64::from(l);
-            positions.push([(sin_phi * theta.cos()) as f32, cos_phi as f32, (-sin_phi * theta.sin()) as f32]);
+            out.push(Vec3::new(sin_phi * theta.cos(), cos_phi, -sin_phi * theta.sin()));
         }
     }
+    out
+}
+
+/// The triangles over [`directions`], counter-clockwise seen from outside
+/// (one per slice at each pole, two elsewhere).
+#[must_use]
+pub fn triangles(stacks: u32) -> Vec<[u32; 3]> {
+    let (s, l) = size(stacks);
     let at = |i: u32, j: u32| i * (l + 1) + j;
-    let mut triangles = Vec::new();
+    let mut out = Vec::new();
     for i in 0..s {
         for j in 0..l {
             let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
             if i == 0 {
-                triangles.push([a, b, c]);
+                out.push([a, b, c]);
             } else if i == s - 1 {
-                triangles.push([a, b, d]);
+                out.push([a, b, d]);
             } else {
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
+                out.push([a, b, c]);
+                out.push([a, c, d]);
             }
         }
     }
-    TriangleMesh { name: format!("UV sphere, {s} stacks × {l} slices"), normals: positions.clone(), positions, uvs: Vec::new(), triangles }
+    out
+}
+
+/// The UV sphere with `stacks` stacks and `2 × stacks` slices.
+#[must_use]
+pub fn uv_sphere(stacks: u32) -> TriangleMesh {
+    let (s, l) = size(stacks);
+    let positions: Vec<[f32; 3]> = directions(stacks).iter().map(|d| d.as_vec3().to_array()).collect();
+    TriangleMesh { name: format!("UV sphere, {s} stacks × {l} slices"), normals: positions.clone(), positions, uvs: Vec::new(), triangles: triangles(stacks) }
 }

@@ -5,6 +5,10 @@
 //! triangle of an ordinary frame — pass through untouched, so clipping
 //! never changes what OpenGL's rules cover on screen.
 
+use super::setup::ScreenVertex;
+use crate::math::{Mat4, Vec3, Vec4};
+use rayon::prelude::*;
+
 /// The guard band, in viewport half-widths.
 pub const GUARD: f32 = 4.0;
 
@@ -109,6 +113,39 @@ pub fn clip_triangles<V: Lerp>(clip: &mut Vec<[f32; 4]>, varyings: &mut Vec<V>, 
             source.push(t as u32);
         }
     }
+}
+
+/// Clip-space positions `m · (p, 1)` of world points, rounded to `f32`.
+#[must_use]
+pub fn project(m: &Mat4, points: &[Vec3]) -> Vec<[f32; 4]> {
+    points
+        .par_iter()
+        .map(|p| {
+            let c = *m * Vec4::new(p.x, p.y, p.z, 1.0);
+            [c.x as f32, c.y as f32, c.z as f32, c.w as f32]
+        })
+        .collect()
+}
+
+/// Triangles ready for the rasteriser: clipped, their corners in window space.
+#[derive(Clone, Debug, Default)]
+pub struct Clipped {
+    /// Window-space corners (the inputs', then those clipping made).
+    pub screen: Vec<ScreenVertex>,
+    /// The triangles to draw.
+    pub triangles: Vec<[u32; 3]>,
+    /// The input triangle each came from.
+    pub source: Vec<u32>,
+}
+
+/// Clips `triangles` over clip-space corners `clip` (their `varyings`
+/// extended alongside) and maps every corner to a `width × height` window.
+#[must_use]
+pub fn clip_to_window<V: Lerp>(mut clip: Vec<[f32; 4]>, varyings: &mut Vec<V>, triangles: &[[u32; 3]], width: u32, height: u32) -> Clipped {
+    let mut out = Clipped::default();
+    clip_triangles(&mut clip, varyings, triangles, &mut out.triangles, &mut out.source);
+    out.screen = clip.par_iter().map(|&c| ScreenVertex::new(c, width, height)).collect();
+    out
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@
 //!
 //! Varyings are interpolated with screen-space barycentrics at the pixel
 //! centre from the unsnapped window coordinates, corrected by 1/w, and the
-//! fragment shader runs in `f64`.
+//! fragment shader runs in `f32` lanes, as a GPU runs it.
 
 use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
@@ -171,16 +171,21 @@ impl GlExact {
             })
             .reduce(|| false, |a, b| a | b);
         let target = Target { width: f.width, height: f.height, cull: Cull::Back, samples: 1, background: [0.0; 4] };
-        if !outside {
-            let shader = LectureShader { varyings: &self.varyings, lights: &lights, materials: f.materials, triangle_material: f.triangle_material, source: &[] };
-            self.raster.draw(&self.screen, f.indices, &target, &shader, image);
-            return;
-        }
-        // Some triangle crosses a clip plane: clip, then set up the new corners.
-        clip_triangles(&mut self.clip, &mut self.varyings, f.indices, &mut self.clipped, &mut self.source);
-        self.screen.extend(self.clip[n..].iter().map(|&c| ScreenVertex::new(c, width, height)));
-        let shader = LectureShader { varyings: &self.varyings, lights: &lights, materials: f.materials, triangle_material: f.triangle_material, source: &self.source };
-        self.raster.draw(&self.screen, &self.clipped, &target, &shader, image);
+        let (triangles, source): (&[[u32; 3]], &[u32]) = if outside {
+            // Some triangle crosses a clip plane: clip, then set up the new corners.
+            clip_triangles(&mut self.clip, &mut self.varyings, f.indices, &mut self.clipped, &mut self.source);
+            self.screen.extend(self.clip[n..].iter().map(|&c| ScreenVertex::new(c, width, height)));
+            (&self.clipped, &self.source)
+        } else {
+            (f.indices, &[])
+        };
+        // The lecture's own light, if it is the only one: the fast lanes.
+        let lecture_light = match lights.as_slice() {
+            [l] if l.point && l.color == [1.0; 3] => Some(l.vector),
+            _ => None,
+        };
+        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, materials: f.materials, triangle_material: f.triangle_material, source };
+        self.raster.draw(&self.screen, triangles, &target, &shader, image);
     }
 }
 
@@ -205,6 +210,8 @@ pub fn render(f: &Frame<'_>) -> Vec<[f32; 4]> {
 struct LectureShader<'a> {
     varyings: &'a [Varyings],
     lights: &'a [ShaderLight],
+    /// `Some(position)` when the only light is the lecture's (a point light of colour 1).
+    lecture_light: Option<[f32; 3]>,
     materials: &'a [LectureMaterial],
     triangle_material: &'a [u32],
     /// The input triangle of each drawn one (empty when none was clipped).
@@ -233,8 +240,8 @@ impl FragmentShader for LectureShader<'_> {
         // Usually every fragment of a group has the same material.
         let m0 = material(0);
         let uniform = (1..f.len).all(|lane| material(lane) == m0);
-        if uniform && self.lights.len() == 1 && self.materials[m0] == LectureMaterial::LECTURE && self.lights[0].point && self.lights[0].color == [1.0; 3] {
-            *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], self.lights[0].vector);
+        if let Some(light) = self.lecture_light.filter(|_| uniform && self.materials[m0] == LectureMaterial::LECTURE) {
+            *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], light);
             return;
         }
         self.shade_general(f, [nx, ny, nz], [ex, ey, ez], material, colors);
@@ -385,11 +392,6 @@ pub fn mul(a: &Mat4f, b: &Mat4f) -> Mat4f {
     std::array::from_fn(|r| std::array::from_fn(|c| (0..4).map(|k| a[r][k] * b[k][c]).sum()))
 }
 
-/// Resolves a frame into an RGBA8 buffer, `round_half_even(clamp(x)·255)`.
-#[must_use]
-pub fn to_rgba8(frame: &[[f32; 4]]) -> Vec<u8> {
-    frame.iter().flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8)).collect()
-}
 
 #[cfg(test)]
 mod tests {

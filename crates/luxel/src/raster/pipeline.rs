@@ -19,9 +19,9 @@
 //! glsl_exact` (`--glsl-exact`) runs the lecture's shaders instead
 //! ([`super::gl_exact`]).
 
-use super::clip::{clip_triangles, Lerp};
+use super::clip::{clip_to_window, project, Lerp};
 use super::gl_exact::{self, LectureLight, LectureMaterial};
-use super::setup::{Cull, ScreenVertex};
+use super::setup::Cull;
 use super::shadow_map::ShadowMaps;
 use super::tessellate::{tessellate, SceneTriangles};
 use super::tiles::{FragmentShader, Fragments, Lanes, Rasterizer, Target};
@@ -31,8 +31,8 @@ use crate::geometry::Hit;
 use crate::integrators::phong::{shade, ShadingPoint, Shadows};
 use crate::integrators::RayCount;
 use crate::lights::LightKind;
-use crate::math::{Mat4, Ray, Vec3, Vec4};
-use crate::render::{RenderError, RenderOptions, RenderStats};
+use crate::math::{Mat4, Ray, Vec3};
+use crate::render::{thread_pool, RenderError, RenderOptions, RenderStats};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -121,11 +121,7 @@ impl Lerp for Varyings {
 pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, RenderStats), RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
     let mut film = Film::new(w, h).map_err(RenderError::Film)?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = options.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    let pool = builder.build().map_err(|e| RenderError::Threads(e.to_string()))?;
+    let pool = thread_pool(options)?;
     let start = Instant::now();
     let image = pool.install(|| draw(scene));
     // Uncovered (or partly covered) pixels show what their camera ray escapes to.
@@ -161,7 +157,6 @@ fn draw(scene: &Scene) -> Vec<[f32; 4]> {
     }
     let (w, h) = (scene.render.width, scene.render.height);
     let view_projection = scene.camera.projection_matrix(w, h) * scene.camera.view_matrix();
-    let mut clip: Vec<[f32; 4]> = tris.positions.par_iter().map(|p| to_clip(&view_projection, *p)).collect();
     let maps = settings.shadow_maps.then(|| ShadowMaps::build(scene, &tris, settings.shadow_map_size));
     let shadows = maps.as_ref().map_or(Shadows::Off, Shadows::Maps);
     // Per-vertex lighting for Gouraud shading: each corner belongs to one object.
@@ -193,20 +188,12 @@ fn draw(scene: &Scene) -> Vec<[f32; 4]> {
     } else {
         Vec::new()
     };
-    let (mut triangles, mut source) = (Vec::new(), Vec::new());
-    clip_triangles(&mut clip, &mut varyings, &tris.triangles, &mut triangles, &mut source);
-    let screen: Vec<ScreenVertex> = clip.par_iter().map(|&c| ScreenVertex::new(c, w, h)).collect();
-    let shader = SceneShader { scene, tris: &tris, varyings: &varyings, source: &source, flat: &flat, shading: settings.shading, shadows, width: w, height: h };
+    let clipped = clip_to_window(project(&view_projection, &tris.positions), &mut varyings, &tris.triangles, w, h);
+    let shader = SceneShader { scene, tris: &tris, varyings: &varyings, source: &clipped.source, flat: &flat, shading: settings.shading, shadows, width: w, height: h };
     let target = Target { width: w, height: h, cull: Cull::None, samples: settings.msaa, background: [0.0; 4] };
     let mut image = vec![[0f32; 4]; w as usize * h as usize];
-    Rasterizer::new().draw(&screen, &triangles, &target, &shader, &mut image);
+    Rasterizer::new().draw(&clipped.screen, &clipped.triangles, &target, &shader, &mut image);
     image
-}
-
-/// `m · (p, 1)` rounded to `f32`.
-fn to_clip(m: &Mat4, p: Vec3) -> [f32; 4] {
-    let c = *m * Vec4::new(p.x, p.y, p.z, 1.0);
-    [c.x as f32, c.y as f32, c.z as f32, c.w as f32]
 }
 
 /// The `phong` integrator's colour at a point of object `object` seen from
@@ -250,10 +237,10 @@ impl FragmentShader for SceneShader<'_> {
                 Shading::Phong => {
                     let face = &self.tris.faces[src];
                     let ray = self.scene.camera.ray(f64::from(f.window[0][i]), f64::from(self.height as f32 - f.window[1][i]), self.width, self.height);
-                    let interpolated = v[0].position * w[0] + v[1].position * w[1] + v[2].position * w[2];
                     let denom = ray.dir.dot(face.plane);
                     let t = (face.point - ray.origin).dot(face.plane) / denom;
-                    let p = if denom.abs() > 1e-12 && t.is_finite() && t > 0.0 { ray.at(t) } else { interpolated };
+                    // Edge-on to the ray: the interpolated position instead.
+                    let p = if denom.abs() > 1e-12 && t.is_finite() && t > 0.0 { ray.at(t) } else { v[0].position * w[0] + v[1].position * w[1] + v[2].position * w[2] };
                     let n = (v[0].normal * w[0] + v[1].normal * w[1] + v[2].normal * w[2]).try_normalize().unwrap_or(face.plane);
                     let uv = match face.plane_uv {
                         Some((o, a, b)) => [(p - o).dot(a), (p - o).dot(b)],

@@ -92,7 +92,7 @@ impl Setup {
         let [mut a, mut b, c] = v.map(|i| &vertices[i as usize]);
         let mut order = v;
         let edge = |p: &ScreenVertex, q: &ScreenVertex, x: i64, y: i64| (q.fixed[0] - p.fixed[0]) * (y - p.fixed[1]) - (q.fixed[1] - p.fixed[1]) * (x - p.fixed[0]);
-        let mut area = edge(a, b, c.fixed[0], c.fixed[1]);
+        let area = edge(a, b, c.fixed[0], c.fixed[1]);
         let back = area < 0;
         if area == 0 || (back && cull == Cull::Back) {
             return None;
@@ -100,9 +100,7 @@ impl Setup {
         if back {
             std::mem::swap(&mut a, &mut b);
             order.swap(0, 1);
-            area = -area;
         }
-        let _ = area;
         let lo_x = a.fixed[0].min(b.fixed[0]).min(c.fixed[0]);
         let hi_x = a.fixed[0].max(b.fixed[0]).max(c.fixed[0]);
         let lo_y = a.fixed[1].min(b.fixed[1]).min(c.fixed[1]);
@@ -167,27 +165,6 @@ impl Setup {
         }
         (lo as i32, (hi + 1).max(lo) as i32)
     }
-
-    /// Depth at the centre of pixel `(x, y)`.
-    #[inline]
-    #[must_use]
-    pub fn depth_at(&self, x: i32, y: i32) -> f32 {
-        let (dx, dy) = (x as f32 + 0.5 - self.origin[0], y as f32 + 0.5 - self.origin[1]);
-        self.depth[0] + self.depth[1] * dx + self.depth[2] * dy
-    }
-
-    /// Perspective-correct weights of the three vertices at window point
-    /// `(x, y)` (they sum to one).
-    #[inline]
-    #[must_use]
-    pub fn weights(&self, x: f32, y: f32) -> [f32; 3] {
-        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
-        let l1 = self.bary[0] * dx + self.bary[1] * dy;
-        let l2 = self.bary[2] * dx + self.bary[3] * dy;
-        let p = [(1.0 - l1 - l2) * self.rw[0], l1 * self.rw[1], l2 * self.rw[2]];
-        let s = 1.0 / (p[0] + p[1] + p[2]);
-        [p[0] * s, p[1] * s, p[2] * s]
-    }
 }
 
 #[cfg(test)]
@@ -228,7 +205,9 @@ mod tests {
         assert!(Setup::new(0, [0, 1, 2], &v, Cull::Back, 8, 8, 0).is_none());
         let s = Setup::new(0, [0, 1, 2], &v, Cull::None, 8, 8, 0).unwrap();
         assert!(s.back);
-        let w = s.weights(3.0, 1.5);
-        assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6 && w.iter().all(|&x| x > 0.0));
+        // Turned round: counter-clockwise vertex order, covering its inside.
+        assert_eq!(s.vertices, [1, 0, 2]);
+        let (x0, x1) = s.span(1, 0, 7, (0, 0));
+        assert!(x0 < x1 && (x0..x1).contains(&3));
     }
 }

@@ -17,8 +17,8 @@
 //! Point lights are not shadowed by the rasteriser (a cube map would be
 //! needed); the ray tracers shadow every light.
 
-use super::clip::clip_triangles;
-use super::setup::{Cull, ScreenVertex};
+use super::clip::{clip_to_window, project};
+use super::setup::Cull;
 use super::tessellate::SceneTriangles;
 use super::tiles::{FragmentShader, Fragments, Lanes, Rasterizer, Target};
 use crate::color::Color;
@@ -168,20 +168,9 @@ fn any_up(d: Vec3) -> Vec3 {
 
 /// The depth image of `tris` through `view_projection`.
 fn render_depth(raster: &mut Rasterizer, tris: &SceneTriangles, view_projection: &Mat4, size: u32) -> Vec<f32> {
-    let mut clip: Vec<[f32; 4]> = tris
-        .positions
-        .iter()
-        .map(|p| {
-            let c = *view_projection * Vec4::new(p.x, p.y, p.z, 1.0);
-            [c.x as f32, c.y as f32, c.z as f32, c.w as f32]
-        })
-        .collect();
-    let mut unit = vec![(); clip.len()];
-    let (mut triangles, mut source) = (Vec::new(), Vec::new());
-    clip_triangles(&mut clip, &mut unit, &tris.triangles, &mut triangles, &mut source);
-    let screen: Vec<ScreenVertex> = clip.iter().map(|&c| ScreenVertex::new(c, size, size)).collect();
+    let clipped = clip_to_window(project(view_projection, &tris.positions), &mut vec![(); tris.positions.len()], &tris.triangles, size, size);
     let mut depth = vec![f32::INFINITY; size as usize * size as usize];
     let target = Target { width: size, height: size, cull: Cull::None, samples: 1, background: [f32::INFINITY; 4] };
-    raster.draw(&screen, &triangles, &target, &DepthShader, &mut depth);
+    raster.draw(&clipped.screen, &clipped.triangles, &target, &DepthShader, &mut depth);
     depth
 }

@@ -12,7 +12,7 @@
 //! finds it) and whether its geometric normal is the interpolated one
 //! (curved analytic shapes) or the face's.
 
-use crate::geometry::{Shape, Transform};
+use crate::geometry::{uv_sphere, Shape, Transform};
 use crate::math::Vec3;
 use crate::scene::Scene;
 
@@ -86,39 +86,23 @@ pub fn tessellate(scene: &Scene, stacks: u32) -> SceneTriangles {
         let xf = &object.transform;
         match &object.shape {
             Shape::Sphere(s) => {
-                let (st, sl) = (stacks.max(2), 2 * stacks.max(2));
                 let base = out.positions.len() as u32;
-                for i in 0..=st {
-                    let phi = std::f64::consts::PI * f64::from(i) / f64::from(st);
-                    for j in 0..=sl {
-                        let theta = 2.0 * std::f64::consts::PI * f64::from(j) / f64::from(sl);
-                        let n = Vec3::new(phi.sin() * theta.cos(), phi.cos(), -phi.sin() * theta.sin());
-                        out.positions.push(place(xf, s.center + s.radius * n));
-                        out.normals.push(turn(xf, n));
-                        out.uvs.push([f64::from(j) / f64::from(sl), 1.0 - f64::from(i) / f64::from(st)]);
-                    }
+                let (st, sl) = uv_sphere::size(stacks);
+                for (k, n) in uv_sphere::directions(stacks).into_iter().enumerate() {
+                    let (i, j) = (k as u32 / (sl + 1), k as u32 % (sl + 1));
+                    out.positions.push(place(xf, s.center + s.radius * n));
+                    out.normals.push(turn(xf, n));
+                    out.uvs.push([f64::from(j) / f64::from(sl), 1.0 - f64::from(i) / f64::from(st)]);
                 }
-                let at = |i: u32, j: u32| base + i * (sl + 1) + j;
-                for i in 0..st {
-                    for j in 0..sl {
-                        let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-                        let quads: &[[u32; 3]] = if i == 0 {
-                            &[[a, b, c]]
-                        } else if i == st - 1 {
-                            &[[a, b, d]]
-                        } else {
-                            &[[a, b, c], [a, c, d]]
-                        };
-                        for &t in quads {
-                            out.triangles.push(t);
-                            out.finish_face(id, true, None);
-                        }
-                    }
+                for t in uv_sphere::triangles(stacks) {
+                    out.triangles.push(t.map(|v| v + base));
+                    out.finish_face(id, true, None);
                 }
             }
             Shape::Plane(p) => {
-                let (u, v) = p.normal.any_orthonormal_pair();
-                let (u, v) = if u.cross(v).dot(p.normal) > 0.0 { (u, v) } else { (v, u) };
+                // Texture coordinates along the ray caster's two directions.
+                let (ua, ub) = p.normal.any_orthonormal_pair();
+                let (u, v) = if ua.cross(ub).dot(p.normal) > 0.0 { (ua, ub) } else { (ub, ua) };
                 let n = turn(xf, p.normal);
                 let eye = scene.camera.position;
                 // The square around the camera's foot on the plane.
@@ -128,13 +112,9 @@ pub fn tessellate(scene: &Scene, stacks: u32) -> SceneTriangles {
                 let corner = |a: f64, b: f64| {
                     let q = foot + a * r * u + b * r * v;
                     let rel = q - p.point;
-                    let (ua, ub) = p.normal.any_orthonormal_pair();
                     (place(xf, q), n, [rel.dot(ua), rel.dot(ub)])
                 };
-                let plane_uv = xf.is_none().then(|| {
-                    let (a, b) = p.normal.any_orthonormal_pair();
-                    (p.point, a, b)
-                });
+                let plane_uv = xf.is_none().then_some((p.point, ua, ub));
                 let (c00, c10, c11, c01) = (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
                 out.push_triangle([c00, c10, c11], id, false, plane_uv);
                 out.push_triangle([c00, c11, c01], id, false, plane_uv);

@@ -22,6 +22,20 @@ pub const LANES: usize = 8;
 const CHUNKS: usize = 16;
 /// No triangle.
 const NONE: u32 = u32::MAX;
+/// Bits of a visibility entry that index a chunk's set-ups (the chunk is above).
+const INDEX_BITS: u32 = 27;
+
+/// The visibility-buffer entry of set-up `index` of chunk `chunk`.
+#[inline]
+fn entry(chunk: usize, index: u32) -> u32 {
+    (chunk as u32) << INDEX_BITS | index
+}
+
+/// The set-up a visibility-buffer entry names.
+#[inline]
+fn setup_of(setups: &[Vec<Setup>], code: u32) -> &Setup {
+    &setups[(code >> INDEX_BITS) as usize][(code & ((1 << INDEX_BITS) - 1)) as usize]
+}
 
 /// 4× multisampling's sample offsets from the pixel centre, in 1/256 pixel
 /// (the standard rotated grid: ±1/8 and ±3/8 pixel).
@@ -206,7 +220,9 @@ impl Rasterizer {
         self.setups.resize_with(CHUNKS, Vec::new);
         self.bins.resize_with(CHUNKS, Vec::new);
         let per_chunk = triangles.len().div_ceil(CHUNKS).max(1);
-        let margin = if target.samples == 4 { 96 } else { 0 };
+        let offsets: &[(i64, i64)] = if target.samples == 4 { &MSAA4 } else { &[(0, 0)] };
+        // How far samples reach from pixel centres.
+        let margin = offsets.iter().map(|&(x, y)| x.abs().max(y.abs())).max().unwrap_or(0);
         // Set-up and binning, a contiguous range of triangles per chunk.
         self.setups.par_iter_mut().zip(self.bins.par_iter_mut()).enumerate().for_each(|(chunk, (setups, bins))| {
             setups.clear();
@@ -230,8 +246,6 @@ impl Rasterizer {
             }
         });
         let (setups, bins) = (&self.setups, &self.bins);
-        let samples = target.samples.max(1) as usize;
-        let offsets: &[(i64, i64)] = if samples == 4 { &MSAA4 } else { &[(0, 0)] };
         image.par_chunks_mut(w * TILE_H).enumerate().for_each_init(
             || Scratch {
                 depth: vec![0.0; TILE_W * TILE_H * offsets.len()],
@@ -247,13 +261,20 @@ impl Rasterizer {
                 for tx in 0..tiles_x {
                     let (x0, x1) = (tx * TILE_W, ((tx + 1) * TILE_W).min(w));
                     let tile = band * tiles_x + tx;
+                    if bins.iter().all(|b| b[tile].is_empty()) {
+                        let clear = P::from_rgba(target.background);
+                        for r in 0..rows_here {
+                            rows[r * w + x0..r * w + x1].fill(clear);
+                        }
+                        continue;
+                    }
                     scratch.depth.iter_mut().for_each(|d| *d = f32::INFINITY);
                     scratch.id.iter_mut().for_each(|i| *i = NONE);
                     let plane = TILE_W * TILE_H;
                     for (chunk, chunk_bins) in bins.iter().enumerate() {
                         for &index in &chunk_bins[tile] {
                             let s = &setups[chunk][index as usize];
-                            let id = (chunk as u32) << 27 | index;
+                            let id = entry(chunk, index);
                             let y_lo = s.bounds[2].max(top - rows_here as i32 + 1);
                             let y_hi = s.bounds[3].min(top);
                             let (bx0, bx1) = (s.bounds[0].max(x0 as i32), s.bounds[1].min(x1 as i32 - 1));
@@ -277,13 +298,7 @@ impl Rasterizer {
                             }
                         }
                     }
-                    let empty = bins.iter().all(|b| b[tile].is_empty());
-                    if empty {
-                        let clear = P::from_rgba(target.background);
-                        for r in 0..rows_here {
-                            rows[r * w + x0..r * w + x1].fill(clear);
-                        }
-                    } else if offsets.len() == 1 {
+                    if offsets.len() == 1 {
                         shade_tile_single(scratch, setups, shader, target, (x0, x1), top, rows_here, rows, w);
                     } else {
                         shade_tile(scratch, setups, shader, target, offsets.len(), (x0, x1), top, rows_here);
@@ -335,7 +350,7 @@ fn shade_tile_single<P: Pixel, S: FragmentShader>(scratch: &mut Scratch, setups:
                 image[r * w + x] = clear;
                 continue;
             }
-            let s = &setups[(code >> 27) as usize][(code & ((1 << 27) - 1)) as usize];
+            let s = setup_of(setups, code);
             targets[fragments.len] = (pixel as u16, 1.0);
             fragments.push(s, [x as f32 + 0.5, window_y], depth[pixel]);
             if fragments.len == LANES {
@@ -383,7 +398,7 @@ fn shade_tile<S: FragmentShader>(scratch: &mut Scratch, setups: &[Vec<Setup>], s
                     continue;
                 }
                 let weight = share * (k..samples).filter(|&j| id[j * plane + pixel] == code).count() as f32;
-                let s = &setups[(code >> 27) as usize][(code & ((1 << 27) - 1)) as usize];
+                let s = setup_of(setups, code);
                 targets[fragments.len] = (pixel as u16, weight);
                 fragments.push(s, [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
                 if fragments.len == LANES {
@@ -400,5 +415,27 @@ fn shade_tile<S: FragmentShader>(scratch: &mut Scratch, setups: &[Vec<Setup>], s
     }
     if fragments.len > 0 {
         accumulate(fragments, targets, color);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_are_the_perspective_corrected_barycentrics() {
+        // Corners at 1/w = 1, 2, 4: the weights at a point are λ_i·(1/w_i),
+        // normalised.
+        let v = [(0.5, 0.5, 1.0), (8.5, 0.5, 2.0), (0.5, 8.5, 4.0)].map(|(x, y, rw)| ScreenVertex { fixed: [((x - 0.5) * 256.0) as i64, ((y - 0.5) * 256.0) as i64], win: [x, y], z: 0.0, rw });
+        let s = Setup::new(0, [0, 1, 2], &v, Cull::Back, 10, 10, 0).unwrap();
+        let mut f = Fragments::default();
+        f.push(&s, [2.5, 4.5], 0.0);
+        f.resolve_weights();
+        let (l1, l2) = (2.0 / 8.0, 4.0 / 8.0);
+        let p = [(1.0 - l1 - l2) * 1.0, l1 * 2.0, l2 * 4.0];
+        let sum: f32 = p.iter().sum();
+        for k in 0..3 {
+            assert!((f.weights[k][0] - p[k] / sum).abs() < 1e-6, "{k}: {} vs {}", f.weights[k][0], p[k] / sum);
+        }
     }
 }
