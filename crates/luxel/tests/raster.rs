@@ -26,6 +26,12 @@ fn differences(a: &Film, b: &Film) -> Vec<f32> {
     a.pixels().iter().zip(b.pixels()).map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f32::max)).collect()
 }
 
+/// The share of pixels whose channels all agree to `tolerance`.
+fn share_within(a: &Film, b: &Film, tolerance: f32) -> f64 {
+    let d = differences(a, b);
+    d.iter().filter(|&&x| x <= tolerance).count() as f64 / d.len() as f64
+}
+
 fn small(scene: &mut Scene) {
     scene.render.width = 320;
     scene.render.height = 180;
@@ -41,10 +47,9 @@ fn raster_equals_the_ray_cast_phong_image_without_shadows() {
     small(&mut scene);
     let ray_cast = draw(&scene, IntegratorKind::Phong, |_| {});
     let raster = draw(&scene, IntegratorKind::Raster, |s| s.render.raster.sphere_stacks = 256);
-    let d = differences(&ray_cast, &raster);
-    let close = d.iter().filter(|&&x| x <= 1e-3).count();
-    let share = close as f64 / d.len() as f64;
-    assert!(share >= 0.995, "only {:.3} % of pixels within 1e-3 (worst {})", 100.0 * share, d.iter().fold(0f32, |a, &b| a.max(b)));
+    let share = share_within(&ray_cast, &raster, 1e-3);
+    let worst = differences(&ray_cast, &raster).into_iter().fold(0f32, f32::max);
+    assert!(share >= 0.995, "only {:.3} % of pixels within 1e-3 (worst {worst})", 100.0 * share);
 }
 
 #[test]
@@ -116,11 +121,10 @@ fn flat_gouraud_and_phong_agree_where_lighting_is_uniform_and_differ_on_spheres(
         type = "ambient"
         intensity = 1
     "#;
-    let base = common::scene(toml);
-    // An orthographic-like light on a flat face: per face = per vertex = per fragment
-    // for the diffuse term; the specular term varies with the view, so only
-    // compare the quad's diffuse-dominated centre loosely and exactly the mode set-up.
-    let mut no_spec = base.clone();
+    // A directional light on a flat face lights it uniformly, so per face,
+    // per vertex and per fragment agree — without the specular term, which
+    // varies with the view direction.
+    let mut no_spec = common::scene(toml);
     no_spec.materials[0].specular = luxel::color::Color::ZERO;
     let modes = [Shading::Flat, Shading::Gouraud, Shading::Phong].map(|m| draw(&no_spec, IntegratorKind::Raster, |s| s.render.raster.shading = m));
     for other in &modes[1..] {
@@ -159,18 +163,15 @@ fn clipping_at_the_near_plane_keeps_what_is_in_front() {
         look_at = [0.3, 0.1, -1]
         fov = 100
         near = 0.01
-        [materials.m]
-        ambient = 0.2
-        diffuse = 0.6
-        [[objects]]
-        type = "box"
-        min = [-2, -1, -3]
-        max = [2, 1.5, 2]
-        material = "m"
         [materials.two]
         ambient = 0.2
         diffuse = 0.6
         two_sided = true
+        [[objects]]
+        type = "box"
+        min = [-2, -1, -3]
+        max = [2, 1.5, 2]
+        material = "two"
         [[lights]]
         type = "point"
         position = [0.5, 0.8, -1]
@@ -178,13 +179,11 @@ fn clipping_at_the_near_plane_keeps_what_is_in_front() {
         [[lights]]
         type = "ambient"
     "#;
-    let mut scene = common::scene(toml);
-    scene.objects[0].material = 1;
+    let scene = common::scene(toml);
     let ray_cast = draw(&scene, IntegratorKind::Phong, |_| {});
     let raster = draw(&scene, IntegratorKind::Raster, |_| {});
-    let d = differences(&ray_cast, &raster);
-    let close = d.iter().filter(|&&x| x <= 1e-3).count();
-    assert!(close as f64 >= 0.99 * d.len() as f64, "{close} of {} pixels within 1e-3", d.len());
+    let share = share_within(&ray_cast, &raster, 1e-3);
+    assert!(share >= 0.99, "only {:.3} % of pixels within 1e-3", 100.0 * share);
 }
 
 #[test]
