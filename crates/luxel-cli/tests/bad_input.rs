@@ -213,3 +213,21 @@ fn garbage_never_panics() {
         assert!(!dir.join("out.png").exists());
     }
 }
+
+#[test]
+fn camera_matrices_clip_planes_and_raster_keys() {
+    let cam = |body: &str| format!("{GOOD}[camera]\n{body}\n");
+    let view = "view = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -5], [0, 0, 0, 1]]";
+    let projection = "projection = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, -1, -0.2], [0, 0, -1, 0]]";
+    refuse("view-only", "test.toml", &cam(view), &["test.toml:14:1:", "needs both `view` and `projection`"]);
+    refuse("singular", "test.toml", &cam(&format!("{view}\nprojection = [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]")), &["`projection · view` is singular"]);
+    refuse("rows", "test.toml", &cam(&format!("view = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -5]]\n{projection}")), &["test.toml:15:8:", "`view` of [camera] (matrices) must have 4 rows, found 3"]);
+    refuse("mixed", "test.toml", &cam(&format!("position = [0, 0, 5]\n{view}\n{projection}")), &["key `position` does not apply to [camera] (matrices)", "a matrix camera's eye is in `view`"]);
+    refuse("near", "test.toml", &cam("near = 0"), &["`near` of [camera] (perspective) must be > 0"]);
+    refuse("far", "test.toml", &cam("near = 2\nfar = 1"), &["test.toml:16:7:", "`far` of [camera] (perspective) must be greater than `near`"]);
+    let render = |extra: &str| GOOD.replace("height = 6", &format!("height = 6\n{extra}"));
+    refuse("shadow-map-size", "test.toml", &render("shadow_map_size = 8"), &["`shadow_map_size` of [render] must be between 16 and 16384, got 8"]);
+    refuse("sphere-stacks", "test.toml", &render("sphere_stacks = 1"), &["`sphere_stacks` of [render] must be between 2 and 4096, got 1"]);
+    refuse("glsl-exact", "test.toml", &render("glsl_exact = 1"), &["`glsl_exact` of [render] must be true or false"]);
+    refuse("shadow-maps", "test.toml", &render("shadow_maps = \"yes\""), &["`shadow_maps` of [render] must be true or false"]);
+}
