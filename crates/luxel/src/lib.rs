@@ -63,7 +63,7 @@
 //! assert!(stats.rays.primary == 32 * 18);
 //! ```
 
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 // `!(a <= b)` is how the geometry code says "false for NaN too", on purpose;
 // index loops over fixed 3- and 4-lane arrays read as the maths does.

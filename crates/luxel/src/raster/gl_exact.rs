@@ -109,6 +109,14 @@ pub struct GlExact {
     source: Vec<u32>,
 }
 
+impl Varyings {
+    /// Normal, then eye direction.
+    #[inline(always)]
+    fn components(&self) -> [f32; 6] {
+        [self.normal[0], self.normal[1], self.normal[2], self.eye[0], self.eye[1], self.eye[2]]
+    }
+}
+
 impl Lerp for Varyings {
     fn lerp(&self, o: &Self, t: f32) -> Self {
         let l = |a: [f32; 3], b: [f32; 3]| std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t);
@@ -219,27 +227,35 @@ struct LectureShader<'a> {
 }
 
 impl FragmentShader for LectureShader<'_> {
-    #[inline]
+    #[inline(always)]
     fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
-        // Gather the interpolated varyings into lanes (structure of arrays).
+        // The interpolated varyings in lanes (structure of arrays).
         let mut v = [[0f32; LANES]; 6];
-        for lane in 0..f.len {
-            let [a, b, c] = f.vertices[lane].map(|i| &self.varyings[i as usize]);
-            let (wa, wb, wc) = (f.weights[0][lane], f.weights[1][lane], f.weights[2][lane]);
-            for k in 0..3 {
-                v[k][lane] = wa * a.normal[k] + wb * b.normal[k] + wc * c.normal[k];
-                v[3 + k][lane] = wa * a.eye[k] + wb * b.eye[k] + wc * c.eye[k];
+        let [wa, wb, wc] = &f.weights;
+        if f.uniform {
+            let [a, b, c] = self.corners(f.vertices(0));
+            for k in 0..6 {
+                for lane in 0..LANES {
+                    v[k][lane] = wa[lane] * a[k] + wb[lane] * b[k] + wc[lane] * c[k];
+                }
+            }
+        } else {
+            for lane in 0..LANES {
+                let [a, b, c] = self.corners(f.vertices(lane));
+                for k in 0..6 {
+                    v[k][lane] = wa[lane] * a[k] + wb[lane] * b[k] + wc[lane] * c[k];
+                }
             }
         }
         let [nx, ny, nz, ex, ey, ez] = v;
         let material = |lane: usize| {
-            let t = f.triangle[lane] as usize;
+            let t = f.triangle(lane) as usize;
             let t = self.source.get(t).map_or(t, |&s| s as usize);
             self.triangle_material.get(t).map_or(0, |&m| m as usize)
         };
         // Usually every fragment of a group has the same material.
         let m0 = material(0);
-        let uniform = (1..f.len).all(|lane| material(lane) == m0);
+        let uniform = f.uniform || (1..LANES).all(|lane| material(lane) == m0);
         if let Some(light) = self.lecture_light.filter(|_| uniform && self.materials[m0] == LectureMaterial::LECTURE) {
             *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], light);
             return;
@@ -249,10 +265,16 @@ impl FragmentShader for LectureShader<'_> {
 }
 
 impl LectureShader<'_> {
+    /// The varyings of a triangle's corners.
+    #[inline(always)]
+    fn corners(&self, [a, b, c]: [u32; 3]) -> [[f32; 6]; 3] {
+        [self.varyings[a as usize].components(), self.varyings[b as usize].components(), self.varyings[c as usize].components()]
+    }
+
     /// Any materials and lights, lane by lane.
     #[inline(never)]
     fn shade_general(&self, f: &Fragments, [nx, ny, nz]: [Lanes; 3], [ex, ey, ez]: [Lanes; 3], material: impl Fn(usize) -> usize, colors: &mut [Lanes; 4]) {
-        for lane in 0..f.len {
+        for lane in f.lanes() {
             let m = &self.materials[material(lane)];
             let (n, e) = ([nx[lane], ny[lane], nz[lane]], [ex[lane], ey[lane], ez[lane]]);
             let mut rgb = m.ambient;

@@ -227,10 +227,10 @@ struct SceneShader<'a> {
 
 impl FragmentShader for SceneShader<'_> {
     fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
-        for i in 0..f.len {
-            let src = self.source[f.triangle[i] as usize] as usize;
+        for i in f.lanes() {
+            let src = self.source[f.triangle(i) as usize] as usize;
             let w = [f.weights[0][i], f.weights[1][i], f.weights[2][i]].map(f64::from);
-            let v = f.vertices[i].map(|k| &self.varyings[k as usize]);
+            let v = f.vertices(i).map(|k| &self.varyings[k as usize]);
             let c = match self.shading {
                 Shading::Flat => self.flat[src],
                 Shading::Gouraud => v[0].color * w[0] + v[1].color * w[1] + v[2].color * w[2],

@@ -20,6 +20,9 @@ pub const TILE_H: usize = 32;
 pub const LANES: usize = 8;
 /// Contiguous triangle ranges set up in parallel.
 const CHUNKS: usize = 16;
+/// The most triangles a group of pixels may show to be shaded triangle by
+/// triangle rather than lane by lane.
+const BLEND_MAX: usize = 3;
 /// No triangle.
 const NONE: u32 = u32::MAX;
 /// Bits of a visibility entry that index a chunk's set-ups (the chunk is above).
@@ -46,62 +49,162 @@ pub type Lanes = [f32; LANES];
 
 /// A group of up to [`LANES`] visible fragments, structure of arrays: which
 /// triangles, where, and their vertices' weights.
+///
+/// Single-sampled tiles hand over eight neighbouring pixels of a row, lane
+/// `i` the pixel `i` to the right of lane 0. Lanes outside `mask` hold no
+/// fragment: their values are whatever lane-wise arithmetic gives (the
+/// triangle's planes extended past its edges) and are ignored.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Fragments {
-    /// How many lanes are in use.
-    pub len: usize,
+    /// Which lanes hold fragments (bit `i`: lane `i`).
+    pub mask: u32,
+    /// Whether every lane belongs to one triangle (kept in lane 0 only).
+    pub uniform: bool,
     /// Index of each fragment's triangle in the drawn list.
-    pub triangle: [u32; LANES],
+    triangle: [u32; LANES],
     /// Its vertices, in the order of `weights`.
-    pub vertices: [[u32; 3]; LANES],
+    vertices: [[u32; 3]; LANES],
+    /// Whether the triangle is seen from its back.
+    back: [bool; LANES],
     /// Perspective-correct vertex weights at the pixel centre (sum one).
     pub weights: [Lanes; 3],
     /// Window position of the pixel centre (GL: y up).
     pub window: [Lanes; 2],
     /// Normalised-device depth.
     pub depth: Lanes,
-    /// Whether the triangle is seen from its back.
-    pub back: [bool; LANES],
-    /// Barycentric set-up per lane (origin, plane, 1/w), for `weights`.
-    plane: [[f32; 9]; LANES],
 }
 
+/// Each lane's barycentric set-up (origin, plane, 1/w), for the weights.
+type Planes = [Lanes; 9];
+
+/// The barycentric set-up of `s`: origin, plane, 1/w.
+#[inline(always)]
+fn plane_of(s: &Setup) -> [f32; 9] {
+    let [b0, b1, b2, b3] = s.bary;
+    [s.origin[0], s.origin[1], b0, b1, b2, b3, s.rw[0], s.rw[1], s.rw[2]]
+}
+
+/// Pixel centres of a row group relative to its first pixel.
+const CENTRES: Lanes = [0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5];
+
 impl Fragments {
-    /// Adds the fragment of `s` at window point `window`.
+    /// The lanes that hold fragments.
     #[inline]
-    fn push(&mut self, s: &Setup, window: [f32; 2], depth: f32) {
-        let i = self.len;
+    pub fn lanes(&self) -> impl Iterator<Item = usize> {
+        let mask = self.mask;
+        (0..LANES).filter(move |&i| mask >> i & 1 == 1)
+    }
+
+    /// How many lanes hold fragments.
+    #[inline]
+    #[must_use]
+    pub fn count(&self) -> usize {
+        self.mask.count_ones() as usize
+    }
+
+    /// The lane that holds lane `i`'s triangle data.
+    #[inline(always)]
+    fn source(&self, i: usize) -> usize {
+        if self.uniform {
+            0
+        } else {
+            i
+        }
+    }
+
+    /// Index of lane `i`'s triangle in the drawn list.
+    #[inline(always)]
+    #[must_use]
+    pub fn triangle(&self, i: usize) -> u32 {
+        self.triangle[self.source(i)]
+    }
+
+    /// Lane `i`'s triangle's vertices, in the order of `weights`.
+    #[inline(always)]
+    #[must_use]
+    pub fn vertices(&self, i: usize) -> [u32; 3] {
+        self.vertices[self.source(i)]
+    }
+
+    /// Whether lane `i`'s triangle is seen from its back.
+    #[inline(always)]
+    #[must_use]
+    pub fn back(&self, i: usize) -> bool {
+        self.back[self.source(i)]
+    }
+
+    /// Puts the triangle of `s` into lane `i` (its set-up into `planes`).
+    #[inline(always)]
+    fn set_triangle(&mut self, planes: &mut Planes, i: usize, s: &Setup) {
         self.triangle[i] = s.triangle;
         self.vertices[i] = s.vertices;
+        self.back[i] = s.back;
+        for (k, v) in plane_of(s).into_iter().enumerate() {
+            planes[k][i] = v;
+        }
+    }
+
+    /// Adds the fragment of `s` at window point `window` after the last one.
+    #[inline(always)]
+    fn push(&mut self, planes: &mut Planes, s: &Setup, window: [f32; 2], depth: f32) {
+        let i = self.count();
+        self.set_triangle(planes, i, s);
         self.window[0][i] = window[0];
         self.window[1][i] = window[1];
         self.depth[i] = depth;
-        self.back[i] = s.back;
-        let [b0, b1, b2, b3] = s.bary;
-        self.plane[i] = [s.origin[0], s.origin[1], b0, b1, b2, b3, s.rw[0], s.rw[1], s.rw[2]];
-        self.len += 1;
+        self.mask |= 1 << i;
     }
 
-    /// Computes `weights` for all lanes at once.
-    #[inline]
-    fn resolve_weights(&mut self) {
-        let mut p = [[0f32; LANES]; 9];
-        for (i, plane) in self.plane.iter().enumerate() {
-            for k in 0..9 {
-                p[k][i] = plane[k];
-            }
-        }
-        for i in 0..LANES {
-            let (dx, dy) = (self.window[0][i] - p[0][i], self.window[1][i] - p[1][i]);
-            let l1 = p[2][i] * dx + p[3][i] * dy;
-            let l2 = p[4][i] * dx + p[5][i] * dy;
-            let (a, b, c) = ((1.0 - l1 - l2) * p[6][i], l1 * p[7][i], l2 * p[8][i]);
-            let s = 1.0 / (a + b + c);
-            self.weights[0][i] = a * s;
-            self.weights[1][i] = b * s;
-            self.weights[2][i] = c * s;
-        }
+    /// The lanes `mask` of the row group at pixels `x .. x + LANES` of GL
+    /// row `y` as fragments of the one triangle `s`.
+    #[inline(always)]
+    fn uniform(s: &Setup, mask: u32, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
+        let (x, y) = (x as i32 as f32, y as f32 + 0.5);
+        let window = [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]];
+        let v = plane_of(s);
+        let planes = std::array::from_fn(|k| [v[k]; LANES]);
+        let mut f = Self { mask, uniform: true, window, depth: *depth, ..Self::default() };
+        f.triangle[0] = s.triangle;
+        f.vertices[0] = s.vertices;
+        f.back[0] = s.back;
+        f.weights = weights(&f.window, &planes);
+        f
     }
+
+    /// The row group at pixels `x .. x + LANES` of GL row `y` whose
+    /// visibility entries are `codes`; lane `first` holds a fragment, and
+    /// lanes without one take its triangle.
+    #[inline(always)]
+    fn gather(setups: &[Vec<Setup>], codes: &[u32; LANES], first: usize, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
+        let (x, y) = (x as i32 as f32, y as f32 + 0.5);
+        let window = [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]];
+        let mut f = Self { window, depth: *depth, ..Self::default() };
+        let mut planes = [[0f32; LANES]; 9];
+        for (i, &c) in codes.iter().enumerate() {
+            f.mask |= u32::from(c != NONE) << i;
+            f.set_triangle(&mut planes, i, setup_of(setups, if c == NONE { codes[first] } else { c }));
+        }
+        f.weights = weights(&f.window, &planes);
+        f
+    }
+}
+
+/// Perspective-correct vertex weights at `window` for barycentric set-ups
+/// `p` (origin, plane, 1/w), lane by lane.
+#[inline(always)]
+fn weights(window: &[Lanes; 2], p: &[Lanes; 9]) -> [Lanes; 3] {
+    let mut out = [[0f32; LANES]; 3];
+    for i in 0..LANES {
+        let (dx, dy) = (window[0][i] - p[0][i], window[1][i] - p[1][i]);
+        let l1 = p[2][i] * dx + p[3][i] * dy;
+        let l2 = p[4][i] * dx + p[5][i] * dy;
+        let (a, b, c) = ((1.0 - l1 - l2) * p[6][i], l1 * p[7][i], l2 * p[8][i]);
+        let s = 1.0 / (a + b + c);
+        out[0][i] = a * s;
+        out[1][i] = b * s;
+        out[2][i] = c * s;
+    }
+    out
 }
 
 /// The fragment stage.
@@ -139,16 +242,16 @@ impl Pixel for [u8; 4] {
         c.map(|x| unorm8(x) as u8)
     }
 
-    #[inline]
+    #[inline(always)]
     fn from_lanes(c: &[Lanes; 4], out: &mut [Self; LANES]) {
-        let mut packed = [0u32; LANES];
-        for (k, channel) in c.iter().enumerate() {
+        let mut u = [[0u32; LANES]; 4];
+        for k in 0..4 {
             for i in 0..LANES {
-                packed[i] |= unorm8(channel[i]) << (8 * k);
+                u[k][i] = unorm8(c[k][i]);
             }
         }
-        for (o, p) in out.iter_mut().zip(packed) {
-            *o = p.to_le_bytes();
+        for i in 0..LANES {
+            out[i] = (u[0][i] | u[1][i] << 8 | u[2][i] << 16 | u[3][i] << 24).to_le_bytes();
         }
     }
 }
@@ -157,6 +260,7 @@ impl Pixel for [u8; 4] {
 /// to even in the default rounding mode and leaves the integer in the low
 /// mantissa bits, without a library call or a float-to-integer conversion.
 #[inline(always)]
+#[allow(clippy::manual_clamp)] // `clamp` would keep NaN
 fn unorm8(x: f32) -> u32 {
     ((x.max(0.0).min(1.0) * 255.0) + 8_388_608.0).to_bits() & 0xff
 }
@@ -197,6 +301,7 @@ struct Scratch {
     id: Vec<u32>,
     color: Vec<[f32; 4]>,
     fragments: Fragments,
+    planes: Planes,
     targets: [(u16, f32); LANES],
 }
 
@@ -245,176 +350,244 @@ impl Rasterizer {
                 setups.push(s);
             }
         });
-        let (setups, bins) = (&self.setups, &self.bins);
+        let pass = Pass { setups: &self.setups, bins: &self.bins, target, shader, offsets, tiles_x };
         image.par_chunks_mut(w * TILE_H).enumerate().for_each_init(
             || Scratch {
                 depth: vec![0.0; TILE_W * TILE_H * offsets.len()],
                 id: vec![NONE; TILE_W * TILE_H * offsets.len()],
                 color: vec![[0.0; 4]; TILE_W * TILE_H],
                 fragments: Fragments::default(),
+                planes: [[0.0; LANES]; 9],
                 targets: [(0, 0.0); LANES],
             },
-            |scratch, (band, rows)| {
-                let rows_here = rows.len() / w;
-                // The band's first output row is GL row `top`.
-                let top = (h - 1 - band * TILE_H) as i32;
-                for tx in 0..tiles_x {
-                    let (x0, x1) = (tx * TILE_W, ((tx + 1) * TILE_W).min(w));
-                    let tile = band * tiles_x + tx;
-                    if bins.iter().all(|b| b[tile].is_empty()) {
-                        let clear = P::from_rgba(target.background);
-                        for r in 0..rows_here {
-                            rows[r * w + x0..r * w + x1].fill(clear);
-                        }
-                        continue;
-                    }
-                    scratch.depth.iter_mut().for_each(|d| *d = f32::INFINITY);
-                    scratch.id.iter_mut().for_each(|i| *i = NONE);
-                    let plane = TILE_W * TILE_H;
-                    for (chunk, chunk_bins) in bins.iter().enumerate() {
-                        for &index in &chunk_bins[tile] {
-                            let s = &setups[chunk][index as usize];
-                            let id = entry(chunk, index);
-                            let y_lo = s.bounds[2].max(top - rows_here as i32 + 1);
-                            let y_hi = s.bounds[3].min(top);
-                            let (bx0, bx1) = (s.bounds[0].max(x0 as i32), s.bounds[1].min(x1 as i32 - 1));
-                            for y in y_lo..=y_hi {
-                                let row = (top - y) as usize * TILE_W;
-                                for (k, &(ox, oy)) in offsets.iter().enumerate() {
-                                    let (a, b) = s.span(y, bx0, bx1, (ox, oy));
-                                    let dy = y as f32 + 0.5 + oy as f32 / 256.0 - s.origin[1];
-                                    let z_row = s.depth[0] + s.depth[2] * dy;
-                                    let fx = 0.5 + ox as f32 / 256.0 - s.origin[0];
-                                    let base = k * plane + row;
-                                    for x in a..b {
-                                        let z = z_row + s.depth[1] * (x as f32 + fx);
-                                        let i = base + (x as usize - x0);
-                                        if z < scratch.depth[i] {
-                                            scratch.depth[i] = z;
-                                            scratch.id[i] = id;
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                    }
-                    if offsets.len() == 1 {
-                        shade_tile_single(scratch, setups, shader, target, (x0, x1), top, rows_here, rows, w);
-                    } else {
-                        shade_tile(scratch, setups, shader, target, offsets.len(), (x0, x1), top, rows_here);
-                        for r in 0..rows_here {
-                            let out = &mut rows[r * w + x0..r * w + x1];
-                            for (o, c) in out.iter_mut().zip(&scratch.color[r * TILE_W..]) {
-                                *o = P::from_rgba(*c);
-                            }
-                        }
-                    }
-                }
-            },
+            |scratch, (band, rows)| pass.band(scratch, band, rows),
         );
     }
 }
 
-/// Shades the fragments gathered so far and empties the group.
-#[inline]
-fn flush<S: FragmentShader>(shader: &S, fragments: &mut Fragments) -> [Lanes; 4] {
-    fragments.resolve_weights();
-    let mut colors = [[0f32; LANES]; 4];
-    shader.shade(fragments, &mut colors);
-    fragments.len = 0;
-    colors
+/// What every tile of a frame shares.
+struct Pass<'a, S> {
+    setups: &'a [Vec<Setup>],
+    bins: &'a [Vec<Vec<u32>>],
+    target: &'a Target,
+    shader: &'a S,
+    offsets: &'a [(i64, i64)],
+    tiles_x: usize,
 }
 
-/// Shades a rasterised single-sample tile straight into the image rows.
-#[allow(clippy::too_many_arguments)]
-fn shade_tile_single<P: Pixel, S: FragmentShader>(scratch: &mut Scratch, setups: &[Vec<Setup>], shader: &S, target: &Target, (x0, x1): (usize, usize), top: i32, rows: usize, image: &mut [P], w: usize) {
-    let clear = P::from_rgba(target.background);
-    let Scratch { depth, id, fragments, targets, .. } = scratch;
-    let store = |fragments: &mut Fragments, targets: &[(u16, f32); LANES], image: &mut [P]| {
-        let n = fragments.len;
-        let colors = flush(shader, fragments);
-        let mut out = [clear; LANES];
-        P::from_lanes(&colors, &mut out);
-        for (&(pixel, _), o) in targets[..n].iter().zip(out) {
-            let (r, x) = (pixel as usize / TILE_W, pixel as usize % TILE_W);
-            image[r * w + x0 + x] = o;
+impl<S: FragmentShader> Pass<'_, S> {
+    /// Draws band `band` of tiles (output rows `band·TILE_H ..`, `rows`),
+    /// with AVX2 where the processor has it (the crate's one use of
+    /// `unsafe`: calling code compiled for features detected at run time).
+    #[allow(unsafe_code)]
+    fn band<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the processor has the features the function is compiled for.
+            unsafe { self.band_avx2(scratch, band, rows) };
+            return;
         }
-    };
-    for r in 0..rows {
-        let y = top - r as i32;
-        let window_y = y as f32 + 0.5;
-        for x in x0..x1 {
-            let pixel = r * TILE_W + x - x0;
-            let code = id[pixel];
-            if code == NONE {
-                image[r * w + x] = clear;
+        self.band_inline(scratch, band, rows);
+    }
+
+    /// [`Self::band_inline`] compiled for AVX2 (eight `f32` lanes per
+    /// instruction). Fused multiply-adds are only used where the code asks
+    /// for them, so the results are those of the portable build.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn band_avx2<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
+        self.band_inline(scratch, band, rows);
+    }
+
+    #[inline(always)]
+    fn band_inline<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
+        let (w, h) = (self.target.width as usize, self.target.height as usize);
+        let rows_here = rows.len() / w;
+        // The band's first output row is GL row `top`.
+        let top = (h - 1 - band * TILE_H) as i32;
+        let plane = TILE_W * TILE_H;
+        for tx in 0..self.tiles_x {
+            let (x0, x1) = (tx * TILE_W, ((tx + 1) * TILE_W).min(w));
+            let tile = band * self.tiles_x + tx;
+            if self.bins.iter().all(|b| b[tile].is_empty()) {
+                let clear = P::from_rgba(self.target.background);
+                for r in 0..rows_here {
+                    rows[r * w + x0..r * w + x1].fill(clear);
+                }
                 continue;
             }
-            let s = setup_of(setups, code);
-            targets[fragments.len] = (pixel as u16, 1.0);
-            fragments.push(s, [x as f32 + 0.5, window_y], depth[pixel]);
-            if fragments.len == LANES {
-                store(fragments, targets, image);
+            scratch.depth.fill(f32::INFINITY);
+            scratch.id.fill(NONE);
+            for (chunk, chunk_bins) in self.bins.iter().enumerate() {
+                for &index in &chunk_bins[tile] {
+                    let s = &self.setups[chunk][index as usize];
+                    let id = entry(chunk, index);
+                    let y_lo = s.bounds[2].max(top - rows_here as i32 + 1);
+                    let y_hi = s.bounds[3].min(top);
+                    let (bx0, bx1) = (s.bounds[0].max(x0 as i32), s.bounds[1].min(x1 as i32 - 1));
+                    for y in y_lo..=y_hi {
+                        let row = (top - y) as usize * TILE_W;
+                        for (k, &(ox, oy)) in self.offsets.iter().enumerate() {
+                            let (a, b) = s.span(y, bx0, bx1, (ox, oy));
+                            if a >= b {
+                                continue;
+                            }
+                            let dy = y as f32 + 0.5 + oy as f32 / 256.0 - s.origin[1];
+                            let z_row = s.depth[0] + s.depth[2] * dy;
+                            let fx = 0.5 + ox as f32 / 256.0 - s.origin[0];
+                            let span = k * plane + row + (a as usize - x0)..k * plane + row + (b as usize - x0);
+                            // The depth test, without branches (it vectorises).
+                            let (depths, ids) = (&mut scratch.depth[span.clone()], &mut scratch.id[span]);
+                            for (j, (d, i)) in depths.iter_mut().zip(ids.iter_mut()).enumerate() {
+                                let z = z_row + s.depth[1] * ((a + j as i32) as f32 + fx);
+                                let closer = z < *d;
+                                *d = if closer { z } else { *d };
+                                *i = if closer { id } else { *i };
+                            }
+                        }
+                    }
+                }
+            }
+            if self.offsets.len() == 1 {
+                self.shade_tile_single(scratch, (x0, x1), top, rows_here, rows, w);
+            } else {
+                self.shade_tile(scratch, (x0, x1), top, rows_here);
+                for r in 0..rows_here {
+                    let out = &mut rows[r * w + x0..r * w + x1];
+                    for (o, c) in out.iter_mut().zip(&scratch.color[r * TILE_W..]) {
+                        *o = P::from_rgba(*c);
+                    }
+                }
             }
         }
     }
-    if fragments.len > 0 {
-        store(fragments, targets, image);
-    }
-}
 
-/// Shades a rasterised multisampled tile into `scratch.color`: each distinct
-/// triangle of a pixel once, at the pixel centre, weighted by the samples it
-/// covers.
-#[allow(clippy::too_many_arguments)]
-fn shade_tile<S: FragmentShader>(scratch: &mut Scratch, setups: &[Vec<Setup>], shader: &S, target: &Target, samples: usize, (x0, x1): (usize, usize), top: i32, rows: usize) {
-    let plane = TILE_W * TILE_H;
-    let share = 1.0 / samples as f32;
-    let Scratch { depth, id, color, fragments, targets } = scratch;
-    let accumulate = |fragments: &mut Fragments, targets: &[(u16, f32); LANES], color: &mut [[f32; 4]]| {
-        let n = fragments.len;
-        let c = flush(shader, fragments);
-        for (i, &(pixel, weight)) in targets[..n].iter().enumerate() {
-            let o = &mut color[pixel as usize];
-            for k in 0..4 {
-                o[k] += weight * c[k][i];
-            }
-        }
-    };
-    for r in 0..rows {
-        let y = top - r as i32;
-        for x in x0..x1 {
-            let pixel = r * TILE_W + x - x0;
-            let mut uncovered = 0;
-            color[pixel] = [0.0; 4];
-            for k in 0..samples {
-                let code = id[k * plane + pixel];
-                if code == NONE {
-                    uncovered += 1;
+    /// Shades a group whose weights are resolved.
+    #[inline(always)]
+    fn flush(&self, fragments: &Fragments) -> [Lanes; 4] {
+        let mut colors = [[0f32; LANES]; 4];
+        self.shader.shade(fragments, &mut colors);
+        colors
+    }
+
+    /// Shades a rasterised single-sample tile straight into the image rows,
+    /// eight neighbouring pixels at a time: a group that shows at most
+    /// [`BLEND_MAX`] triangles is shaded once per triangle with its set-up
+    /// shared by all lanes, and the results are merged lane by lane; a group
+    /// of more triangles gathers each lane's own.
+    #[inline(always)]
+    fn shade_tile_single<P: Pixel>(&self, scratch: &mut Scratch, (x0, x1): (usize, usize), top: i32, rows: usize, image: &mut [P], w: usize) {
+        let clear = P::from_rgba(self.target.background);
+        let Scratch { depth, id, .. } = scratch;
+        for r in 0..rows {
+            let y = top - r as i32;
+            for x in (x0..x1).step_by(LANES) {
+                let pixel = r * TILE_W + x - x0;
+                let codes: &[u32; LANES] = id[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
+                let out = &mut image[r * w + x..r * w + (x + LANES).min(x1)];
+                let lanes_of = |code: u32| codes.iter().enumerate().fold(0u32, |m, (i, &c)| m | u32::from(c == code) << i);
+                let covered = !lanes_of(NONE) & ((1 << LANES) - 1);
+                if covered == 0 {
+                    out.fill(clear);
                     continue;
                 }
-                // Each triangle once per pixel.
-                if (0..k).any(|j| id[j * plane + pixel] == code) {
-                    continue;
+                let depths = depth[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
+                // The triangles of the group, up to BLEND_MAX + 1 of them.
+                let mut left = covered;
+                let mut parts = [(0u32, 0u32); BLEND_MAX];
+                let mut n = 0;
+                while left != 0 && n < BLEND_MAX {
+                    let code = codes[left.trailing_zeros() as usize];
+                    let lanes = lanes_of(code);
+                    parts[n] = (code, lanes);
+                    n += 1;
+                    left &= !lanes;
                 }
-                let weight = share * (k..samples).filter(|&j| id[j * plane + pixel] == code).count() as f32;
-                let s = setup_of(setups, code);
-                targets[fragments.len] = (pixel as u16, weight);
-                fragments.push(s, [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
-                if fragments.len == LANES {
-                    accumulate(fragments, targets, color);
+                let colors = if left == 0 {
+                    let mut colors = [[0f32; LANES]; 4];
+                    for &(code, lanes) in &parts[..n] {
+                        let c = self.flush(&Fragments::uniform(setup_of(self.setups, code), lanes, (x, y), depths));
+                        for k in 0..4 {
+                            for i in 0..LANES {
+                                colors[k][i] = if lanes >> i & 1 == 1 { c[k][i] } else { colors[k][i] };
+                            }
+                        }
+                    }
+                    colors
+                } else {
+                    self.flush(&Fragments::gather(self.setups, codes, covered.trailing_zeros() as usize, (x, y), depths))
+                };
+                let mut shaded = [clear; LANES];
+                P::from_lanes(&colors, &mut shaded);
+                for (i, c) in shaded.iter_mut().enumerate() {
+                    *c = if covered >> i & 1 == 1 { *c } else { clear };
                 }
-            }
-            if uncovered > 0 {
-                let weight = share * uncovered as f32;
-                for k in 0..4 {
-                    color[pixel][k] += weight * target.background[k];
+                if let Ok(out) = <&mut [P; LANES]>::try_from(&mut *out) {
+                    *out = shaded;
+                } else {
+                    out.copy_from_slice(&shaded[..out.len()]);
                 }
             }
         }
     }
-    if fragments.len > 0 {
-        accumulate(fragments, targets, color);
+
+    /// Shades a rasterised multisampled tile into `scratch.color`: each
+    /// distinct triangle of a pixel once, at the pixel centre, weighted by
+    /// the samples it covers.
+    #[inline(always)]
+    fn shade_tile(&self, scratch: &mut Scratch, (x0, x1): (usize, usize), top: i32, rows: usize) {
+        let plane = TILE_W * TILE_H;
+        let samples = self.offsets.len();
+        let share = 1.0 / samples as f32;
+        let Scratch { depth, id, color, fragments, planes, targets } = scratch;
+        let accumulate = |fragments: &mut Fragments, planes: &Planes, targets: &[(u16, f32); LANES], color: &mut [[f32; 4]]| {
+            let n = fragments.count();
+            fragments.weights = weights(&fragments.window, planes);
+            let c = self.flush(fragments);
+            fragments.mask = 0;
+            for (i, &(pixel, weight)) in targets[..n].iter().enumerate() {
+                let o = &mut color[pixel as usize];
+                for k in 0..4 {
+                    o[k] += weight * c[k][i];
+                }
+            }
+        };
+        fragments.mask = 0;
+        fragments.uniform = false;
+        for r in 0..rows {
+            let y = top - r as i32;
+            for x in x0..x1 {
+                let pixel = r * TILE_W + x - x0;
+                let mut uncovered = 0;
+                color[pixel] = [0.0; 4];
+                for k in 0..samples {
+                    let code = id[k * plane + pixel];
+                    if code == NONE {
+                        uncovered += 1;
+                        continue;
+                    }
+                    // Each triangle once per pixel.
+                    if (0..k).any(|j| id[j * plane + pixel] == code) {
+                        continue;
+                    }
+                    let weight = share * (k..samples).filter(|&j| id[j * plane + pixel] == code).count() as f32;
+                    targets[fragments.count()] = (pixel as u16, weight);
+                    fragments.push(planes, setup_of(self.setups, code), [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
+                    if fragments.count() == LANES {
+                        accumulate(fragments, planes, targets, color);
+                    }
+                }
+                if uncovered > 0 {
+                    let weight = share * uncovered as f32;
+                    for k in 0..4 {
+                        color[pixel][k] += weight * self.target.background[k];
+                    }
+                }
+            }
+        }
+        if fragments.mask != 0 {
+            accumulate(fragments, planes, targets, color);
+        }
     }
 }
 
@@ -428,9 +601,10 @@ mod tests {
         // normalised.
         let v = [(0.5, 0.5, 1.0), (8.5, 0.5, 2.0), (0.5, 8.5, 4.0)].map(|(x, y, rw)| ScreenVertex { fixed: [((x - 0.5) * 256.0) as i64, ((y - 0.5) * 256.0) as i64], win: [x, y], z: 0.0, rw });
         let s = Setup::new(0, [0, 1, 2], &v, Cull::Back, 10, 10, 0).unwrap();
-        let mut f = Fragments::default();
-        f.push(&s, [2.5, 4.5], 0.0);
-        f.resolve_weights();
+        let (mut f, mut planes) = (Fragments::default(), [[0.0; LANES]; 9]);
+        f.push(&mut planes, &s, [2.5, 4.5], 0.0);
+        assert_eq!(f.count(), 1);
+        f.weights = weights(&f.window, &planes);
         let (l1, l2) = (2.0 / 8.0, 4.0 / 8.0);
         let p = [(1.0 - l1 - l2) * 1.0, l1 * 2.0, l2 * 4.0];
         let sum: f32 = p.iter().sum();
