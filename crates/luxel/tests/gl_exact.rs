@@ -121,3 +121,34 @@ fn frames_do_not_depend_on_threads_and_helpers_match_the_shared_matrices() {
     let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| render(&frame));
     assert!(one == two);
 }
+
+#[test]
+fn the_portable_build_draws_what_the_simd_build_does() {
+    // 960 triangles (groups shaded triangle by triangle) and 9,800 at a small
+    // size (groups of many triangles, gathered lane by lane).
+    let v = luxel::raster::gl_exact::look_at([2.0, 1.5, 1.5], [0.0; 3], [0.0, 1.0, 0.0]);
+    let p = luxel::raster::gl_exact::perspective(45.0, 1.6, 0.1, 100.0);
+    for stacks in [16, 50] {
+        let mesh = luxel::geometry::uv_sphere::uv_sphere(stacks);
+        let frame = Frame {
+            positions: &mesh.positions,
+            normals: &mesh.normals,
+            indices: &mesh.triangles,
+            m: [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
+            v,
+            mvp: luxel::raster::gl_exact::mul(&p, &v),
+            lights: &[LectureLight::Point { position: [-1.0, 4.0, 4.0], color: [1.0; 3] }],
+            materials: &[LectureMaterial::LECTURE],
+            triangle_material: &[],
+            width: 160,
+            height: 100,
+        };
+        let simd = render(&frame);
+        luxel::raster::tiles::use_portable_code(true);
+        let portable = render(&frame);
+        luxel::raster::tiles::use_portable_code(false);
+        assert!(simd.iter().filter(|c| c[3] > 0.0).count() > 3000);
+        let differ = simd.iter().zip(&portable).filter(|(a, b)| a.map(f32::to_bits) != b.map(f32::to_bits)).count();
+        assert_eq!(differ, 0, "{stacks} stacks: {differ} pixels differ between the builds");
+    }
+}

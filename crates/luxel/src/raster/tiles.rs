@@ -11,6 +11,7 @@
 
 use super::setup::{Cull, ScreenVertex, Setup};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Tile width in pixels.
 pub const TILE_W: usize = 64;
@@ -365,6 +366,16 @@ impl Rasterizer {
     }
 }
 
+/// Whether [`use_portable_code`] asked for the portable build.
+static PORTABLE: AtomicBool = AtomicBool::new(false);
+
+/// Makes every later frame use the portable build of the tile loop even
+/// where the processor has AVX2 (`false` undoes it). Both give the same
+/// images bit for bit; tests check that.
+pub fn use_portable_code(portable: bool) {
+    PORTABLE.store(portable, Ordering::Relaxed);
+}
+
 /// What every tile of a frame shares.
 struct Pass<'a, S> {
     setups: &'a [Vec<Setup>],
@@ -382,7 +393,7 @@ impl<S: FragmentShader> Pass<'_, S> {
     #[allow(unsafe_code)]
     fn band<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if !PORTABLE.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
             // SAFETY: the processor has the features the function is compiled for.
             unsafe { self.band_avx2(scratch, band, rows) };
             return;
