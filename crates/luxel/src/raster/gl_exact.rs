@@ -228,7 +228,7 @@ struct LectureShader<'a> {
 
 impl FragmentShader for LectureShader<'_> {
     #[inline(always)]
-    fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
+    fn shade(&self, f: &Fragments<'_>, colors: &mut [Lanes; 4]) {
         // The interpolated varyings in lanes (structure of arrays).
         let mut v = [[0f32; LANES]; 6];
         let [wa, wb, wc] = &f.weights;
@@ -273,7 +273,7 @@ impl LectureShader<'_> {
 
     /// Any materials and lights, lane by lane.
     #[inline(never)]
-    fn shade_general(&self, f: &Fragments, [nx, ny, nz]: [Lanes; 3], [ex, ey, ez]: [Lanes; 3], material: impl Fn(usize) -> usize, colors: &mut [Lanes; 4]) {
+    fn shade_general(&self, f: &Fragments<'_>, [nx, ny, nz]: [Lanes; 3], [ex, ey, ez]: [Lanes; 3], material: impl Fn(usize) -> usize, colors: &mut [Lanes; 4]) {
         for lane in f.lanes() {
             let m = &self.materials[material(lane)];
             let (n, e) = ([nx[lane], ny[lane], nz[lane]], [ex[lane], ey[lane], ez[lane]]);

@@ -226,7 +226,7 @@ struct SceneShader<'a> {
 }
 
 impl FragmentShader for SceneShader<'_> {
-    fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
+    fn shade(&self, f: &Fragments<'_>, colors: &mut [Lanes; 4]) {
         for i in f.lanes() {
             let src = self.source[f.triangle(i) as usize] as usize;
             let w = [f.weights[0][i], f.weights[1][i], f.weights[2][i]].map(f64::from);

@@ -52,7 +52,7 @@ pub struct ShadowMaps {
 struct DepthShader;
 
 impl FragmentShader for DepthShader {
-    fn shade(&self, f: &Fragments, colors: &mut [Lanes; 4]) {
+    fn shade(&self, f: &Fragments<'_>, colors: &mut [Lanes; 4]) {
         colors[0] = f.depth;
     }
 }

@@ -55,18 +55,16 @@ pub type Lanes = [f32; LANES];
 /// `i` the pixel `i` to the right of lane 0. Lanes outside `mask` hold no
 /// fragment: their values are whatever lane-wise arithmetic gives (the
 /// triangle's planes extended past its edges) and are ignored.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Fragments {
+#[derive(Clone, Copy, Debug)]
+pub struct Fragments<'a> {
     /// Which lanes hold fragments (bit `i`: lane `i`).
     pub mask: u32,
-    /// Whether every lane belongs to one triangle (kept in lane 0 only).
+    /// Whether every lane belongs to one triangle (lane 0's).
     pub uniform: bool,
-    /// Index of each fragment's triangle in the drawn list.
-    triangle: [u32; LANES],
-    /// Its vertices, in the order of `weights`.
-    vertices: [[u32; 3]; LANES],
-    /// Whether the triangle is seen from its back.
-    back: [bool; LANES],
+    /// The frame's set-ups.
+    setups: &'a [Vec<Setup>],
+    /// Each lane's visibility entry (a lane without a fragment: one that has).
+    codes: [u32; LANES],
     /// Perspective-correct vertex weights at the pixel centre (sum one).
     pub weights: [Lanes; 3],
     /// Window position of the pixel centre (GL: y up).
@@ -88,7 +86,13 @@ fn plane_of(s: &Setup) -> [f32; 9] {
 /// Pixel centres of a row group relative to its first pixel.
 const CENTRES: Lanes = [0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5];
 
-impl Fragments {
+impl<'a> Fragments<'a> {
+    /// No fragments yet.
+    #[inline(always)]
+    fn empty(setups: &'a [Vec<Setup>]) -> Self {
+        Self { mask: 0, uniform: false, setups, codes: [0; LANES], weights: [[0.0; LANES]; 3], window: [[0.0; LANES]; 2], depth: [0.0; LANES] }
+    }
+
     /// The lanes that hold fragments.
     #[inline]
     pub fn lanes(&self) -> impl Iterator<Item = usize> {
@@ -103,53 +107,42 @@ impl Fragments {
         self.mask.count_ones() as usize
     }
 
-    /// The lane that holds lane `i`'s triangle data.
+    /// Lane `i`'s triangle set-up.
     #[inline(always)]
-    fn source(&self, i: usize) -> usize {
-        if self.uniform {
-            0
-        } else {
-            i
-        }
+    fn setup(&self, i: usize) -> &'a Setup {
+        setup_of(self.setups, self.codes[if self.uniform { 0 } else { i }])
     }
 
     /// Index of lane `i`'s triangle in the drawn list.
     #[inline(always)]
     #[must_use]
     pub fn triangle(&self, i: usize) -> u32 {
-        self.triangle[self.source(i)]
+        self.setup(i).triangle
     }
 
     /// Lane `i`'s triangle's vertices, in the order of `weights`.
     #[inline(always)]
     #[must_use]
     pub fn vertices(&self, i: usize) -> [u32; 3] {
-        self.vertices[self.source(i)]
+        self.setup(i).vertices
     }
 
     /// Whether lane `i`'s triangle is seen from its back.
     #[inline(always)]
     #[must_use]
     pub fn back(&self, i: usize) -> bool {
-        self.back[self.source(i)]
+        self.setup(i).back
     }
 
-    /// Puts the triangle of `s` into lane `i` (its set-up into `planes`).
+    /// Adds the fragment of visibility entry `code` at window point `window`
+    /// after the last one (its set-up into `planes`).
     #[inline(always)]
-    fn set_triangle(&mut self, planes: &mut Planes, i: usize, s: &Setup) {
-        self.triangle[i] = s.triangle;
-        self.vertices[i] = s.vertices;
-        self.back[i] = s.back;
-        for (k, v) in plane_of(s).into_iter().enumerate() {
+    fn push(&mut self, planes: &mut Planes, code: u32, window: [f32; 2], depth: f32) {
+        let i = self.count();
+        self.codes[i] = code;
+        for (k, v) in plane_of(setup_of(self.setups, code)).into_iter().enumerate() {
             planes[k][i] = v;
         }
-    }
-
-    /// Adds the fragment of `s` at window point `window` after the last one.
-    #[inline(always)]
-    fn push(&mut self, planes: &mut Planes, s: &Setup, window: [f32; 2], depth: f32) {
-        let i = self.count();
-        self.set_triangle(planes, i, s);
         self.window[0][i] = window[0];
         self.window[1][i] = window[1];
         self.depth[i] = depth;
@@ -157,36 +150,32 @@ impl Fragments {
     }
 
     /// The lanes `mask` of the row group at pixels `x .. x + LANES` of GL
-    /// row `y` as fragments of the one triangle `s`.
+    /// row `y` as fragments of the one triangle of visibility entry `code`.
     #[inline(always)]
-    fn uniform(s: &Setup, mask: u32, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
+    fn uniform(setups: &'a [Vec<Setup>], code: u32, mask: u32, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
         let (x, y) = (x as i32 as f32, y as f32 + 0.5);
         let window = [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]];
-        let v = plane_of(s);
+        let v = plane_of(setup_of(setups, code));
         let planes = std::array::from_fn(|k| [v[k]; LANES]);
-        let mut f = Self { mask, uniform: true, window, depth: *depth, ..Self::default() };
-        f.triangle[0] = s.triangle;
-        f.vertices[0] = s.vertices;
-        f.back[0] = s.back;
-        f.weights = weights(&f.window, &planes);
-        f
+        Self { mask, uniform: true, setups, codes: [code; LANES], weights: weights(&window, &planes), window, depth: *depth }
     }
 
     /// The row group at pixels `x .. x + LANES` of GL row `y` whose
     /// visibility entries are `codes`; lane `first` holds a fragment, and
     /// lanes without one take its triangle.
     #[inline(always)]
-    fn gather(setups: &[Vec<Setup>], codes: &[u32; LANES], first: usize, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
+    fn gather(setups: &'a [Vec<Setup>], codes: &[u32; LANES], first: usize, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
         let (x, y) = (x as i32 as f32, y as f32 + 0.5);
         let window = [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]];
-        let mut f = Self { window, depth: *depth, ..Self::default() };
-        let mut planes = [[0f32; LANES]; 9];
+        let (mut mask, mut own, mut planes) = (0, [0; LANES], [[0f32; LANES]; 9]);
         for (i, &c) in codes.iter().enumerate() {
-            f.mask |= u32::from(c != NONE) << i;
-            f.set_triangle(&mut planes, i, setup_of(setups, if c == NONE { codes[first] } else { c }));
+            mask |= u32::from(c != NONE) << i;
+            own[i] = if c == NONE { codes[first] } else { c };
+            for (k, v) in plane_of(setup_of(setups, own[i])).into_iter().enumerate() {
+                planes[k][i] = v;
+            }
         }
-        f.weights = weights(&f.window, &planes);
-        f
+        Self { mask, uniform: false, setups, codes: own, weights: weights(&window, &planes), window, depth: *depth }
     }
 }
 
@@ -212,7 +201,7 @@ fn weights(window: &[Lanes; 2], p: &[Lanes; 9]) -> [Lanes; 3] {
 pub trait FragmentShader: Sync {
     /// Colours (RGBA, one lane per fragment) of `fragments`; lanes past
     /// `fragments.len` are ignored.
-    fn shade(&self, fragments: &Fragments, colors: &mut [Lanes; 4]);
+    fn shade(&self, fragments: &Fragments<'_>, colors: &mut [Lanes; 4]);
 }
 
 /// What a framebuffer holds per pixel.
@@ -301,9 +290,6 @@ struct Scratch {
     depth: Vec<f32>,
     id: Vec<u32>,
     color: Vec<[f32; 4]>,
-    fragments: Fragments,
-    planes: Planes,
-    targets: [(u16, f32); LANES],
 }
 
 impl Rasterizer {
@@ -357,9 +343,6 @@ impl Rasterizer {
                 depth: vec![0.0; TILE_W * TILE_H * offsets.len()],
                 id: vec![NONE; TILE_W * TILE_H * offsets.len()],
                 color: vec![[0.0; 4]; TILE_W * TILE_H],
-                fragments: Fragments::default(),
-                planes: [[0.0; LANES]; 9],
-                targets: [(0, 0.0); LANES],
             },
             |scratch, (band, rows)| pass.band(scratch, band, rows),
         );
@@ -475,7 +458,7 @@ impl<S: FragmentShader> Pass<'_, S> {
 
     /// Shades a group whose weights are resolved.
     #[inline(always)]
-    fn flush(&self, fragments: &Fragments) -> [Lanes; 4] {
+    fn flush(&self, fragments: &Fragments<'_>) -> [Lanes; 4] {
         let mut colors = [[0f32; LANES]; 4];
         self.shader.shade(fragments, &mut colors);
         colors
@@ -517,7 +500,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                 let colors = if left == 0 {
                     let mut colors = [[0f32; LANES]; 4];
                     for &(code, lanes) in &parts[..n] {
-                        let c = self.flush(&Fragments::uniform(setup_of(self.setups, code), lanes, (x, y), depths));
+                        let c = self.flush(&Fragments::uniform(self.setups, code, lanes, (x, y), depths));
                         for k in 0..4 {
                             for i in 0..LANES {
                                 colors[k][i] = if lanes >> i & 1 == 1 { c[k][i] } else { colors[k][i] };
@@ -550,8 +533,10 @@ impl<S: FragmentShader> Pass<'_, S> {
         let plane = TILE_W * TILE_H;
         let samples = self.offsets.len();
         let share = 1.0 / samples as f32;
-        let Scratch { depth, id, color, fragments, planes, targets } = scratch;
-        let accumulate = |fragments: &mut Fragments, planes: &Planes, targets: &[(u16, f32); LANES], color: &mut [[f32; 4]]| {
+        let Scratch { depth, id, color } = scratch;
+        let (mut fragments, mut planes, mut targets) = (Fragments::empty(self.setups), [[0f32; LANES]; 9], [(0u16, 0f32); LANES]);
+        let (fragments, planes, targets) = (&mut fragments, &mut planes, &mut targets);
+        let accumulate = |fragments: &mut Fragments<'_>, planes: &Planes, targets: &[(u16, f32); LANES], color: &mut [[f32; 4]]| {
             let n = fragments.count();
             fragments.weights = weights(&fragments.window, planes);
             let c = self.flush(fragments);
@@ -563,8 +548,6 @@ impl<S: FragmentShader> Pass<'_, S> {
                 }
             }
         };
-        fragments.mask = 0;
-        fragments.uniform = false;
         for r in 0..rows {
             let y = top - r as i32;
             for x in x0..x1 {
@@ -583,7 +566,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                     }
                     let weight = share * (k..samples).filter(|&j| id[j * plane + pixel] == code).count() as f32;
                     targets[fragments.count()] = (pixel as u16, weight);
-                    fragments.push(planes, setup_of(self.setups, code), [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
+                    fragments.push(planes, code, [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
                     if fragments.count() == LANES {
                         accumulate(fragments, planes, targets, color);
                     }
@@ -612,8 +595,9 @@ mod tests {
         // normalised.
         let v = [(0.5, 0.5, 1.0), (8.5, 0.5, 2.0), (0.5, 8.5, 4.0)].map(|(x, y, rw)| ScreenVertex { fixed: [((x - 0.5) * 256.0) as i64, ((y - 0.5) * 256.0) as i64], win: [x, y], z: 0.0, rw });
         let s = Setup::new(0, [0, 1, 2], &v, Cull::Back, 10, 10, 0).unwrap();
-        let (mut f, mut planes) = (Fragments::default(), [[0.0; LANES]; 9]);
-        f.push(&mut planes, &s, [2.5, 4.5], 0.0);
+        let setups = vec![vec![s]];
+        let (mut f, mut planes) = (Fragments::empty(&setups), [[0.0; LANES]; 9]);
+        f.push(&mut planes, entry(0, 0), [2.5, 4.5], 0.0);
         assert_eq!(f.count(), 1);
         f.weights = weights(&f.window, &planes);
         let (l1, l2) = (2.0 / 8.0, 4.0 / 8.0);
