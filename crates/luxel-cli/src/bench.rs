@@ -62,6 +62,10 @@ enum BenchCommand {
         /// Threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Use the portable build of the tile loop even where the processor
+        /// has AVX2 (same frames, to compare speeds).
+        #[arg(long)]
+        portable: bool,
     },
     /// Samples per second of a whole render.
     Render {
@@ -92,7 +96,10 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             Ok(())
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
-        BenchCommand::Raster { mesh, res, frames, threads } => raster(mesh, *res, *frames, *threads),
+        BenchCommand::Raster { mesh, res, frames, threads, portable } => {
+            luxel::raster::tiles::use_portable_code(*portable);
+            raster(mesh, *res, *frames, *threads)
+        }
         BenchCommand::Render { scene, overrides } => {
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
@@ -210,12 +217,13 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
         (f64::from(frames) / start.elapsed().as_secs_f64(), covered)
     });
     println!(
-        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s); {covered} pixels covered",
+        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s){}; {covered} pixels covered",
         path.display(),
         indices.len(),
         1000.0 / fps,
         fps * indices.len() as f64 / 1e6,
-        pool.current_num_threads()
+        pool.current_num_threads(),
+        if luxel::raster::tiles::simd_in_use() { ", AVX2" } else { ", portable build" }
     );
     Ok(())
 }

@@ -359,6 +359,16 @@ pub fn use_portable_code(portable: bool) {
     PORTABLE.store(portable, Ordering::Relaxed);
 }
 
+/// Whether frames are drawn by the AVX2 build of the tile loop.
+#[must_use]
+pub fn simd_in_use() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if !PORTABLE.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        return true;
+    }
+    false
+}
+
 /// What every tile of a frame shares.
 struct Pass<'a, S> {
     setups: &'a [Vec<Setup>],
@@ -376,7 +386,7 @@ impl<S: FragmentShader> Pass<'_, S> {
     #[allow(unsafe_code)]
     fn band<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
         #[cfg(target_arch = "x86_64")]
-        if !PORTABLE.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if simd_in_use() {
             // SAFETY: the processor has the features the function is compiled for.
             unsafe { self.band_avx2(scratch, band, rows) };
             return;
