@@ -228,7 +228,7 @@ struct LectureShader<'a> {
 
 impl FragmentShader for LectureShader<'_> {
     #[inline(always)]
-    fn shade(&self, f: &Fragments<'_>, colors: &mut [Lanes; 4]) {
+    fn shade(&self, f: &Fragments<'_>) -> [Lanes; 4] {
         // The interpolated varyings in lanes (structure of arrays).
         let mut v = [[0f32; LANES]; 6];
         let [wa, wb, wc] = &f.weights;
@@ -257,10 +257,9 @@ impl FragmentShader for LectureShader<'_> {
         let m0 = material(0);
         let uniform = f.uniform || (1..LANES).all(|lane| material(lane) == m0);
         if let Some(light) = self.lecture_light.filter(|_| uniform && self.materials[m0] == LectureMaterial::LECTURE) {
-            *colors = lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], light);
-            return;
+            return lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], light);
         }
-        self.shade_general(f, [nx, ny, nz], [ex, ey, ez], material, colors);
+        self.shade_general(f, [nx, ny, nz], [ex, ey, ez], material)
     }
 }
 
@@ -273,7 +272,8 @@ impl LectureShader<'_> {
 
     /// Any materials and lights, lane by lane.
     #[inline(never)]
-    fn shade_general(&self, f: &Fragments<'_>, [nx, ny, nz]: [Lanes; 3], [ex, ey, ez]: [Lanes; 3], material: impl Fn(usize) -> usize, colors: &mut [Lanes; 4]) {
+    fn shade_general(&self, f: &Fragments<'_>, [nx, ny, nz]: [Lanes; 3], [ex, ey, ez]: [Lanes; 3], material: impl Fn(usize) -> usize) -> [Lanes; 4] {
+        let mut colors = [[0f32; LANES]; 4];
         for lane in f.lanes() {
             let m = &self.materials[material(lane)];
             let (n, e) = ([nx[lane], ny[lane], nz[lane]], [ex[lane], ey[lane], ez[lane]]);
@@ -292,6 +292,7 @@ impl LectureShader<'_> {
             colors[2][lane] = rgb[2];
             colors[3][lane] = alpha;
         }
+        colors
     }
 }
 

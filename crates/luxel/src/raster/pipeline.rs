@@ -24,7 +24,7 @@ use super::gl_exact::{self, LectureLight, LectureMaterial};
 use super::setup::Cull;
 use super::shadow_map::ShadowMaps;
 use super::tessellate::{tessellate, SceneTriangles};
-use super::tiles::{FragmentShader, Fragments, Lanes, Rasterizer, Target};
+use super::tiles::{FragmentShader, Fragments, Lanes, Rasterizer, Target, LANES};
 use crate::color::Color;
 use crate::film::Film;
 use crate::geometry::Hit;
@@ -226,7 +226,8 @@ struct SceneShader<'a> {
 }
 
 impl FragmentShader for SceneShader<'_> {
-    fn shade(&self, f: &Fragments<'_>, colors: &mut [Lanes; 4]) {
+    fn shade(&self, f: &Fragments<'_>) -> [Lanes; 4] {
+        let mut colors = [[0f32; LANES]; 4];
         for i in f.lanes() {
             let src = self.source[f.triangle(i) as usize] as usize;
             let w = [f.weights[0][i], f.weights[1][i], f.weights[2][i]].map(f64::from);
@@ -254,6 +255,7 @@ impl FragmentShader for SceneShader<'_> {
             colors[2][i] = c.z as f32;
             colors[3][i] = 1.0;
         }
+        colors
     }
 }
 

@@ -52,8 +52,8 @@ pub struct ShadowMaps {
 struct DepthShader;
 
 impl FragmentShader for DepthShader {
-    fn shade(&self, f: &Fragments<'_>, colors: &mut [Lanes; 4]) {
-        colors[0] = f.depth;
+    fn shade(&self, f: &Fragments<'_>) -> [Lanes; 4] {
+        [f.depth; 4]
     }
 }
 

@@ -199,9 +199,9 @@ fn weights(window: &[Lanes; 2], p: &[Lanes; 9]) -> [Lanes; 3] {
 
 /// The fragment stage.
 pub trait FragmentShader: Sync {
-    /// Colours (RGBA, one lane per fragment) of `fragments`; lanes past
-    /// `fragments.len` are ignored.
-    fn shade(&self, fragments: &Fragments<'_>, colors: &mut [Lanes; 4]);
+    /// Colours (RGBA, one lane per fragment) of `fragments`; lanes outside
+    /// `fragments.mask` are ignored.
+    fn shade(&self, fragments: &Fragments<'_>) -> [Lanes; 4];
 }
 
 /// What a framebuffer holds per pixel.
@@ -469,9 +469,7 @@ impl<S: FragmentShader> Pass<'_, S> {
     /// Shades a group whose weights are resolved.
     #[inline(always)]
     fn flush(&self, fragments: &Fragments<'_>) -> [Lanes; 4] {
-        let mut colors = [[0f32; LANES]; 4];
-        self.shader.shade(fragments, &mut colors);
-        colors
+        self.shader.shade(fragments)
     }
 
     /// Shades a rasterised single-sample tile straight into the image rows,
