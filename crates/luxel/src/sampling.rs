@@ -147,8 +147,8 @@ impl SamplerKind {
 pub enum Sampler {
     /// Padded, Owen-scrambled Sobol.
     Sobol {
-        /// The sample's index within its pixel.
-        index: u32,
+        /// The sample's index within its pixel, bits reversed.
+        index_reversed: u32,
         /// The pixel's seed.
         seed: u32,
         /// The next dimension.
@@ -165,7 +165,7 @@ impl Sampler {
     #[must_use]
     pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, s: u32) -> Self {
         match kind {
-            SamplerKind::Sobol => Sampler::Sobol { index: s, seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y), dim: 0, pending: None },
+            SamplerKind::Sobol => Sampler::Sobol { index_reversed: s.reverse_bits(), seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y), dim: 0, pending: None },
             SamplerKind::Independent => Sampler::Independent(Rng::for_sample(seed, x, y, s)),
         }
     }
@@ -175,17 +175,21 @@ impl Sampler {
     pub fn next_f64(&mut self) -> f64 {
         match self {
             Sampler::Independent(r) => r.next_f64(),
-            Sampler::Sobol { index, seed, dim, pending } => {
+            Sampler::Sobol { index_reversed, seed, dim, pending } => {
                 *dim += 1;
                 if let Some(v) = pending.take() {
                     return v;
                 }
                 let pair = (*dim - 1) / 2;
                 let pair_seed = (mix64(u64::from(*seed) << 32 | u64::from(pair)) >> 16) as u32;
-                let i = nested_uniform_scramble(*index, pair_seed);
                 let to_unit = |x: u32| (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON);
-                let x = nested_uniform_scramble(i.reverse_bits(), pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(1));
-                let y = nested_uniform_scramble(sobol_dim1(i), pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(2));
+                // The shuffled index i = nested_uniform_scramble(index, pair_seed), then
+                // x = nested_uniform_scramble(reverse(i), ·) and
+                // y = nested_uniform_scramble(sobol_dim1(i), ·), with the bit
+                // reversals that cancel left out.
+                let i = laine_karras_permutation(*index_reversed, pair_seed).reverse_bits();
+                let x = laine_karras_permutation(i, pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(1)).reverse_bits();
+                let y = laine_karras_permutation(sobol_dim1_reversed(i), pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(2)).reverse_bits();
                 *pending = Some(to_unit(y));
                 to_unit(x)
             }
@@ -199,23 +203,46 @@ impl Sampler {
 #[inline]
 #[must_use]
 pub fn sobol_dim1(i: u32) -> u32 {
-    static TABLES: std::sync::OnceLock<[[u32; 256]; 4]> = std::sync::OnceLock::new();
-    let t = TABLES.get_or_init(|| {
-        let mut v = [0u32; 32];
-        v[0] = 1 << 31;
-        for k in 1..32 {
-            v[k] = v[k - 1] ^ (v[k - 1] >> 1);
-        }
-        let mut t = [[0u32; 256]; 4];
-        for (byte, table) in t.iter_mut().enumerate() {
-            for (b, entry) in table.iter_mut().enumerate() {
-                *entry = (0..8).filter(|bit| b >> bit & 1 == 1).fold(0, |acc, bit| acc ^ v[byte * 8 + bit]);
-            }
-        }
-        t
-    });
+    sobol_dim1_reversed(i).reverse_bits()
+}
+
+/// [`sobol_dim1`] with its bits reversed (what Owen scrambling works on).
+#[inline]
+fn sobol_dim1_reversed(i: u32) -> u32 {
+    let t = &SOBOL_DIM1_REVERSED;
     t[0][(i & 255) as usize] ^ t[1][(i >> 8 & 255) as usize] ^ t[2][(i >> 16 & 255) as usize] ^ t[3][(i >> 24) as usize]
 }
+
+/// The tables of [`sobol_dim1_reversed`], built at compile time: entry `b`
+/// of table `k` is the generator columns of byte `k`'s set bits, XORed and
+/// bit-reversed.
+static SOBOL_DIM1_REVERSED: [[u32; 256]; 4] = {
+    let mut v = [0u32; 32];
+    v[0] = 1 << 31;
+    let mut k = 1;
+    while k < 32 {
+        v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+        k += 1;
+    }
+    let mut t = [[0u32; 256]; 4];
+    let mut byte = 0;
+    while byte < 4 {
+        let mut b = 0;
+        while b < 256 {
+            let (mut acc, mut bit) = (0u32, 0);
+            while bit < 8 {
+                if b >> bit & 1 == 1 {
+                    acc ^= v[byte * 8 + bit];
+                }
+                bit += 1;
+            }
+            t[byte][b] = acc.reverse_bits();
+            b += 1;
+        }
+        byte += 1;
+    }
+    t
+};
 
 /// Laine and Karras' hash, as refined by Burley: an Owen scramble of the
 /// bits of `x` from the top (applied to the reversed bits).
@@ -357,6 +384,25 @@ mod tests {
         };
         for i in [0u32, 1, 2, 3, 255, 256, 12345, 0xdead_beef, u32::MAX] {
             assert_eq!(sobol_dim1(i), slow(i), "{i}");
+        }
+    }
+
+    #[test]
+    fn the_sampler_computes_the_documented_scramble() {
+        // Burley's formula, spelled out with nested_uniform_scramble.
+        let reference = |index: u32, seed: u32, dim: u32| {
+            let pair_seed = (mix64(u64::from(seed) << 32 | u64::from(dim / 2)) >> 16) as u32;
+            let i = nested_uniform_scramble(index, pair_seed);
+            let k = if dim % 2 == 0 { i.reverse_bits() } else { sobol_dim1(i) };
+            let x = nested_uniform_scramble(k, pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(1 + dim % 2));
+            (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
+        };
+        for (x, y, s) in [(0, 0, 0), (3, 5, 1), (511, 7, 63), (1000, 2000, 4095)] {
+            let mut sampler = Sampler::new(SamplerKind::Sobol, 11, x, y, s);
+            let Sampler::Sobol { seed, .. } = sampler else { unreachable!() };
+            for dim in 0..12 {
+                assert_eq!(sampler.next_f64(), reference(s, seed, dim), "pixel ({x}, {y}), sample {s}, dimension {dim}");
+            }
         }
     }
 

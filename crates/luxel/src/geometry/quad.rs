@@ -29,9 +29,12 @@ pub struct Quad {
     pub edge_u: Vec3,
     /// Second edge from the corner, metres.
     pub edge_v: Vec3,
-    /// `edge_u × edge_v` and its squared length, precomputed.
+    /// `edge_u × edge_v`, precomputed.
     normal: Vec3,
-    inv_nn: f64,
+    /// The dual basis: a point `origin + r` has coordinates
+    /// `(r·dual_u, r·dual_v)` in the `(edge_u, edge_v)` basis.
+    dual_u: Vec3,
+    dual_v: Vec3,
 }
 
 impl Quad {
@@ -39,7 +42,9 @@ impl Quad {
     #[must_use]
     pub fn new(origin: Vec3, edge_u: Vec3, edge_v: Vec3) -> Self {
         let normal = edge_u.cross(edge_v);
-        Self { origin, edge_u, edge_v, normal, inv_nn: 1.0 / normal.length_squared() }
+        let inv_nn = 1.0 / normal.length_squared();
+        // (r × v)·n = r·(v × n) and (u × r)·n = r·(n × u).
+        Self { origin, edge_u, edge_v, normal, dual_u: edge_v.cross(normal) * inv_nn, dual_v: normal.cross(edge_u) * inv_nn }
     }
 
     /// Nearest hit in `(t_min, t_max)`. Edges are inclusive, so two quads
@@ -58,8 +63,7 @@ impl Quad {
         }
         // Coordinates of the hit in the (edge_u, edge_v) basis.
         let rel = ray.at(t) - self.origin;
-        let a = rel.cross(self.edge_v).dot(n) * self.inv_nn;
-        let b = self.edge_u.cross(rel).dot(n) * self.inv_nn;
+        let (a, b) = (rel.dot(self.dual_u), rel.dot(self.dual_v));
         ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some(ShapeHit { t, normal: n, uv: [a, b] })
     }
 }
