@@ -73,6 +73,14 @@ enum BenchCommand {
         scene: Option<PathBuf>,
         #[command(flatten)]
         overrides: Overrides,
+        /// A reference image of the same scene (linear EXR, same size): report
+        /// the render's mean squared error and means against it.
+        #[arg(long, value_name = "EXR")]
+        reference: Option<PathBuf>,
+        /// Render progressively for this long (e.g. 5s) instead of a fixed
+        /// sample count: with --reference, the error at equal time.
+        #[arg(long, value_parser = crate::render::parse_duration)]
+        time: Option<std::time::Duration>,
     },
 }
 
@@ -100,21 +108,68 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             luxel::raster::tiles::use_portable_code(*portable);
             raster(mesh, *res, *frames, *threads)
         }
-        BenchCommand::Render { scene, overrides } => {
+        BenchCommand::Render { scene, overrides, reference, time } => {
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
-            let (_, stats) = render(&scene, &RenderOptions { threads: overrides.threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
-            println!(
-                "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads",
-                scene.source,
-                scene.render.width,
-                scene.render.height,
-                scene.render.spp,
-                stats.seconds,
-                stats.samples as f64 / stats.seconds / 1e6,
-                stats.mrays_per_second(),
-                stats.threads
-            );
+            let reference = match reference {
+                Some(path) => {
+                    let image = luxel::textures::ImageTexture::load(path, false, luxel::textures::Wrap::Clamp).map_err(|e| Failure::Input(format!("error: {}: {e}", path.display())))?;
+                    if (image.width, image.height) != (scene.render.width, scene.render.height) {
+                        return Err(Failure::Input(format!(
+                            "error: {}: the reference is {}×{} pixels and the render {}×{}; render at the reference's size (--width/--height)",
+                            path.display(),
+                            image.width,
+                            image.height,
+                            scene.render.width,
+                            scene.render.height
+                        )));
+                    }
+                    Some((path, image))
+                }
+                None => None,
+            };
+            let options = RenderOptions { threads: overrides.threads, progress: None };
+            let (film, stats) = match time {
+                Some(budget) => {
+                    let p = luxel::render::render_for(&scene, &options, *budget).map_err(|e| Failure::Run(e.to_string()))?;
+                    scene.render.spp = p.spp;
+                    (p.film, p.stats)
+                }
+                None => render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?,
+            };
+            if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
+                println!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {} threads", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, stats.threads);
+            } else {
+                println!(
+                    "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads",
+                    scene.source,
+                    scene.render.width,
+                    scene.render.height,
+                    scene.render.spp,
+                    stats.seconds,
+                    stats.samples as f64 / stats.seconds / 1e6,
+                    stats.mrays_per_second(),
+                    stats.threads
+                );
+            }
+            if let Some((path, image)) = reference {
+                let c = luxel::film::compare(&film, image.texels(), image.width, image.height).map_err(|e| Failure::Input(format!("error: {}: {e}", path.display())))?;
+                let rel = c.relative_mean_error();
+                println!(
+                    "against {}: MSE {:.3e}; mean RGB ({:.5}, {:.5}, {:.5}) vs ({:.5}, {:.5}, {:.5}), {:+.2} %, {:+.2} %, {:+.2} %",
+                    path.display(),
+                    c.mse,
+                    c.mean[0],
+                    c.mean[1],
+                    c.mean[2],
+                    c.reference_mean[0],
+                    c.reference_mean[1],
+                    c.reference_mean[2],
+                    100.0 * rel[0],
+                    100.0 * rel[1],
+                    100.0 * rel[2]
+                );
+            }
             Ok(())
         }
     }

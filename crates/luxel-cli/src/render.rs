@@ -35,7 +35,7 @@ pub struct RenderArgs {
 }
 
 /// `30s`, `2m`, `1.5s`, `500ms` as a duration.
-fn parse_duration(s: &str) -> Result<std::time::Duration, String> {
+pub(crate) fn parse_duration(s: &str) -> Result<std::time::Duration, String> {
     let bad = || format!("`{s}` is not a duration; write e.g. 30s, 2m or 500ms");
     let (num, unit) = s.find(|c: char| c.is_ascii_alphabetic()).map_or((s, "s"), |i| (&s[..i], &s[i..]));
     let v: f64 = num.trim().parse().map_err(|_| bad())?;

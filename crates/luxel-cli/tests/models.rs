@@ -97,6 +97,31 @@ fn bench_rays_and_render_report_their_figures() {
 }
 
 #[test]
+fn bench_render_measures_the_error_against_a_reference() {
+    let dir = temp_dir("models-bench-reference");
+    let size = ["--width", "48", "--height", "32", "--spp", "4", "--integrator", "path"];
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "-o", "ref.exr", "--exr-precision", "float"]).args(size));
+    assert_eq!(code, Some(0), "{err}");
+    // The same render against itself: no error at all (renders are deterministic).
+    let (code, out, err) = output(luxel().current_dir(&dir).args(["bench", "render", "--reference", "ref.exr"]).args(size));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("MSE 0.000e0;") && out.contains("+0.00 %, +0.00 %, +0.00 %"), "{out}");
+    // Fewer samples: some error, and the time-budgeted render reports its samples.
+    let (code, out, err) = output(luxel().current_dir(&dir).args(["bench", "render", "--reference", "ref.exr", "--time", "200ms"]).args(size));
+    assert_eq!(code, Some(0), "{err}");
+    let mse: f64 = out.split("MSE ").nth(1).unwrap().split(';').next().unwrap().parse().unwrap();
+    assert!(mse > 0.0 && mse < 1.0, "{out}");
+    assert!(out.contains(" spp in "), "{out}");
+    // A reference of another size, or none at all: exit status 2 and what to do.
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "render", "--reference", "ref.exr", "--width", "40"]));
+    assert_eq!(code, Some(2));
+    assert!(err.contains("ref.exr") && err.contains("48×32") && err.contains("--width/--height"), "{err}");
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "render", "--reference", "missing.exr"]));
+    assert_eq!(code, Some(2));
+    assert!(err.contains("missing.exr"), "{err}");
+}
+
+#[test]
 fn bench_raster_covers_what_llvmpipe_covers() {
     let dir = temp_dir("models-raster");
     let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--uv-sphere", "16", "-o", "uv.ply"]));

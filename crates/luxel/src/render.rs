@@ -190,14 +190,15 @@ pub struct Progressive {
 }
 
 /// Renders in passes of one sample per pixel until `budget` is spent (at
-/// least one pass). Samples are placed by hashing (the sample count is not
-/// known in advance, so they are not stratified).
+/// least one pass). The sample count is not known in advance, so samples
+/// are placed in the pixel by the Owen-scrambled Sobol sequence
+/// ([`crate::sampling::sobol_pair`]), stratified at every power of two.
 ///
 /// # Errors
 /// [`RenderError`] when memory or threads cannot be had.
 pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time::Duration) -> Result<Progressive, RenderError> {
     use crate::color::luminance;
-    use crate::sampling::hash_float;
+    use crate::sampling::sobol_pair;
     let (w, h) = (scene.render.width, scene.render.height);
     let n = w as usize * h as usize;
     let mut acc: Vec<[f64; 5]> = Vec::new();
@@ -213,7 +214,7 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
             for (x, a) in row.iter_mut().enumerate() {
                 let x = x as u32;
                 let pattern = pixel_pattern(scene.render.seed, x, y);
-                let (u, v) = if s == 0 { (0.5, 0.5) } else { (hash_float(s, pattern), hash_float(s, pattern ^ 0x5bd1_e995)) };
+                let (u, v) = sobol_pair(s, pattern);
                 let (dx, dy) = scene.render.filter.offset(u, v);
                 let c = sample_radiance(scene, x, y, s, (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy), rays);
                 let l = luminance(c);

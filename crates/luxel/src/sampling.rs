@@ -182,19 +182,41 @@ impl Sampler {
                 }
                 let pair = (*dim - 1) / 2;
                 let pair_seed = (mix64(u64::from(*seed) << 32 | u64::from(pair)) >> 16) as u32;
-                let to_unit = |x: u32| (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON);
-                // The shuffled index i = nested_uniform_scramble(index, pair_seed), then
-                // x = nested_uniform_scramble(reverse(i), ·) and
-                // y = nested_uniform_scramble(sobol_dim1(i), ·), with the bit
-                // reversals that cancel left out.
-                let i = laine_karras_permutation(*index_reversed, pair_seed).reverse_bits();
-                let x = laine_karras_permutation(i, pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(1)).reverse_bits();
-                let y = laine_karras_permutation(sobol_dim1_reversed(i), pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(2)).reverse_bits();
-                *pending = Some(to_unit(y));
-                to_unit(x)
+                let (x, y) = sobol_pair_bits(*index_reversed, pair_seed);
+                *pending = Some(unit(y));
+                unit(x)
             }
         }
     }
+}
+
+/// Point `index` of the Owen-scrambled Sobol (0, 2)-sequence of `seed`
+/// (Burley 2020): every prefix of a power-of-two length is stratified in
+/// every elementary interval of that area, so it suits sample counts not
+/// known in advance. The pairs of [`Sampler`] are this sequence.
+#[must_use]
+pub fn sobol_pair(index: u32, seed: u32) -> (f64, f64) {
+    let (x, y) = sobol_pair_bits(index.reverse_bits(), seed);
+    (unit(x), unit(y))
+}
+
+/// [`sobol_pair`] as 32-bit fractions, from the index's reversed bits:
+/// the shuffled index `i = nested_uniform_scramble(index, seed)`, then
+/// `nested_uniform_scramble(reverse(i), ·)` and
+/// `nested_uniform_scramble(sobol_dim1(i), ·)`, with the bit reversals that
+/// cancel left out.
+#[inline]
+fn sobol_pair_bits(index_reversed: u32, seed: u32) -> (u32, u32) {
+    let i = laine_karras_permutation(index_reversed, seed).reverse_bits();
+    let x = laine_karras_permutation(i, seed.wrapping_mul(0x9e37_79b9).wrapping_add(1)).reverse_bits();
+    let y = laine_karras_permutation(sobol_dim1_reversed(i), seed.wrapping_mul(0x9e37_79b9).wrapping_add(2)).reverse_bits();
+    (x, y)
+}
+
+/// A 32-bit fraction as an `f64` in [0, 1).
+#[inline]
+fn unit(x: u32) -> f64 {
+    (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
 }
 
 /// The second Sobol dimension of index `i` (as a 32-bit fraction): the

@@ -201,6 +201,24 @@ fn cornell_box_mean_radiance_within_one_percent_of_mitsuba() {
 }
 
 #[test]
+fn cornell_box_error_per_sample_is_below_mitsubas() {
+    // ../shared/reference/cornell/README.md: Mitsuba 3's own 64-spp render
+    // has an MSE of 4.5e-4 against the 4096-spp reference; MSE falls as
+    // 1/spp, so Mitsuba's error at 16 spp is about 1.8e-3. Luxel at 16 spp
+    // (its default Sobol sampler, a deterministic render) must do no worse.
+    let Some(reference) = common::shared("reference/cornell/reference-4096spp-box.exr") else { return };
+    let pixels = common::read_exr(&reference);
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
+    let mut scene = luxel::scene::load(&path).unwrap();
+    scene.render.spp = 16;
+    let film = common::render_with(&scene, None);
+    let c = luxel::film::compare(&film, &pixels, 512, 512).unwrap();
+    let mitsuba_at_16 = 4.5e-4 * 64.0 / 16.0;
+    assert!(c.mse < mitsuba_at_16, "MSE {} at 16 spp; Mitsuba's is about {mitsuba_at_16}", c.mse);
+    assert!(c.relative_mean_error().iter().all(|e| e.abs() < 0.005), "{:?}", c.relative_mean_error());
+}
+
+#[test]
 fn environment_map_furnace_and_importance_sampling() {
     // A constant environment map behaves as the uniform environment: a
     // white sphere in it is invisible.

@@ -4,10 +4,12 @@
 //! a tone map and the sRGB encoding; EXR and PFM hold the linear values as
 //! computed.
 
+mod compare;
 mod filter;
 mod output;
 mod tonemap;
 
+pub use compare::{compare, Comparison};
 pub use filter::PixelFilter;
 pub use output::{to_srgb8, write_atomically, write_image, write_png_rgb8, ExrPrecision, ImageFormat, OutputError, OutputOptions};
 pub use tonemap::Tonemap;

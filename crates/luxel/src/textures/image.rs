@@ -57,6 +57,12 @@ impl ImageTexture {
         Self::decode(&bytes, srgb, wrap)
     }
 
+    /// The texels, top row first.
+    #[must_use]
+    pub fn texels(&self) -> &[[f32; 3]] {
+        &self.texels
+    }
+
     /// Decodes PNG or JPEG bytes.
     ///
     /// # Errors
