@@ -189,8 +189,10 @@ pub struct Progressive {
     pub noise: f64,
 }
 
-/// Renders in passes of one sample per pixel until `budget` is spent (at
-/// least one pass). The sample count is not known in advance, so samples
+/// Renders in passes until `budget` is spent (at least one sample per
+/// pixel): one sample per pixel first, then as many as the time left allows
+/// (at most doubling the count), so the image is that of `spp` samples taken
+/// in order. The sample count is not known in advance, so samples
 /// are placed in the pixel by the Owen-scrambled Sobol sequence
 /// ([`crate::sampling::sobol_pair`]), stratified at every power of two.
 ///
@@ -209,21 +211,28 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
     let mut spp = 0u32;
     let quiet = RenderOptions { threads: options.threads, progress: None };
     while spp == 0 || start.elapsed() < budget {
-        let s = spp;
+        // As many samples per pass as the time left allows (one at first, at
+        // most doubling): fewer passes, the same samples.
+        let left = budget.saturating_sub(start.elapsed()).as_secs_f64();
+        let per_sample = start.elapsed().as_secs_f64() / f64::from(spp.max(1));
+        let k = if spp == 0 { 1 } else { ((left / per_sample.max(1e-9)).floor() as u32).clamp(1, spp) };
+        let first = spp;
         let stats = for_each_row(scene, &mut acc, w as usize, &quiet, |y, row, rays| {
             for (x, a) in row.iter_mut().enumerate() {
                 let x = x as u32;
                 let pattern = pixel_pattern(scene.render.seed, x, y);
-                let (u, v) = sobol_pair(s, pattern);
-                let (dx, dy) = scene.render.filter.offset(u, v);
-                let c = sample_radiance(scene, x, y, s, (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy), rays);
-                let l = luminance(c);
-                *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
+                for s in first..first + k {
+                    let (u, v) = sobol_pair(s, pattern);
+                    let (dx, dy) = scene.render.filter.offset(u, v);
+                    let c = sample_radiance(scene, x, y, s, (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy), rays);
+                    let l = luminance(c);
+                    *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
+                }
             }
         })?;
         total.rays.add(stats.rays);
         total.threads = stats.threads;
-        spp += 1;
+        spp += k;
         if let Some(p) = options.progress {
             let done = ((start.elapsed().as_secs_f64() / budget.as_secs_f64().max(1e-9)) * f64::from(h)).min(f64::from(h)) as u32;
             p(done, h);
