@@ -105,7 +105,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
         BenchCommand::Raster { mesh, res, frames, threads, portable } => {
-            luxel::raster::tiles::use_portable_code(*portable);
+            luxel::raster::simd::use_portable_code(*portable);
             raster(mesh, *res, *frames, *threads)
         }
         BenchCommand::Render { scene, overrides, reference, time } => {
@@ -278,7 +278,7 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
         1000.0 / fps,
         fps * indices.len() as f64 / 1e6,
         pool.current_num_threads(),
-        if luxel::raster::tiles::simd_in_use() { ", AVX2" } else { ", portable build" }
+        if luxel::raster::simd::simd_in_use() { ", AVX2" } else { ", portable build" }
     );
     Ok(())
 }

@@ -20,6 +20,7 @@
 
 use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
+use super::simd::with_simd;
 use super::tiles::{FragmentShader, Fragments, Lanes, Pixel, Rasterizer, Target, LANES};
 use rayon::prelude::*;
 
@@ -164,18 +165,20 @@ impl GlExact {
             .zip(self.clip.par_chunks_mut(4096))
             .enumerate()
             .map(|(chunk, ((screen, varyings), clips))| {
-                let mut outside = false;
-                for (k, ((s, v), cl)) in screen.iter_mut().zip(varyings.iter_mut()).zip(clips.iter_mut()).enumerate() {
-                    let i = chunk * 4096 + k;
-                    let (p, nm) = (f.positions[i], f.normals[i]);
-                    let clip: [f32; 4] = std::array::from_fn(|k| ((c0[k] * p[0] + c1[k] * p[1]) + c2[k] * p[2]) + c3[k]);
-                    *s = ScreenVertex::new(clip, width, height);
-                    *cl = clip;
-                    outside |= outcode(clip) != 0;
-                    let pc = transform(&mv, p, 1.0);
-                    *v = Varyings { normal: transform(&mv, nm, 0.0), eye: [-pc[0], -pc[1], -pc[2]] };
-                }
-                outside
+                with_simd(|| {
+                    let mut outside = false;
+                    for (k, ((s, v), cl)) in screen.iter_mut().zip(varyings.iter_mut()).zip(clips.iter_mut()).enumerate() {
+                        let i = chunk * 4096 + k;
+                        let (p, nm) = (f.positions[i], f.normals[i]);
+                        let clip: [f32; 4] = std::array::from_fn(|k| ((c0[k] * p[0] + c1[k] * p[1]) + c2[k] * p[2]) + c3[k]);
+                        *s = ScreenVertex::new(clip, width, height);
+                        *cl = clip;
+                        outside |= outcode(clip) != 0;
+                        let pc = transform(&mv, p, 1.0);
+                        *v = Varyings { normal: transform(&mv, nm, 0.0), eye: [-pc[0], -pc[1], -pc[2]] };
+                    }
+                    outside
+                })
             })
             .reduce(|| false, |a, b| a | b);
         let target = Target { width: f.width, height: f.height, cull: Cull::Back, samples: 1, background: [0.0; 4] };

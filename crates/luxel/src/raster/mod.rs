@@ -9,11 +9,13 @@
 //! | a scene's surfaces as triangles | [`tessellate`] |
 //! | shadows for directional and spot lights | [`shadow_map`] |
 //! | `--integrator raster`: flat, Gouraud and Phong shading of a scene | [`pipeline`] |
+//! | the hot loops compiled for AVX2 too, chosen at run time | [`simd`] |
 
 pub mod clip;
 pub mod gl_exact;
 pub mod pipeline;
 pub mod setup;
 pub mod shadow_map;
+pub mod simd;
 pub mod tessellate;
 pub mod tiles;

@@ -10,8 +10,8 @@
 //! from frame to frame: nothing is allocated per triangle or per fragment.
 
 use super::setup::{Cull, ScreenVertex, Setup};
+use super::simd::{simd_in_use, with_simd};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Tile width in pixels.
 pub const TILE_W: usize = 64;
@@ -323,19 +323,21 @@ impl Rasterizer {
             bins.iter_mut().for_each(Vec::clear);
             let start = (chunk * per_chunk).min(triangles.len());
             let end = (start + per_chunk).min(triangles.len());
-            for (t, tri) in triangles[start..end].iter().enumerate() {
-                let Some(s) = Setup::new((start + t) as u32, *tri, vertices, target.cull, target.width, target.height, margin) else { continue };
-                let index = setups.len() as u32;
-                let [x0, x1, y0, y1] = s.bounds;
-                // GL rows y0..=y1 are output rows h−1−y1..=h−1−y0.
-                let (b0, b1) = ((h - 1 - y1 as usize) / TILE_H, (h - 1 - y0 as usize) / TILE_H);
-                for band in b0..=b1 {
-                    for tx in x0 as usize / TILE_W..=x1 as usize / TILE_W {
-                        bins[band * tiles_x + tx].push(index);
+            with_simd(|| {
+                for (t, tri) in triangles[start..end].iter().enumerate() {
+                    let Some(s) = Setup::new((start + t) as u32, *tri, vertices, target.cull, target.width, target.height, margin) else { continue };
+                    let index = setups.len() as u32;
+                    let [x0, x1, y0, y1] = s.bounds;
+                    // GL rows y0..=y1 are output rows h−1−y1..=h−1−y0.
+                    let (b0, b1) = ((h - 1 - y1 as usize) / TILE_H, (h - 1 - y0 as usize) / TILE_H);
+                    for band in b0..=b1 {
+                        for tx in x0 as usize / TILE_W..=x1 as usize / TILE_W {
+                            bins[band * tiles_x + tx].push(index);
+                        }
                     }
+                    setups.push(s);
                 }
-                setups.push(s);
-            }
+            });
         });
         let pass = Pass { setups: &self.setups, bins: &self.bins, target, shader, offsets, tiles_x };
         image.par_chunks_mut(w * TILE_H).enumerate().for_each_init(
@@ -347,26 +349,6 @@ impl Rasterizer {
             |scratch, (band, rows)| pass.band(scratch, band, rows),
         );
     }
-}
-
-/// Whether [`use_portable_code`] asked for the portable build.
-static PORTABLE: AtomicBool = AtomicBool::new(false);
-
-/// Makes every later frame use the portable build of the tile loop even
-/// where the processor has AVX2 (`false` undoes it). Both give the same
-/// images bit for bit; tests check that.
-pub fn use_portable_code(portable: bool) {
-    PORTABLE.store(portable, Ordering::Relaxed);
-}
-
-/// Whether frames are drawn by the AVX2 build of the tile loop.
-#[must_use]
-pub fn simd_in_use() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    if !PORTABLE.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        return true;
-    }
-    false
 }
 
 /// What every tile of a frame shares.
@@ -381,22 +363,21 @@ struct Pass<'a, S> {
 
 impl<S: FragmentShader> Pass<'_, S> {
     /// Draws band `band` of tiles (output rows `band·TILE_H ..`, `rows`),
-    /// with AVX2 where the processor has it (the crate's one use of
-    /// `unsafe`: calling code compiled for features detected at run time).
+    /// with the AVX2 build where [`simd_in_use`]. (Not through
+    /// [`super::simd::with_simd`]: a closure this large would not be inlined
+    /// into the AVX2 function, and so would not be compiled for AVX2.)
     #[allow(unsafe_code)]
     fn band<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
         #[cfg(target_arch = "x86_64")]
         if simd_in_use() {
-            // SAFETY: the processor has the features the function is compiled for.
+            // SAFETY: the processor has the features `band_avx2` is compiled for.
             unsafe { self.band_avx2(scratch, band, rows) };
             return;
         }
         self.band_inline(scratch, band, rows);
     }
 
-    /// [`Self::band_inline`] compiled for AVX2 (eight `f32` lanes per
-    /// instruction). Fused multiply-adds are only used where the code asks
-    /// for them, so the results are those of the portable build.
+    /// [`Self::band_inline`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn band_avx2<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
