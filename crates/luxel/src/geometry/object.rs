@@ -1,6 +1,6 @@
 //! An object: a shape, placed in the world, with a material.
 
-use super::{Hit, Shape, Transform};
+use super::{Hit, Shape, ShapeHit, Transform};
 use crate::math::Ray;
 
 /// One `[[objects]]` entry of a scene.
@@ -22,17 +22,31 @@ impl Object {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64, index: usize) -> Option<Hit> {
-        let (hit, normal) = match &self.transform {
-            None => {
-                let hit = self.shape.intersect(ray, t_min, t_max)?;
-                (hit, hit.normal.normalize())
-            }
-            Some(xf) => {
-                let hit = self.shape.intersect(&xf.ray_to_object(ray), t_min, t_max)?;
-                (hit, xf.normal_to_world(hit.normal))
-            }
+        let hit = self.shape_hit(ray, t_min, t_max)?;
+        Some(self.hit(ray, hit, index))
+    }
+
+    /// The nearest hit in `(t_min, t_max)` as the shape reports it (its `t`
+    /// is the world ray's: transforms are affine): enough to find the
+    /// closest surface or any occluder, before the full record is made.
+    #[inline]
+    #[must_use]
+    pub fn shape_hit(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
+        match &self.transform {
+            None => self.shape.intersect(ray, t_min, t_max),
+            Some(xf) => self.shape.intersect(&xf.ray_to_object(ray), t_min, t_max),
+        }
+    }
+
+    /// The full record of `hit`, a [`Self::shape_hit`] of `ray`.
+    #[inline]
+    #[must_use]
+    pub fn hit(&self, ray: &Ray, hit: ShapeHit, index: usize) -> Hit {
+        let normal = match &self.transform {
+            None => hit.normal.normalize(),
+            Some(xf) => xf.normal_to_world(hit.normal),
         };
         let front_face = normal.dot(ray.dir) < 0.0;
-        Some(Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index })
+        Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index }
     }
 }

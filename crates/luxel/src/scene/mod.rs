@@ -235,7 +235,8 @@ impl Scene {
         let n_tri = self.meshes.triangles.len() as u32;
         let frame = RayFrame::new(ray);
         let mut best_tri = None;
-        let mut best_obj: Option<Hit> = None;
+        // The closest object hit so far, as its shape reported it.
+        let mut best_obj = None;
         let mut closest = self.bvh.closest(ray, t_min, t_max, |id, t_max| {
             if id < n_tri {
                 let [a, b, c] = self.meshes.corners(id);
@@ -245,22 +246,22 @@ impl Scene {
                 Some(h.t)
             } else {
                 let i = (id - n_tri) as usize;
-                let h = self.objects[i].intersect(ray, t_min, t_max, i)?;
-                best_obj = Some(h);
+                let h = self.objects[i].shape_hit(ray, t_min, t_max)?;
+                best_obj = Some((i, h));
                 best_tri = None;
                 Some(h.t)
             }
         })
         .unwrap_or(t_max);
         for &i in &self.unbounded {
-            if let Some(h) = self.objects[i as usize].intersect(ray, t_min, closest, i as usize) {
+            if let Some(h) = self.objects[i as usize].shape_hit(ray, t_min, closest) {
                 closest = h.t;
-                best_obj = Some(h);
+                best_obj = Some((i as usize, h));
                 best_tri = None;
             }
         }
         match (best_obj, best_tri) {
-            (Some(h), _) => Some(h),
+            (Some((i, h)), _) => Some(self.objects[i].hit(ray, h, i)),
             (None, Some((t, h))) => Some(self.triangle_hit(ray, t, h)),
             (None, None) => None,
         }
@@ -319,13 +320,13 @@ impl Scene {
                 frame.intersect(a, b, c, 0.0, t_max).is_some()
             } else {
                 let i = (id - n_tri) as usize;
-                self.objects[i].intersect(&ray, 0.0, t_max, i).is_some()
+                self.objects[i].shape_hit(&ray, 0.0, t_max).is_some()
             }
         });
         match hit {
             Some(id) if id < n_tri => Some(self.meshes.owner(id) as usize),
             Some(id) => Some((id - n_tri) as usize),
-            None => self.unbounded.iter().find(|&&i| self.objects[i as usize].intersect(&ray, 0.0, t_max, i as usize).is_some()).map(|&i| i as usize),
+            None => self.unbounded.iter().find(|&&i| self.objects[i as usize].shape_hit(&ray, 0.0, t_max).is_some()).map(|&i| i as usize),
         }
     }
 
