@@ -34,6 +34,8 @@ pub enum EmitterShape {
         u: Vec3,
         /// Second edge.
         v: Vec3,
+        /// The unit normal `u × v / |u × v|`.
+        normal: Vec3,
     },
     /// A triangle, world space.
     Triangle([Vec3; 3]),
@@ -79,7 +81,7 @@ impl AreaLight {
             Shape::Quad(q) => {
                 let (o, a, b) = (world(q.origin), world(q.origin + q.edge_u), world(q.origin + q.edge_v));
                 let (u, v) = (a - o, b - o);
-                (EmitterShape::Parallelogram { origin: o, u, v }, u.cross(v).length())
+                (EmitterShape::Parallelogram { origin: o, u, v, normal: u.cross(v).normalize() }, u.cross(v).length())
             }
             Shape::Triangle(t) => {
                 let c = [world(t.a), world(t.b), world(t.c)];
@@ -116,7 +118,7 @@ impl AreaLight {
             (cos > 0.0 && dist2 > 0.0).then(|| EmitterSample { point, normal, pdf: dist2 / (cos * self.area) })
         };
         match &self.shape {
-            EmitterShape::Parallelogram { origin, u: eu, v: ev } => by_area(*origin + *eu * u[0] + *ev * u[1], eu.cross(*ev).normalize()),
+            EmitterShape::Parallelogram { origin, u: eu, v: ev, normal } => by_area(*origin + *eu * u[0] + *ev * u[1], *normal),
             EmitterShape::Triangle(c) => {
                 let (p, n) = triangle_point(c, u[0], u[1]);
                 by_area(p, n)
