@@ -138,9 +138,9 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 None => render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?,
             };
             if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
-                println!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {} threads", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, stats.threads);
+                outln!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {} threads", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, stats.threads);
             } else {
-                println!(
+                outln!(
                     "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads",
                     scene.source,
                     scene.render.width,
@@ -155,7 +155,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             if let Some((path, image)) = reference {
                 let c = luxel::film::compare(&film, image.texels(), image.width, image.height).map_err(|e| Failure::Input(format!("error: {}: {e}", path.display())))?;
                 let rel = c.relative_mean_error();
-                println!(
+                outln!(
                     "against {}: MSE {:.3e}; mean RGB ({:.5}, {:.5}, {:.5}) vs ({:.5}, {:.5}, {:.5}), {:+.2} %, {:+.2} %, {:+.2} %",
                     path.display(),
                     c.mse,
@@ -190,15 +190,15 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
         let build = build_start.elapsed().as_secs_f64();
         let tris = scene.meshes().triangles.len().max(1);
         let bytes = scene.meshes().bytes() + scene.bvh().bytes();
-        println!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().node_count());
-        println!("BVH build: {build:.3} s on {n} thread(s)");
-        println!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, scene.bvh().bytes() as f64 / tris as f64);
+        outln!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().node_count());
+        outln!("BVH build: {build:.3} s on {n} thread(s)");
+        outln!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, scene.bvh().bytes() as f64 / tris as f64);
         let primary = bench::primary_rays(&scene, 1920, 1080);
         let random = bench::incoherent_rays(&scene, incoherent, 1);
         for (name, set) in [("primary 1920×1080", &primary), ("incoherent", &random)] {
             let c = bench::closest(&scene, set);
             let a = bench::any(&scene, set);
-            println!(
+            outln!(
                 "{name:>18}: closest-hit {:7.2} Mrays/s ({:.2}/thread), any-hit {:7.2} Mrays/s ({:.2}/thread); {} rays, {:.1}% hit",
                 c.mrays(),
                 c.mrays() / n as f64,
@@ -271,7 +271,7 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
         }
         (f64::from(frames) / start.elapsed().as_secs_f64(), covered)
     });
-    println!(
+    outln!(
         "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s){}; {covered} pixels covered",
         path.display(),
         indices.len(),

@@ -36,9 +36,9 @@ pub fn run(args: &ExplainArgs) -> Result<(), Failure> {
     }
     let e = explain(&scene, x, y);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&e.to_json(&scene)).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&e.to_json(&scene)).unwrap_or_default());
     } else {
-        print!("{}", e.to_text(&scene));
+        out!("{}", e.to_text(&scene));
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ pub struct InfoArgs {
 
 pub fn run(args: &InfoArgs) -> Result<(), Failure> {
     let scene = load_scene(args.scene.as_deref())?;
-    print!("{}", describe(&scene));
+    out!("{}", describe(&scene));
     Ok(())
 }
 

@@ -3,6 +3,22 @@
 //! Exit status: 0 on success, 2 on bad input (a scene error, a bad option),
 //! 1 when a render or its output fails.
 
+/// `print!` to standard output that ends the program quietly (status 0)
+/// when the reader has gone (`luxel info scene.toml | head`) instead of
+/// panicking, and with status 1 on any other write error.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::write_stdout(format_args!($($arg)*))
+    };
+}
+
+/// `println!` likewise.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod bench;
 mod explain;
 mod info;
@@ -47,6 +63,19 @@ pub enum Failure {
     Input(String),
     /// The work itself failed: exit 1.
     Run(String),
+}
+
+/// What [`out!`] and [`outln!`] do.
+fn write_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_fmt(args).and_then(|()| stdout.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(1);
+    }
 }
 
 fn main() -> ExitCode {

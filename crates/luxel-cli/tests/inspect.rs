@@ -162,3 +162,17 @@ fn documentation_pictures_script_runs() {
         assert!(text.lines().any(|l| l == line), "the docs quote {line:?}, which explain no longer prints");
     }
 }
+
+#[test]
+fn a_reader_that_goes_away_ends_the_output_quietly() {
+    // `luxel info scene.toml | head -0`: standard output closed before the
+    // first write. The command stops with status 0 and no panic.
+    for args in [vec!["info", "scenes/default.toml"], vec!["explain", "scenes/default.toml", "--pixel", "480,270"]] {
+        let mut child = luxel().current_dir(repo()).args(&args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
