@@ -3,6 +3,13 @@
 //! (depth and triangle per sample, in cache) and shaded once per visible
 //! fragment, in groups of [`LANES`], before it is resolved into the image.
 //!
+//! Single-sampled tiles are shaded in row groups of [`LANES`] neighbouring
+//! pixels: a group that shows at most [`BLEND_MAX`] triangles is shaded once
+//! per triangle, every lane sharing that triangle's set-up (lane-wise
+//! arithmetic, no gathers), and the results are merged by lane mask; a group
+//! of more triangles gathers each lane's own. Multisampled tiles gather
+//! each pixel's distinct triangles, weighted by the samples they cover.
+//!
 //! Tiles are processed in parallel; within a tile, triangles arrive in
 //! their drawing order, so the depth test (`LESS`) keeps the first of equal
 //! depths exactly as OpenGL does, and the image does not depend on the
