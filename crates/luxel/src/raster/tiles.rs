@@ -4,7 +4,7 @@
 //! fragment, in groups of [`LANES`], before it is resolved into the image.
 //!
 //! Single-sampled tiles are shaded in row groups of [`LANES`] neighbouring
-//! pixels: a group that shows at most [`BLEND_MAX`] triangles is shaded once
+//! pixels: a group that shows at most three triangles is shaded once
 //! per triangle, every lane sharing that triangle's set-up (lane-wise
 //! arithmetic, no gathers), and the results are merged by lane mask; a group
 //! of more triangles gathers each lane's own. Multisampled tiles gather
