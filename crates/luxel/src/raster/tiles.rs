@@ -26,6 +26,8 @@ pub const TILE_W: usize = 64;
 pub const TILE_H: usize = 32;
 /// Fragments handed to a shader at a time.
 pub const LANES: usize = 8;
+// Row groups of LANES pixels tile a tile's rows exactly.
+const _: () = assert!(TILE_W % LANES == 0);
 /// Contiguous triangle ranges set up in parallel.
 const CHUNKS: usize = 16;
 /// The most triangles a group of pixels may show to be shaded triangle by
