@@ -3,8 +3,10 @@
 //! primitives near its path.
 //!
 //! - Build: binned surface-area heuristic (16 bins on the axis of largest
-//!   centroid extent), leaves of at most [`MAX_LEAF`] primitives; the two
-//!   halves of large nodes are built in parallel (rayon).
+//!   centroid extent), leaves of at most [`MAX_LEAF`] primitives — or of
+//!   one, for primitives whose test costs as much as a leaf's (analytic
+//!   shapes, see [`Bvh::build_weighted`]); the two halves of large nodes are
+//!   built in parallel (rayon).
 //! - Layout: 32-byte nodes; the two children of a node sit side by side in
 //!   one 64-byte, cache-line-aligned [`NodePair`], so one memory access
 //!   brings both boxes a traversal step tests. Boxes are `f32`, rounded
@@ -91,6 +93,8 @@ struct Item {
     bounds: Aabb,
     centroid: [f32; 3],
     id: u32,
+    /// Whether the primitive fills a leaf alone.
+    alone: bool,
 }
 
 /// A ray prepared for box tests in `f32`.
@@ -153,13 +157,22 @@ impl Bvh {
     /// Builds the hierarchy over `(id, bounds)` pairs. Empty boxes are left out.
     #[must_use]
     pub fn build(prims: Vec<(u32, Aabb)>) -> Self {
+        Self::build_weighted(prims, |_| false)
+    }
+
+    /// [`Bvh::build`], with the primitives for which `alone(id)` holds put
+    /// in leaves of their own: those whose test is costly (an analytic
+    /// shape's in `f64`, through its transform) are then tested only when
+    /// the ray meets their own box.
+    #[must_use]
+    pub fn build_weighted(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Self {
         use rayon::prelude::*;
         let mut items: Vec<Item> = prims
             .into_par_iter()
             .filter(|(_, b)| !b.is_empty())
             .map(|(id, b)| {
                 let bounds = b.padded();
-                Item { bounds, centroid: bounds.centroid(), id }
+                Item { bounds, centroid: bounds.centroid(), id, alone: alone(id) }
             })
             .collect();
         if items.is_empty() {
@@ -363,7 +376,7 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
 fn build_node(items: &mut [Item]) -> Vec<Node> {
     let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(&i.bounds));
     let leaf = |items: &[Item]| Node { min: bounds.min, max: bounds.max, offset: 0, count: items.len() as u32 };
-    if items.len() <= MAX_LEAF {
+    if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(|i| i.alone)) {
         return vec![leaf(items)];
     }
     let Some(mid) = split(items) else {
@@ -511,6 +524,29 @@ mod tests {
         assert!(used as f64 / bvh.nodes.len() as f64 > 3.0, "{used} slots in {} nodes", bvh.nodes.len());
         assert_eq!(std::mem::size_of::<Node4>(), 128);
         assert_eq!(std::mem::align_of::<Node4>(), 64);
+    }
+
+    #[test]
+    fn primitives_that_stand_alone_get_leaves_of_their_own() {
+        // Every third primitive is costly: it never shares a leaf, the others still do.
+        let bvh = Bvh::build_weighted(boxes(3000), |id| id % 3 == 0);
+        let (mut shared, mut alone_leaves) = (0, 0);
+        for n in &bvh.nodes {
+            for k in 0..4 {
+                if n.count[k] == EMPTY_SLOT || n.count[k] == 0 {
+                    continue;
+                }
+                let ids = &bvh.primitives[n.child[k] as usize..(n.child[k] + n.count[k]) as usize];
+                if ids.iter().any(|id| id % 3 == 0) {
+                    assert_eq!(ids.len(), 1, "a costly primitive shares leaf {ids:?}");
+                    alone_leaves += 1;
+                } else if ids.len() > 1 {
+                    shared += 1;
+                }
+            }
+        }
+        assert_eq!(alone_leaves, 1000);
+        assert!(shared > 100, "{shared} leaves of several cheap primitives");
     }
 
     #[test]

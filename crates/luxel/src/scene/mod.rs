@@ -191,7 +191,8 @@ impl Scene {
                 },
             }
         }
-        let mut bvh = Bvh::build(prims);
+        // Analytic shapes in leaves of their own: their tests cost more than box tests.
+        let mut bvh = Bvh::build_weighted(prims, |id| id >= n_tri);
         // Triangles (and their vertices) in leaf order: a leaf's data lies together.
         let mut order = Vec::with_capacity(n_tri as usize);
         for id in &mut bvh.primitives {
