@@ -21,6 +21,12 @@ struct Guard(std::process::Child);
 
 impl Drop for Guard {
     fn drop(&mut self) {
+        // SIGTERM first, so that Xvfb removes its lock file; then SIGKILL.
+        let _ = Command::new("kill").arg(self.0.id().to_string()).status();
+        let start = Instant::now();
+        while self.0.try_wait().is_ok_and(|s| s.is_none()) && start.elapsed() < Duration::from_secs(2) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
@@ -54,17 +60,25 @@ fn the_viewer_shows_the_rasterised_scene_under_xvfb() {
         eprintln!("SKIPPED: {msg}");
         return;
     }
-    let display = format!(":{}", 40 + std::process::id() % 200);
-    let _xvfb = Guard(Command::new("Xvfb").args([display.as_str(), "-screen", "0", "640x480x24", "-nolisten", "tcp"]).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap());
+    // Xvfb picks a free display itself (stale lock files of killed servers
+    // make fixed numbers unreliable) and writes its number on stdout once it
+    // accepts connections; `-noreset` keeps it from resetting (and refusing
+    // connections for a moment) each time its last client leaves.
+    let mut server = Command::new("Xvfb").args(["-displayfd", "1", "-noreset", "-screen", "0", "640x480x24", "-nolisten", "tcp"]).stdout(Stdio::piped()).stderr(Stdio::null()).spawn().unwrap();
+    let mut number = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(server.stdout.take().unwrap()), &mut number).unwrap();
+    let _xvfb = Guard(server);
+    assert!(number.trim().parse::<u32>().is_ok(), "Xvfb did not start (it printed {number:?})");
+    let display = format!(":{}", number.trim());
     let scene = common::repo().join("scenes/default.toml");
-    // Wait for the server, then open the viewer.
     let start = Instant::now();
-    while !Command::new("xdotool").arg("getmouselocation").env("DISPLAY", &display).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success()) {
-        assert!(start.elapsed() < Duration::from_secs(20), "Xvfb did not start");
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    let _viewer = Guard(luxel().args(["view", "--width", "320", "--height", "180", "--frames", "100000"]).arg(&scene).env("DISPLAY", &display).stdout(Stdio::null()).spawn().unwrap());
+    let mut viewer = Guard(luxel().args(["view", "--width", "320", "--height", "180", "--frames", "100000"]).arg(&scene).env("DISPLAY", &display).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap());
     let geometry = loop {
+        if let Ok(Some(status)) = viewer.0.try_wait() {
+            let mut err = String::new();
+            let _ = std::io::Read::read_to_string(&mut viewer.0.stderr.take().unwrap(), &mut err);
+            panic!("`luxel view` ended ({status}) before its window appeared: {err}");
+        }
         let out = Command::new("xdotool").args(["search", "--name", "luxel view", "getwindowgeometry", "--shell"]).env("DISPLAY", &display).output().unwrap();
         let text = String::from_utf8_lossy(&out.stdout).into_owned();
         if text.contains("WIDTH") {
