@@ -27,7 +27,7 @@ pub const TILE_H: usize = 32;
 /// Fragments handed to a shader at a time.
 pub const LANES: usize = 8;
 // Row groups of LANES pixels tile a tile's rows exactly.
-const _: () = assert!(TILE_W % LANES == 0);
+const _: () = assert!(TILE_W.is_multiple_of(LANES));
 /// Contiguous triangle ranges set up in parallel.
 const CHUNKS: usize = 16;
 /// The most triangles a group of pixels may show to be shaded triangle by
@@ -82,9 +82,6 @@ pub struct Fragments<'a> {
     pub depth: Lanes,
 }
 
-/// Each lane's barycentric set-up (origin, plane, 1/w), for the weights.
-type Planes = [Lanes; 9];
-
 /// The barycentric set-up of `s`: origin, plane, 1/w.
 #[inline(always)]
 fn plane_of(s: &Setup) -> [f32; 9] {
@@ -94,6 +91,14 @@ fn plane_of(s: &Setup) -> [f32; 9] {
 
 /// Pixel centres of a row group relative to its first pixel.
 const CENTRES: Lanes = [0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5];
+
+/// The window positions of the pixel centres of the row group at pixels
+/// `x .. x + LANES` of GL row `y`.
+#[inline(always)]
+fn row_window((x, y): (usize, i32)) -> [Lanes; 2] {
+    let (x, y) = (x as i32 as f32, y as f32 + 0.5);
+    [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]]
+}
 
 impl<'a> Fragments<'a> {
     /// No fragments yet.
@@ -143,15 +148,30 @@ impl<'a> Fragments<'a> {
         self.setup(i).back
     }
 
-    /// Adds the fragment of visibility entry `code` at window point `window`
-    /// after the last one (its set-up into `planes`).
+    /// Each lane's barycentric set-up (origin, plane, 1/w), gathered from
+    /// its visibility entry.
     #[inline(always)]
-    fn push(&mut self, planes: &mut Planes, code: u32, window: [f32; 2], depth: f32) {
-        let i = self.count();
-        self.codes[i] = code;
-        for (k, v) in plane_of(setup_of(self.setups, code)).into_iter().enumerate() {
-            planes[k][i] = v;
+    fn planes(&self) -> [Lanes; 9] {
+        let mut planes = [[0f32; LANES]; 9];
+        for (i, &code) in self.codes.iter().enumerate() {
+            for (k, v) in plane_of(setup_of(self.setups, code)).into_iter().enumerate() {
+                planes[k][i] = v;
+            }
         }
+        planes
+    }
+
+    /// Adds the fragment of visibility entry `code` at window point `window`
+    /// after the last one (its weights are left to [`Self::resolve`]). The
+    /// first fragment's entry fills the lanes not yet pushed, so that every
+    /// lane names a set-up.
+    #[inline(always)]
+    fn push(&mut self, code: u32, window: [f32; 2], depth: f32) {
+        let i = self.count();
+        if i == 0 {
+            self.codes = [code; LANES];
+        }
+        self.codes[i] = code;
         self.window[0][i] = window[0];
         self.window[1][i] = window[1];
         self.depth[i] = depth;
@@ -161,9 +181,8 @@ impl<'a> Fragments<'a> {
     /// The lanes `mask` of the row group at pixels `x .. x + LANES` of GL
     /// row `y` as fragments of the one triangle of visibility entry `code`.
     #[inline(always)]
-    fn uniform(setups: &'a [Vec<Setup>], code: u32, mask: u32, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
-        let (x, y) = (x as i32 as f32, y as f32 + 0.5);
-        let window = [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]];
+    fn uniform(setups: &'a [Vec<Setup>], code: u32, mask: u32, at: (usize, i32), depth: &[f32; LANES]) -> Self {
+        let window = row_window(at);
         let v = plane_of(setup_of(setups, code));
         let planes = std::array::from_fn(|k| [v[k]; LANES]);
         Self { mask, uniform: true, setups, codes: [code; LANES], weights: weights(&window, &planes), window, depth: *depth }
@@ -173,18 +192,22 @@ impl<'a> Fragments<'a> {
     /// visibility entries are `codes`; lane `first` holds a fragment, and
     /// lanes without one take its triangle.
     #[inline(always)]
-    fn gather(setups: &'a [Vec<Setup>], codes: &[u32; LANES], first: usize, (x, y): (usize, i32), depth: &[f32; LANES]) -> Self {
-        let (x, y) = (x as i32 as f32, y as f32 + 0.5);
-        let window = [std::array::from_fn(|i| x + CENTRES[i]), [y; LANES]];
-        let (mut mask, mut own, mut planes) = (0, [0; LANES], [[0f32; LANES]; 9]);
+    fn gather(setups: &'a [Vec<Setup>], codes: &[u32; LANES], first: usize, at: (usize, i32), depth: &[f32; LANES]) -> Self {
+        let mut f = Self::empty(setups);
         for (i, &c) in codes.iter().enumerate() {
-            mask |= u32::from(c != NONE) << i;
-            own[i] = if c == NONE { codes[first] } else { c };
-            for (k, v) in plane_of(setup_of(setups, own[i])).into_iter().enumerate() {
-                planes[k][i] = v;
-            }
+            f.mask |= u32::from(c != NONE) << i;
+            f.codes[i] = if c == NONE { codes[first] } else { c };
         }
-        Self { mask, uniform: false, setups, codes: own, weights: weights(&window, &planes), window, depth: *depth }
+        f.window = row_window(at);
+        f.depth = *depth;
+        f.resolve();
+        f
+    }
+
+    /// Computes `weights` from each lane's set-up.
+    #[inline(always)]
+    fn resolve(&mut self) {
+        self.weights = weights(&self.window, &self.planes());
     }
 }
 
@@ -456,12 +479,6 @@ impl<S: FragmentShader> Pass<'_, S> {
         }
     }
 
-    /// Shades a group whose weights are resolved.
-    #[inline(always)]
-    fn flush(&self, fragments: &Fragments<'_>) -> [Lanes; 4] {
-        self.shader.shade(fragments)
-    }
-
     /// Shades a rasterised single-sample tile straight into the image rows,
     /// eight neighbouring pixels at a time: a group that shows at most
     /// [`BLEND_MAX`] triangles is shaded once per triangle with its set-up
@@ -498,7 +515,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                 let colors = if left == 0 {
                     let mut colors = [[0f32; LANES]; 4];
                     for &(code, lanes) in &parts[..n] {
-                        let c = self.flush(&Fragments::uniform(self.setups, code, lanes, (x, y), depths));
+                        let c = self.shader.shade(&Fragments::uniform(self.setups, code, lanes, (x, y), depths));
                         for k in 0..4 {
                             for i in 0..LANES {
                                 colors[k][i] = if lanes >> i & 1 == 1 { c[k][i] } else { colors[k][i] };
@@ -507,7 +524,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                     }
                     colors
                 } else {
-                    self.flush(&Fragments::gather(self.setups, codes, covered.trailing_zeros() as usize, (x, y), depths))
+                    self.shader.shade(&Fragments::gather(self.setups, codes, covered.trailing_zeros() as usize, (x, y), depths))
                 };
                 let mut shaded = [clear; LANES];
                 P::from_lanes(&colors, &mut shaded);
@@ -532,12 +549,12 @@ impl<S: FragmentShader> Pass<'_, S> {
         let samples = self.offsets.len();
         let share = 1.0 / samples as f32;
         let Scratch { depth, id, color } = scratch;
-        let (mut fragments, mut planes, mut targets) = (Fragments::empty(self.setups), [[0f32; LANES]; 9], [(0u16, 0f32); LANES]);
-        let (fragments, planes, targets) = (&mut fragments, &mut planes, &mut targets);
-        let accumulate = |fragments: &mut Fragments<'_>, planes: &Planes, targets: &[(u16, f32); LANES], color: &mut [[f32; 4]]| {
+        let (mut fragments, mut targets) = (Fragments::empty(self.setups), [(0u16, 0f32); LANES]);
+        let (fragments, targets) = (&mut fragments, &mut targets);
+        let accumulate = |fragments: &mut Fragments<'_>, targets: &[(u16, f32); LANES], color: &mut [[f32; 4]]| {
             let n = fragments.count();
-            fragments.weights = weights(&fragments.window, planes);
-            let c = self.flush(fragments);
+            fragments.resolve();
+            let c = self.shader.shade(fragments);
             fragments.mask = 0;
             for (i, &(pixel, weight)) in targets[..n].iter().enumerate() {
                 let o = &mut color[pixel as usize];
@@ -564,9 +581,9 @@ impl<S: FragmentShader> Pass<'_, S> {
                     }
                     let weight = share * (k..samples).filter(|&j| id[j * plane + pixel] == code).count() as f32;
                     targets[fragments.count()] = (pixel as u16, weight);
-                    fragments.push(planes, code, [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
+                    fragments.push(code, [x as f32 + 0.5, y as f32 + 0.5], depth[k * plane + pixel]);
                     if fragments.count() == LANES {
-                        accumulate(fragments, planes, targets, color);
+                        accumulate(fragments, targets, color);
                     }
                 }
                 if uncovered > 0 {
@@ -578,7 +595,7 @@ impl<S: FragmentShader> Pass<'_, S> {
             }
         }
         if fragments.mask != 0 {
-            accumulate(fragments, planes, targets, color);
+            accumulate(fragments, targets, color);
         }
     }
 }
@@ -594,10 +611,10 @@ mod tests {
         let v = [(0.5, 0.5, 1.0), (8.5, 0.5, 2.0), (0.5, 8.5, 4.0)].map(|(x, y, rw)| ScreenVertex { fixed: [((x - 0.5) * 256.0) as i64, ((y - 0.5) * 256.0) as i64], win: [x, y], z: 0.0, rw });
         let s = Setup::new(0, [0, 1, 2], &v, Cull::Back, 10, 10, 0).unwrap();
         let setups = vec![vec![s]];
-        let (mut f, mut planes) = (Fragments::empty(&setups), [[0.0; LANES]; 9]);
-        f.push(&mut planes, entry(0, 0), [2.5, 4.5], 0.0);
+        let mut f = Fragments::empty(&setups);
+        f.push(entry(0, 0), [2.5, 4.5], 0.0);
         assert_eq!(f.count(), 1);
-        f.weights = weights(&f.window, &planes);
+        f.resolve();
         let (l1, l2) = (2.0 / 8.0, 4.0 / 8.0);
         let p = [(1.0 - l1 - l2) * 1.0, l1 * 2.0, l2 * 4.0];
         let sum: f32 = p.iter().sum();
