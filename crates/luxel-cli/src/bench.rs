@@ -114,16 +114,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             let reference = match reference {
                 Some(path) => {
                     let image = luxel::textures::ImageTexture::load(path, false, luxel::textures::Wrap::Clamp).map_err(|e| Failure::Input(format!("error: {}: {e}", path.display())))?;
-                    if (image.width, image.height) != (scene.render.width, scene.render.height) {
-                        return Err(Failure::Input(format!(
-                            "error: {}: the reference is {}×{} pixels and the render {}×{}; render at the reference's size (--width/--height)",
-                            path.display(),
-                            image.width,
-                            image.height,
-                            scene.render.width,
-                            scene.render.height
-                        )));
-                    }
+                    luxel::film::check_size((scene.render.width, scene.render.height), (image.width, image.height)).map_err(|e| Failure::Input(format!("error: {}: {e} (--width/--height)", path.display())))?;
                     Some((path, image))
                 }
                 None => None,

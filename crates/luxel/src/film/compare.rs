@@ -29,8 +29,9 @@ impl Comparison {
 /// # Errors
 /// When the sizes differ, as a sentence.
 pub fn compare(film: &Film, reference: &[[f32; 3]], width: u32, height: u32) -> Result<Comparison, String> {
-    if (film.width(), film.height()) != (width, height) || reference.len() != width as usize * height as usize {
-        return Err(format!("the reference is {width}×{height} pixels and the render {}×{}; render at the reference's size", film.width(), film.height()));
+    check_size((film.width(), film.height()), (width, height))?;
+    if reference.len() != width as usize * height as usize {
+        return Err(format!("the reference holds {} pixels, not {width}×{height}", reference.len()));
     }
     let n = reference.len().max(1) as f64;
     let (mut squared, mut mean, mut reference_mean) = (0.0, [0.0; 3], [0.0; 3]);
@@ -43,6 +44,19 @@ pub fn compare(film: &Film, reference: &[[f32; 3]], width: u32, height: u32) -> 
         }
     }
     Ok(Comparison { mse: squared / (3.0 * n), mean: mean.map(|m| m / n), reference_mean: reference_mean.map(|m| m / n) })
+}
+
+/// Whether a render of size `render` can be compared with a reference of
+/// size `reference` (to check before rendering).
+///
+/// # Errors
+/// When they differ, as a sentence.
+pub fn check_size(render: (u32, u32), reference: (u32, u32)) -> Result<(), String> {
+    if render == reference {
+        Ok(())
+    } else {
+        Err(format!("the reference is {}×{} pixels and the render {}×{}; render at the reference's size", reference.0, reference.1, render.0, render.1))
+    }
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@ mod filter;
 mod output;
 mod tonemap;
 
-pub use compare::{compare, Comparison};
+pub use compare::{check_size, compare, Comparison};
 pub use filter::PixelFilter;
 pub use output::{to_srgb8, write_atomically, write_image, write_png_rgb8, ExrPrecision, ImageFormat, OutputError, OutputOptions};
 pub use tonemap::Tonemap;
