@@ -415,7 +415,7 @@ mod tests {
         let reference = |index: u32, seed: u32, dim: u32| {
             let pair_seed = (mix64(u64::from(seed) << 32 | u64::from(dim / 2)) >> 16) as u32;
             let i = nested_uniform_scramble(index, pair_seed);
-            let k = if dim % 2 == 0 { i.reverse_bits() } else { sobol_dim1(i) };
+            let k = if dim.is_multiple_of(2) { i.reverse_bits() } else { sobol_dim1(i) };
             let x = nested_uniform_scramble(k, pair_seed.wrapping_mul(0x9e37_79b9).wrapping_add(1 + dim % 2));
             (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
         };
