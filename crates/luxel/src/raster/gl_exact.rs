@@ -195,7 +195,9 @@ impl GlExact {
             [l] if l.point && l.color == [1.0; 3] => Some(l.vector),
             _ => None,
         };
-        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, materials: f.materials, triangle_material: f.triangle_material, source };
+        // Whether every fragment has the lecture's material (so none need be looked up).
+        let lecture_material = !f.materials.is_empty() && f.materials.iter().all(|m| *m == LectureMaterial::LECTURE);
+        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, lecture_material, materials: f.materials, triangle_material: f.triangle_material, source };
         self.raster.draw(&self.screen, triangles, &target, &shader, image);
     }
 }
@@ -223,6 +225,8 @@ struct LectureShader<'a> {
     lights: &'a [ShaderLight],
     /// `Some(position)` when the only light is the lecture's (a point light of colour 1).
     lecture_light: Option<[f32; 3]>,
+    /// Whether every material is the lecture's.
+    lecture_material: bool,
     materials: &'a [LectureMaterial],
     triangle_material: &'a [u32],
     /// The input triangle of each drawn one (empty when none was clipped).
@@ -251,6 +255,9 @@ impl FragmentShader for LectureShader<'_> {
             }
         }
         let [nx, ny, nz, ex, ey, ez] = v;
+        if let Some(light) = self.lecture_light.filter(|_| self.lecture_material) {
+            return lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], light);
+        }
         let material = |lane: usize| {
             let t = f.triangle(lane) as usize;
             let t = self.source.get(t).map_or(t, |&s| s as usize);

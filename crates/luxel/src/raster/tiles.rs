@@ -266,15 +266,9 @@ impl Pixel for [u8; 4] {
 
     #[inline(always)]
     fn from_lanes(c: &[Lanes; 4], out: &mut [Self; LANES]) {
-        let mut u = [[0u32; LANES]; 4];
-        for k in 0..4 {
-            for i in 0..LANES {
-                u[k][i] = unorm8(c[k][i]);
-            }
-        }
-        for i in 0..LANES {
-            out[i] = (u[0][i] | u[1][i] << 8 | u[2][i] << 16 | u[3][i] << 24).to_le_bytes();
-        }
+        let [r, g, b, a] = *c;
+        let packed: [u32; LANES] = std::array::from_fn(|i| unorm8(r[i]) | unorm8(g[i]) << 8 | unorm8(b[i]) << 16 | unorm8(a[i]) << 24);
+        *out = packed.map(u32::to_le_bytes);
     }
 }
 
@@ -292,6 +286,16 @@ impl Pixel for f32 {
     #[inline]
     fn from_rgba(c: [f32; 4]) -> Self {
         c[0]
+    }
+}
+
+/// Converts `colors` and writes them into the lanes `lanes` of `pixels`.
+#[inline(always)]
+fn merge<P: Pixel>(pixels: &mut [P; LANES], colors: &[Lanes; 4], lanes: u32) {
+    let mut part = *pixels;
+    P::from_lanes(colors, &mut part);
+    for (i, (s, p)) in pixels.iter_mut().zip(part).enumerate() {
+        *s = if lanes >> i & 1 == 1 { p } else { *s };
     }
 }
 
@@ -512,24 +516,14 @@ impl<S: FragmentShader> Pass<'_, S> {
                     n += 1;
                     left &= !lanes;
                 }
-                let colors = if left == 0 {
-                    let mut colors = [[0f32; LANES]; 4];
-                    for &(code, lanes) in &parts[..n] {
-                        let c = self.shader.shade(&Fragments::uniform(self.setups, code, lanes, (x, y), depths));
-                        for k in 0..4 {
-                            for i in 0..LANES {
-                                colors[k][i] = if lanes >> i & 1 == 1 { c[k][i] } else { colors[k][i] };
-                            }
-                        }
-                    }
-                    colors
-                } else {
-                    self.shader.shade(&Fragments::gather(self.setups, codes, covered.trailing_zeros() as usize, (x, y), depths))
-                };
+                // Each part converted, then merged into the group's pixels by its lanes.
                 let mut shaded = [clear; LANES];
-                P::from_lanes(&colors, &mut shaded);
-                for (i, c) in shaded.iter_mut().enumerate() {
-                    *c = if covered >> i & 1 == 1 { *c } else { clear };
+                if left == 0 {
+                    for &(code, lanes) in &parts[..n] {
+                        merge(&mut shaded, &self.shader.shade(&Fragments::uniform(self.setups, code, lanes, (x, y), depths)), lanes);
+                    }
+                } else {
+                    merge(&mut shaded, &self.shader.shade(&Fragments::gather(self.setups, codes, covered.trailing_zeros() as usize, (x, y), depths)), covered);
                 }
                 if let Ok(out) = <&mut [P; LANES]>::try_from(&mut *out) {
                     *out = shaded;
