@@ -165,6 +165,72 @@ impl Setup {
         }
         (lo as i32, (hi + 1).max(lo) as i32)
     }
+
+    /// The spans of [`Self::span`] for the GL rows `y, y + 1, …` in turn,
+    /// stepped exactly in integers (no division per row).
+    #[inline]
+    #[must_use]
+    pub fn spans(&self, y: i32, x_lo: i32, x_hi: i32, (ox, oy): (i64, i64)) -> Spans {
+        let sy = i64::from(y) * SUBPIXEL + oy;
+        let edges = self.edges.map(|[a, b, c]| {
+            let rest = a * ox + b * sy + c;
+            let (m, inc) = ((a * SUBPIXEL).abs(), b * SUBPIXEL);
+            if m == 0 {
+                return EdgeStep { side: 0, q: rest, r: 0, m: 1, dq: inc, dr: 0 };
+            }
+            EdgeStep { side: a.signum() as i8, q: rest.div_euclid(m), r: rest.rem_euclid(m), m, dq: inc.div_euclid(m), dr: inc.rem_euclid(m) }
+        });
+        Spans { edges, x_lo: i64::from(x_lo), x_hi: i64::from(x_hi) }
+    }
+}
+
+/// One edge function along a column of rows: `⌊rest/m⌋` as quotient `q`
+/// and remainder `r ∈ [0, m)`, advanced by `inc = dq·m + dr` per row.
+/// `side` 1 bounds x from below (`x ≥ −q`), −1 from above (`x ≤ q`); 0 is
+/// a horizontal edge, inside while `q` (= rest) is ≥ 0.
+#[derive(Clone, Copy, Debug)]
+struct EdgeStep {
+    side: i8,
+    q: i64,
+    r: i64,
+    m: i64,
+    dq: i64,
+    dr: i64,
+}
+
+/// Row after row, the covered pixels of a triangle ([`Setup::spans`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Spans {
+    edges: [EdgeStep; 3],
+    x_lo: i64,
+    x_hi: i64,
+}
+
+impl Iterator for Spans {
+    type Item = (i32, i32);
+
+    /// This row's half-open range of x (empty when `start ≥ end`); moves to the next row.
+    #[inline]
+    fn next(&mut self) -> Option<(i32, i32)> {
+        let (mut lo, mut hi, mut inside) = (self.x_lo, self.x_hi, true);
+        for e in &mut self.edges {
+            match e.side {
+                1 => lo = lo.max(-e.q),
+                -1 => hi = hi.min(e.q),
+                _ => inside &= e.q >= 0,
+            }
+            e.q += e.dq;
+            e.r += e.dr;
+            if e.r >= e.m {
+                e.r -= e.m;
+                e.q += 1;
+            }
+        }
+        if !inside {
+            return Some((0, 0));
+        }
+        Some((lo as i32, (hi + 1).max(lo) as i32))
+    }
 }
 
 #[cfg(test)]
@@ -195,6 +261,34 @@ mod tests {
             for x in 0..10 {
                 let want = i32::from((0..8).contains(&x) && (0..8).contains(&y));
                 assert_eq!(count[y][x], want, "pixel ({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn stepped_spans_are_the_divided_ones() {
+        // Pseudo-random triangles with sub-pixel corners, every sample offset.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) as i64
+        };
+        for _ in 0..2000 {
+            let v: Vec<ScreenVertex> = (0..3)
+                .map(|_| {
+                    let (fx, fy) = (next() % (40 * 256) - 4 * 256, next() % (40 * 256) - 4 * 256);
+                    let (x, y) = (fx as f32 / 256.0 + 0.5, fy as f32 / 256.0 + 0.5);
+                    ScreenVertex { fixed: [fx, fy], win: [x, y], z: 0.0, rw: 1.0 }
+                })
+                .collect();
+            let Some(s) = Setup::new(0, [0, 1, 2], &v, Cull::None, 32, 32, 96) else { continue };
+            let (lo, hi) = (s.bounds[0] + (next() % 3) as i32, s.bounds[1]);
+            for offset in [(0, 0), (-32, 96), (96, 32), (-96, -32), (32, -96)] {
+                let walked = s.spans(s.bounds[2], lo, hi, offset);
+                for (y, (a, b)) in (s.bounds[2]..=s.bounds[3]).zip(walked) {
+                    let (c, d) = s.span(y, lo, hi, offset);
+                    assert!((a >= b && c >= d) || (a, b) == (c, d), "row {y}, offset {offset:?}: {a}..{b} against {c}..{d}");
+                }
             }
         }
     }

@@ -446,13 +446,12 @@ impl<S: FragmentShader> Pass<'_, S> {
                     let y_lo = s.bounds[2].max(top - rows_here as i32 + 1);
                     let y_hi = s.bounds[3].min(top);
                     let (bx0, bx1) = (s.bounds[0].max(x0 as i32), s.bounds[1].min(x1 as i32 - 1));
-                    for y in y_lo..=y_hi {
-                        let row = (top - y) as usize * TILE_W;
-                        for (k, &(ox, oy)) in self.offsets.iter().enumerate() {
-                            let (a, b) = s.span(y, bx0, bx1, (ox, oy));
+                    for (k, &(ox, oy)) in self.offsets.iter().enumerate() {
+                        for (y, (a, b)) in (y_lo..=y_hi).zip(s.spans(y_lo, bx0, bx1, (ox, oy))) {
                             if a >= b {
                                 continue;
                             }
+                            let row = (top - y) as usize * TILE_W;
                             let dy = y as f32 + 0.5 + oy as f32 / 256.0 - s.origin[1];
                             let z_row = s.depth[0] + s.depth[2] * dy;
                             let fx = 0.5 + ox as f32 / 256.0 - s.origin[0];
