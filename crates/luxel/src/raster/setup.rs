@@ -172,14 +172,16 @@ impl Setup {
     #[must_use]
     pub fn spans(&self, y: i32, x_lo: i32, x_hi: i32, (ox, oy): (i64, i64)) -> Spans {
         let sy = i64::from(y) * SUBPIXEL + oy;
-        let edges = self.edges.map(|[a, b, c]| {
+        // (Not `map`: it is not inlined into the tile loop.)
+        let step = |[a, b, c]: [i64; 3]| {
             let rest = a * ox + b * sy + c;
             let (m, inc) = ((a * SUBPIXEL).abs(), b * SUBPIXEL);
             if m == 0 {
                 return EdgeStep { side: 0, q: rest, r: 0, m: 1, dq: inc, dr: 0 };
             }
             EdgeStep { side: a.signum() as i8, q: rest.div_euclid(m), r: rest.rem_euclid(m), m, dq: inc.div_euclid(m), dr: inc.rem_euclid(m) }
-        });
+        };
+        let edges = [step(self.edges[0]), step(self.edges[1]), step(self.edges[2])];
         Spans { edges, x_lo: i64::from(x_lo), x_hi: i64::from(x_hi) }
     }
 }
