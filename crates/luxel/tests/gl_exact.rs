@@ -124,8 +124,10 @@ fn frames_do_not_depend_on_threads_and_helpers_match_the_shared_matrices() {
 
 #[test]
 fn the_portable_build_draws_what_the_simd_build_does() {
-    // 960 triangles (groups shaded triangle by triangle) and 9,800 at a small
-    // size (groups of many triangles, gathered lane by lane).
+    // 960 triangles (groups shaded triangle by triangle, or, where the
+    // processor has AVX2, groups of two or three triangles by the AVX2
+    // shader) and 9,800 at a small size (groups of many triangles, gathered
+    // lane by lane).
     let v = luxel::raster::gl_exact::look_at([2.0, 1.5, 1.5], [0.0; 3], [0.0, 1.0, 0.0]);
     let p = luxel::raster::gl_exact::perspective(45.0, 1.6, 0.1, 100.0);
     for stacks in [16, 50] {

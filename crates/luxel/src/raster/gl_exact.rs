@@ -21,7 +21,7 @@
 use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
 use super::simd::with_simd;
-use super::tiles::{FragmentShader, Fragments, Lanes, Pixel, Rasterizer, Target, LANES};
+use super::tiles::{FragmentShader, Fragments, Lanes, Parts, Pixel, Rasterizer, Target, LANES};
 use rayon::prelude::*;
 
 /// Column vectors, row-major storage: `m[row][col]`.
@@ -197,7 +197,9 @@ impl GlExact {
         };
         // Whether every fragment has the lecture's material (so none need be looked up).
         let lecture_material = !f.materials.is_empty() && f.materials.iter().all(|m| *m == LectureMaterial::LECTURE);
-        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, lecture_material, materials: f.materials, triangle_material: f.triangle_material, source };
+        // Only the lecture's light and material: the AVX2 shader where it runs.
+        let avx2 = super::simd::simd_in_use() && lecture_light.is_some() && lecture_material;
+        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, lecture_material, avx2, materials: f.materials, triangle_material: f.triangle_material, source };
         self.raster.draw(&self.screen, triangles, &target, &shader, image);
     }
 }
@@ -227,6 +229,9 @@ struct LectureShader<'a> {
     lecture_light: Option<[f32; 3]>,
     /// Whether every material is the lecture's.
     lecture_material: bool,
+    /// Whether groups of whole triangles go to the AVX2 shader (the
+    /// processor has AVX2; the only light and material are the lecture's).
+    avx2: bool,
     materials: &'a [LectureMaterial],
     triangle_material: &'a [u32],
     /// The input triangle of each drawn one (empty when none was clipped).
@@ -270,6 +275,18 @@ impl FragmentShader for LectureShader<'_> {
             return lecture_frag_lanes([nx, ny, nz], [ex, ey, ez], light);
         }
         self.shade_general(f, [nx, ny, nz], [ex, ey, ez], material)
+    }
+
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    fn shade_parts(&self, parts: &Parts<'_>) -> Option<[Lanes; 4]> {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(light) = self.lecture_light.filter(|_| self.avx2) {
+            // SAFETY: `avx2` is set only where `simd_in_use` found AVX2 and FMA.
+            return Some(unsafe { super::lecture_avx2::lecture_parts(parts, |v| self.corners(v), light) });
+        }
+        let _ = parts;
+        None
     }
 }
 

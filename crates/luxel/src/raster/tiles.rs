@@ -30,9 +30,10 @@ pub const LANES: usize = 8;
 const _: () = assert!(TILE_W.is_multiple_of(LANES));
 /// Contiguous triangle ranges set up in parallel.
 const CHUNKS: usize = 16;
-/// The most triangles a group of pixels may show to be shaded triangle by
-/// triangle rather than lane by lane.
-const BLEND_MAX: usize = 3;
+/// The most triangles a group of pixels may show to be shaded as whole
+/// triangles (one [`FragmentShader::shade`] per triangle, or one
+/// [`FragmentShader::shade_parts`]) rather than lane by lane.
+pub const BLEND_MAX: usize = 3;
 /// No triangle.
 const NONE: u32 = u32::MAX;
 /// Bits of a visibility entry that index a chunk's set-ups (the chunk is above).
@@ -211,6 +212,57 @@ impl<'a> Fragments<'a> {
     }
 }
 
+/// A row group as the whole triangles it shows (two to [`BLEND_MAX`]) and
+/// the lanes of each, for shaders that take it in one call
+/// ([`FragmentShader::shade_parts`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Parts<'a> {
+    setups: &'a [Vec<Setup>],
+    /// Visibility entry and lanes of each triangle.
+    part: [(u32, u32); BLEND_MAX],
+    count: usize,
+    /// Window position of the pixel centres (GL: y up).
+    pub window: [Lanes; 2],
+}
+
+/// One triangle of [`Parts`].
+#[derive(Clone, Copy, Debug)]
+pub struct Part {
+    /// Its barycentric set-up: the first vertex's window position, the
+    /// plane `λ1 = p[2]·dx + p[3]·dy`, `λ2 = p[4]·dx + p[5]·dy` (`dx, dy`
+    /// from that position) and the corners' 1/w, as [`Fragments`] use it.
+    pub plane: [f32; 9],
+    /// Its vertices, in the order of the weights.
+    pub vertices: [u32; 3],
+    /// The lanes it holds.
+    pub lanes: u32,
+}
+
+impl Parts<'_> {
+    /// How many triangles.
+    #[inline(always)]
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether there are none (never, in a group handed to a shader).
+    #[inline(always)]
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// Triangle `p`.
+    #[inline(always)]
+    #[must_use]
+    pub fn part(&self, p: usize) -> Part {
+        let (code, lanes) = self.part[p];
+        let s = setup_of(self.setups, code);
+        Part { plane: plane_of(s), vertices: s.vertices, lanes }
+    }
+}
+
 /// Perspective-correct vertex weights at `window` for barycentric set-ups
 /// `p` (origin, plane, 1/w), lane by lane.
 #[inline(always)]
@@ -234,6 +286,14 @@ pub trait FragmentShader: Sync {
     /// Colours (RGBA, one lane per fragment) of `fragments`; lanes outside
     /// `fragments.mask` are ignored.
     fn shade(&self, fragments: &Fragments<'_>) -> [Lanes; 4];
+
+    /// Colours of a row group made of a few whole triangles in one call,
+    /// where the shader can do that better than one [`Self::shade`] per
+    /// triangle (`None`, the default: one call per triangle).
+    #[inline(always)]
+    fn shade_parts(&self, _parts: &Parts<'_>) -> Option<[Lanes; 4]> {
+        None
+    }
 }
 
 /// What a framebuffer holds per pixel.
@@ -484,9 +544,10 @@ impl<S: FragmentShader> Pass<'_, S> {
 
     /// Shades a rasterised single-sample tile straight into the image rows,
     /// eight neighbouring pixels at a time: a group that shows at most
-    /// [`BLEND_MAX`] triangles is shaded once per triangle with its set-up
-    /// shared by all lanes, and the results are merged lane by lane; a group
-    /// of more triangles gathers each lane's own.
+    /// [`BLEND_MAX`] triangles goes whole to a shader that takes such groups
+    /// ([`FragmentShader::shade_parts`]), or else is shaded once per
+    /// triangle with its set-up shared by all lanes, and the results are
+    /// merged lane by lane; a group of more triangles gathers each lane's own.
     #[inline(always)]
     fn shade_tile_single<P: Pixel>(&self, scratch: &mut Scratch, (x0, x1): (usize, usize), top: i32, rows: usize, image: &mut [P], w: usize) {
         let clear = P::from_rgba(self.target.background);
@@ -504,7 +565,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                     continue;
                 }
                 let depths = depth[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
-                // The triangles of the group, up to BLEND_MAX + 1 of them.
+                // The group's first BLEND_MAX triangles and their lanes (`left`: the lanes of any more).
                 let mut left = covered;
                 let mut parts = [(0u32, 0u32); BLEND_MAX];
                 let mut n = 0;
@@ -515,9 +576,12 @@ impl<S: FragmentShader> Pass<'_, S> {
                     n += 1;
                     left &= !lanes;
                 }
-                // Each part converted, then merged into the group's pixels by its lanes.
+                // Shaded, then merged into the group's pixels by lanes.
                 let mut shaded = [clear; LANES];
-                if left == 0 {
+                let whole = if n > 1 && left == 0 { self.shader.shade_parts(&Parts { setups: self.setups, part: parts, count: n, window: row_window((x, y)) }) } else { None };
+                if let Some(c) = whole {
+                    merge(&mut shaded, &c, covered);
+                } else if left == 0 {
                     for &(code, lanes) in &parts[..n] {
                         merge(&mut shaded, &self.shader.shade(&Fragments::uniform(self.setups, code, lanes, (x, y), depths)), lanes);
                     }
