@@ -21,7 +21,7 @@
 use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
 use super::simd::with_simd;
-use super::tiles::{FragmentShader, Fragments, Lanes, Parts, Pixel, Rasterizer, Target, LANES};
+use super::tiles::{by_triangle, FragmentShader, Fragments, Lanes, Parts, Pixel, Rasterizer, Target, GROUPS, LANES};
 use rayon::prelude::*;
 
 /// Column vectors, row-major storage: `m[row][col]`.
@@ -278,15 +278,19 @@ impl FragmentShader for LectureShader<'_> {
     }
 
     #[inline(always)]
+    fn shades_groups(&self) -> bool {
+        self.avx2
+    }
+
+    #[inline(always)]
     #[allow(unsafe_code)]
-    fn shade_parts(&self, parts: &Parts<'_>) -> Option<[Lanes; 4]> {
+    fn shade_groups(&self, groups: &[Parts<'_>; GROUPS]) -> [[Lanes; 4]; GROUPS] {
         #[cfg(target_arch = "x86_64")]
         if let Some(light) = self.lecture_light.filter(|_| self.avx2) {
             // SAFETY: `avx2` is set only where `simd_in_use` found AVX2 and FMA.
-            return Some(unsafe { super::lecture_avx2::lecture_parts(parts, |v| self.corners(v), light) });
+            return unsafe { super::lecture_avx2::lecture_groups(groups, |v| self.corners(v), light) };
         }
-        let _ = parts;
-        None
+        by_triangle(self, groups)
     }
 }
 

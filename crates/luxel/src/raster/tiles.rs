@@ -34,6 +34,8 @@ const CHUNKS: usize = 16;
 /// triangles (one [`FragmentShader::shade`] per triangle, or one
 /// [`FragmentShader::shade_parts`]) rather than lane by lane.
 pub const BLEND_MAX: usize = 3;
+/// Row groups handed to [`FragmentShader::shade_groups`] at a time.
+pub const GROUPS: usize = 4;
 /// No triangle.
 const NONE: u32 = u32::MAX;
 /// Bits of a visibility entry that index a chunk's set-ups (the chunk is above).
@@ -212,17 +214,19 @@ impl<'a> Fragments<'a> {
     }
 }
 
-/// A row group as the whole triangles it shows (two to [`BLEND_MAX`]) and
-/// the lanes of each, for shaders that take it in one call
-/// ([`FragmentShader::shade_parts`]).
+/// A row group as the whole triangles it shows (one to [`BLEND_MAX`]) and
+/// the lanes of each, for shaders that take such groups several at a time
+/// ([`FragmentShader::shade_groups`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Parts<'a> {
     setups: &'a [Vec<Setup>],
     /// Visibility entry and lanes of each triangle.
     part: [(u32, u32); BLEND_MAX],
     count: usize,
-    /// Window position of the pixel centres (GL: y up).
-    pub window: [Lanes; 2],
+    /// Its first pixel (x) and GL row.
+    at: (usize, i32),
+    /// Normalised-device depth.
+    depth: &'a Lanes,
 }
 
 /// One triangle of [`Parts`].
@@ -239,6 +243,13 @@ pub struct Part {
 }
 
 impl Parts<'_> {
+    /// Window position of the pixel centres (GL: y up).
+    #[inline(always)]
+    #[must_use]
+    pub fn window(&self) -> [Lanes; 2] {
+        row_window(self.at)
+    }
+
     /// How many triangles.
     #[inline(always)]
     #[must_use]
@@ -287,13 +298,39 @@ pub trait FragmentShader: Sync {
     /// `fragments.mask` are ignored.
     fn shade(&self, fragments: &Fragments<'_>) -> [Lanes; 4];
 
-    /// Colours of a row group made of a few whole triangles in one call,
-    /// where the shader can do that better than one [`Self::shade`] per
-    /// triangle (`None`, the default: one call per triangle).
+    /// Whether the shader takes row groups of whole triangles [`GROUPS`] at
+    /// a time ([`Self::shade_groups`]) rather than one [`Self::shade`] per
+    /// triangle (the default).
     #[inline(always)]
-    fn shade_parts(&self, _parts: &Parts<'_>) -> Option<[Lanes; 4]> {
-        None
+    fn shades_groups(&self) -> bool {
+        false
     }
+
+    /// Colours of [`GROUPS`] row groups of whole triangles, for a shader
+    /// that [`Self::shades_groups`]. The default shades each triangle of
+    /// each group with [`Self::shade`].
+    #[inline(always)]
+    fn shade_groups(&self, groups: &[Parts<'_>; GROUPS]) -> [[Lanes; 4]; GROUPS] {
+        by_triangle(self, groups)
+    }
+}
+
+/// [`FragmentShader::shade_groups`] by [`FragmentShader::shade`], one call
+/// per triangle of each group.
+#[inline(always)]
+pub fn by_triangle<S: FragmentShader + ?Sized>(shader: &S, groups: &[Parts<'_>; GROUPS]) -> [[Lanes; 4]; GROUPS] {
+    groups.map(|g| {
+        let mut colors = [[0f32; LANES]; 4];
+        for &(code, lanes) in &g.part[..g.count] {
+            let c = shader.shade(&Fragments::uniform(g.setups, code, lanes, g.at, g.depth));
+            for k in 0..4 {
+                for i in 0..LANES {
+                    colors[k][i] = if lanes >> i & 1 == 1 { c[k][i] } else { colors[k][i] };
+                }
+            }
+        }
+        colors
+    })
 }
 
 /// What a framebuffer holds per pixel.
@@ -552,6 +589,12 @@ impl<S: FragmentShader> Pass<'_, S> {
     fn shade_tile_single<P: Pixel>(&self, scratch: &mut Scratch, (x0, x1): (usize, usize), top: i32, rows: usize, image: &mut [P], w: usize) {
         let clear = P::from_rgba(self.target.background);
         let Scratch { depth, id, .. } = scratch;
+        // Groups of whole triangles waiting for a shader that takes them
+        // GROUPS at a time: the group, where its pixels go, how many, which.
+        let batching = self.shader.shades_groups();
+        let empty = Parts { setups: self.setups, part: [(0, 0); BLEND_MAX], count: 0, at: (0, 0), depth: &[0.0; LANES] };
+        let (mut batch, mut targets) = ([empty; GROUPS], [(0, 0, 0); GROUPS]);
+        let mut queued = 0;
         for r in 0..rows {
             let y = top - r as i32;
             for x in (x0..x1).step_by(LANES) {
@@ -564,7 +607,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                     out.fill(clear);
                     continue;
                 }
-                let depths = depth[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
+                let depths: &[f32; LANES] = depth[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
                 // The group's first BLEND_MAX triangles and their lanes (`left`: the lanes of any more).
                 let mut left = covered;
                 let mut parts = [(0u32, 0u32); BLEND_MAX];
@@ -576,12 +619,20 @@ impl<S: FragmentShader> Pass<'_, S> {
                     n += 1;
                     left &= !lanes;
                 }
+                if batching && left == 0 {
+                    // Queued; shaded with the next GROUPS − 1.
+                    batch[queued] = Parts { setups: self.setups, part: parts, count: n, at: (x, y), depth: depths };
+                    targets[queued] = (r * w + x, out.len(), covered);
+                    queued += 1;
+                    if queued == GROUPS {
+                        self.flush(&mut batch, &targets, queued, image, clear);
+                        queued = 0;
+                    }
+                    continue;
+                }
                 // Shaded, then merged into the group's pixels by lanes.
                 let mut shaded = [clear; LANES];
-                let whole = if n > 1 && left == 0 { self.shader.shade_parts(&Parts { setups: self.setups, part: parts, count: n, window: row_window((x, y)) }) } else { None };
-                if let Some(c) = whole {
-                    merge(&mut shaded, &c, covered);
-                } else if left == 0 {
+                if left == 0 {
                     for &(code, lanes) in &parts[..n] {
                         merge(&mut shaded, &self.shader.shade(&Fragments::uniform(self.setups, code, lanes, (x, y), depths)), lanes);
                     }
@@ -594,6 +645,25 @@ impl<S: FragmentShader> Pass<'_, S> {
                     out.copy_from_slice(&shaded[..out.len()]);
                 }
             }
+        }
+        if queued > 0 {
+            self.flush(&mut batch, &targets, queued, image, clear);
+        }
+    }
+
+    /// Shades the first `queued` groups of `batch` (the rest repeat the
+    /// first) and writes them into `image` where `targets` say (first
+    /// pixel, pixels, covered lanes).
+    #[inline(always)]
+    fn flush<P: Pixel>(&self, batch: &mut [Parts<'_>; GROUPS], targets: &[(usize, usize, u32); GROUPS], queued: usize, image: &mut [P], clear: P) {
+        for g in queued..GROUPS {
+            batch[g] = batch[0];
+        }
+        let colors = self.shader.shade_groups(batch);
+        for (&(start, len, covered), c) in targets[..queued].iter().zip(&colors) {
+            let mut shaded = [clear; LANES];
+            merge(&mut shaded, c, covered);
+            image[start..start + len].copy_from_slice(&shaded[..len]);
         }
     }
 
