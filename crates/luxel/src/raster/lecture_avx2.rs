@@ -33,8 +33,17 @@ type V = [__m256; GROUPS];
 #[must_use]
 pub unsafe fn lecture_groups(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32; 3]) -> [[f32; 6]; 3], light: [f32; 3]) -> [[Lanes; 4]; GROUPS] {
     let splat = |x: f32| _mm256_set1_ps(x);
-    let bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    if groups.iter().all(|g| g.len() == 1) {
+        // One triangle per group: its set-up and corners broadcast where used.
+        let data: [([f32; 9], [[f32; 6]; 3]); GROUPS] = std::array::from_fn(|g| {
+            let p = groups[g].part(0);
+            (p.plane, corners(p.vertices))
+        });
+        // SAFETY: the caller's processor has AVX2.
+        return unsafe { shade(groups, |g, k| splat(data[g].0[k]), |g, j, k| splat(data[g].1[j][k]), light) };
+    }
     // Each group's set-ups and corners: its first triangle's, then the others' by mask.
+    let bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     let blended = |f: &Parts<'_>| {
         let first = f.part(0);
         let mut plane = first.plane.map(splat);
@@ -51,14 +60,23 @@ pub unsafe fn lecture_groups(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32
                 }
             }
         }
-        let window = f.window();
-        // SAFETY: the window arrays hold LANES = 8 floats each.
-        let w = unsafe { [_mm256_loadu_ps(window[0].as_ptr()), _mm256_loadu_ps(window[1].as_ptr())] };
-        (plane, vary, w)
+        (plane, vary)
     };
-    let sets: [([__m256; 9], [[__m256; 6]; 3], [__m256; 2]); GROUPS] = std::array::from_fn(|g| blended(&groups[g]));
-    let (plane, vary) = (sets.map(|s| s.0), sets.map(|s| s.1));
-    let (wx, wy): (V, V) = (std::array::from_fn(|g| sets[g].2[0]), std::array::from_fn(|g| sets[g].2[1]));
+    let sets: [([__m256; 9], [[__m256; 6]; 3]); GROUPS] = std::array::from_fn(|g| blended(&groups[g]));
+    // SAFETY: the caller's processor has AVX2.
+    unsafe { shade(groups, |g, k| sets[g].0[k], |g, j, k| sets[g].1[j][k], light) }
+}
+
+/// The weights, the varyings and lecture.frag for all groups at once, from
+/// each group's barycentric set-up (`plane(g, k)`, lane by lane) and corner
+/// varyings (`corner(g, vertex, k)`).
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn shade(groups: &[Parts<'_>; GROUPS], plane: impl Fn(usize, usize) -> __m256, corner: impl Fn(usize, usize, usize) -> __m256, light: [f32; 3]) -> [[Lanes; 4]; GROUPS] {
+    let splat = |x: f32| _mm256_set1_ps(x);
+    let windows = groups.map(|f| f.window());
+    // SAFETY: the window arrays hold LANES = 8 floats each.
+    let (wx, wy): (V, V) = unsafe { (std::array::from_fn(|g| _mm256_loadu_ps(windows[g][0].as_ptr())), std::array::from_fn(|g| _mm256_loadu_ps(windows[g][1].as_ptr()))) };
     // From here on every step is taken for all groups at once.
     #[inline(always)]
     fn map(f: impl Fn(usize) -> __m256) -> V {
@@ -69,7 +87,7 @@ pub unsafe fn lecture_groups(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32
     let mul = |a: V, b: V| map(|g| _mm256_mul_ps(a[g], b[g]));
     let div = |a: V, b: V| map(|g| _mm256_div_ps(a[g], b[g]));
     let all = |x: f32| [splat(x); GROUPS];
-    let of = |k: usize| map(|g| plane[g][k]);
+    let of = |k: usize| map(|g| plane(g, k));
     let one = all(1.0);
     // Perspective-correct weights (tiles::weights).
     let (dx, dy) = (sub(wx, of(0)), sub(wy, of(1)));
@@ -79,7 +97,7 @@ pub unsafe fn lecture_groups(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32
     let s = div(one, add(add(a, b), c));
     let (wa, wb, wc) = (mul(a, s), mul(b, s), mul(c, s));
     // The varyings (LectureShader::interpolate).
-    let corner = |j: usize, k: usize| map(|g| vary[g][j][k]);
+    let corner = |j: usize, k: usize| map(|g| corner(g, j, k));
     let v: [V; 6] = std::array::from_fn(|k| add(add(mul(wa, corner(0, k)), mul(wb, corner(1, k))), mul(wc, corner(2, k))));
     // lecture.frag (gl_exact::lecture_frag_lanes).
     let norm = |x: V, y: V, z: V| {
