@@ -386,6 +386,30 @@ impl Pixel for f32 {
     }
 }
 
+/// The lanes of `codes` equal to `code`, as bits: SSE2 compares and mask
+/// extraction (the compiler does not find them in the lane loop).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+#[allow(unsafe_code)]
+fn lanes_of(codes: &[u32; LANES], code: u32) -> u32 {
+    use std::arch::x86_64::{_mm_castsi128_ps, _mm_cmpeq_epi32, _mm_movemask_ps, _mm_set1_epi32, _mm_setr_epi32};
+    const _: () = assert!(LANES == 8);
+    let c = codes.map(|x| x as i32);
+    // SAFETY: SSE2 is part of every x86-64 processor.
+    unsafe {
+        let key = _mm_set1_epi32(code as i32);
+        let half = |h: usize| _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_setr_epi32(c[4 * h], c[4 * h + 1], c[4 * h + 2], c[4 * h + 3]), key))) as u32;
+        half(0) | half(1) << 4
+    }
+}
+
+/// The lanes of `codes` equal to `code`, as bits.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn lanes_of(codes: &[u32; LANES], code: u32) -> u32 {
+    codes.iter().enumerate().fold(0u32, |m, (i, &c)| m | u32::from(c == code) << i)
+}
+
 /// Converts `colors` and writes them into the lanes `lanes` of `pixels`.
 #[inline(always)]
 fn merge<P: Pixel>(pixels: &mut [P; LANES], colors: &[Lanes; 4], lanes: u32) {
@@ -601,7 +625,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                 let pixel = r * TILE_W + x - x0;
                 let codes: &[u32; LANES] = id[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
                 let out = &mut image[r * w + x..r * w + (x + LANES).min(x1)];
-                let lanes_of = |code: u32| codes.iter().enumerate().fold(0u32, |m, (i, &c)| m | u32::from(c == code) << i);
+                let lanes_of = |code: u32| lanes_of(codes, code);
                 let covered = !lanes_of(NONE) & ((1 << LANES) - 1);
                 if covered == 0 {
                     out.fill(clear);
