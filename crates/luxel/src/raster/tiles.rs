@@ -633,14 +633,15 @@ impl<S: FragmentShader> Pass<'_, S> {
                 }
                 let depths: &[f32; LANES] = depth[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
                 // The group's first BLEND_MAX triangles and their lanes (`left`: the lanes of any more).
+                // Without branches: a part with no lanes left takes lane 0's entry and no lanes.
                 let mut left = covered;
                 let mut parts = [(0u32, 0u32); BLEND_MAX];
                 let mut n = 0;
-                while left != 0 && n < BLEND_MAX {
-                    let code = codes[left.trailing_zeros() as usize];
-                    let lanes = lanes_of(code);
-                    parts[n] = (code, lanes);
-                    n += 1;
+                for part in &mut parts {
+                    let code = codes[left.trailing_zeros() as usize % LANES];
+                    let lanes = lanes_of(code) & left;
+                    *part = (code, lanes);
+                    n += usize::from(lanes != 0);
                     left &= !lanes;
                 }
                 if batching && left == 0 {
