@@ -199,7 +199,11 @@ impl GlExact {
         let lecture_material = !f.materials.is_empty() && f.materials.iter().all(|m| *m == LectureMaterial::LECTURE);
         // Only the lecture's light and material: the AVX2 shader where it runs.
         let avx2 = super::simd::simd_in_use() && lecture_light.is_some() && lecture_material;
-        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, lecture_material, avx2, materials: f.materials, triangle_material: f.triangle_material, source };
+        #[cfg(target_arch = "x86_64")]
+        let avx512 = avx2 && std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx512 = false;
+        let shader = LectureShader { varyings: &self.varyings, lights: &lights, lecture_light, lecture_material, avx2, avx512, materials: f.materials, triangle_material: f.triangle_material, source };
         self.raster.draw(&self.screen, triangles, &target, &shader, image);
     }
 }
@@ -232,6 +236,10 @@ struct LectureShader<'a> {
     /// Whether groups of whole triangles go to the AVX2 shader (the
     /// processor has AVX2; the only light and material are the lecture's).
     avx2: bool,
+    /// Whether the processor has AVX-512 (VL) as well: the AVX2 shader's
+    /// build that uses its extra registers.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    avx512: bool,
     materials: &'a [LectureMaterial],
     triangle_material: &'a [u32],
     /// The input triangle of each drawn one (empty when none was clipped).
@@ -287,8 +295,15 @@ impl FragmentShader for LectureShader<'_> {
     fn shade_groups(&self, groups: &[Parts<'_>; GROUPS]) -> [[Lanes; 4]; GROUPS] {
         #[cfg(target_arch = "x86_64")]
         if let Some(light) = self.lecture_light.filter(|_| self.avx2) {
-            // SAFETY: `avx2` is set only where `simd_in_use` found AVX2 and FMA.
-            return unsafe { super::lecture_avx2::lecture_groups(groups, |v| self.corners(v), light) };
+            // SAFETY: `avx2` is set only where `simd_in_use` found AVX2 and
+            // FMA, `avx512` only where AVX-512F and VL were found too.
+            return unsafe {
+                if self.avx512 {
+                    super::lecture_avx2::lecture_groups_avx512(groups, |v| self.corners(v), light)
+                } else {
+                    super::lecture_avx2::lecture_groups(groups, |v| self.corners(v), light)
+                }
+            };
         }
         by_triangle(self, groups)
     }

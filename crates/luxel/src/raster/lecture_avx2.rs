@@ -32,6 +32,28 @@ type V = [__m256; GROUPS];
 #[target_feature(enable = "avx2,fma")]
 #[must_use]
 pub unsafe fn lecture_groups(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32; 3]) -> [[f32; 6]; 3], light: [f32; 3]) -> [[Lanes; 4]; GROUPS] {
+    // SAFETY: the caller's processor has AVX2.
+    unsafe { groups_inline(groups, corners, light) }
+}
+
+/// [`lecture_groups`] where the processor also has AVX-512 (VL): the same
+/// 256-bit instructions, with the sixteen more vector registers its
+/// encoding reaches (the four interleaved groups need them), so the same
+/// results bit for bit.
+///
+/// # Safety
+/// The processor must have AVX2, AVX-512F and AVX-512VL.
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+#[must_use]
+pub unsafe fn lecture_groups_avx512(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32; 3]) -> [[f32; 6]; 3], light: [f32; 3]) -> [[Lanes; 4]; GROUPS] {
+    // SAFETY: the caller's processor has AVX2 (and more).
+    unsafe { groups_inline(groups, corners, light) }
+}
+
+/// The body of [`lecture_groups`], inlined into each build.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn groups_inline(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32; 3]) -> [[f32; 6]; 3], light: [f32; 3]) -> [[Lanes; 4]; GROUPS] {
     let splat = |x: f32| _mm256_set1_ps(x);
     if groups.iter().all(|g| g.len() == 1) {
         // One triangle per group: its set-up and corners broadcast where used.
