@@ -30,7 +30,7 @@
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
 //! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |
 //! | OBJ/MTL, PLY and glTF (with KHR_lights_punctual) import | [`scene::import`] |
-//! | ray-throughput benchmarks | [`bench`] |
+//! | ray-throughput benchmarks | [`bench`](mod@bench) |
 //! | pinhole and orthographic cameras | [`camera`] |
 //! | linear RGB, sRGB, `#rrggbb` | [`color`] |
 //! | stratified pixel samples, determinism | [`sampling`], [`render`] |

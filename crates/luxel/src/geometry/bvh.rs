@@ -1,4 +1,4 @@
-//! The bounding volume hierarchy: a binary tree of boxes over a scene's
+//! The bounding volume hierarchy: a tree of boxes over a scene's
 //! primitives (triangles and analytic shapes), so a ray tests only the few
 //! primitives near its path.
 //!
@@ -7,10 +7,10 @@
 //!   one, for primitives whose test costs as much as a leaf's (analytic
 //!   shapes, see [`Bvh::build_weighted`]); the two halves of large nodes are
 //!   built in parallel (rayon).
-//! - Layout: 32-byte nodes; the two children of a node sit side by side in
-//!   one 64-byte, cache-line-aligned [`NodePair`], so one memory access
-//!   brings both boxes a traversal step tests. Boxes are `f32`, rounded
-//!   outward.
+//! - Layout: the binary tree is collapsed into 4-wide nodes ([`Node4`]:
+//!   four children's boxes in structure-of-arrays form, two cache lines), so
+//!   one traversal step tests four boxes with four-lane arithmetic. Boxes
+//!   are `f32`, rounded outward.
 //! - Queries: closest hit (nearer child first, shrinking `t_max`, leaves
 //!   tested as soon as their box is hit) and any hit (stops at the first),
 //!   both without allocation.

@@ -4,11 +4,13 @@
 //! fragment, in groups of [`LANES`], before it is resolved into the image.
 //!
 //! Single-sampled tiles are shaded in row groups of [`LANES`] neighbouring
-//! pixels: a group that shows at most three triangles is shaded once
-//! per triangle, every lane sharing that triangle's set-up (lane-wise
-//! arithmetic, no gathers), and the results are merged by lane mask; a group
-//! of more triangles gathers each lane's own. Multisampled tiles gather
-//! each pixel's distinct triangles, weighted by the samples they cover.
+//! pixels: a group that shows at most [`BLEND_MAX`] triangles is shaded as
+//! whole triangles — by a shader that takes such groups [`GROUPS`] at a
+//! time ([`FragmentShader::shade_groups`]), or once per triangle, every
+//! lane sharing that triangle's set-up (lane-wise arithmetic, no gathers) —
+//! and the results are merged by lane mask; a group of more triangles
+//! gathers each lane's own. Multisampled tiles gather each pixel's distinct
+//! triangles, weighted by the samples they cover.
 //!
 //! Tiles are processed in parallel; within a tile, triangles arrive in
 //! their drawing order, so the depth test (`LESS`) keeps the first of equal
@@ -32,7 +34,7 @@ const _: () = assert!(TILE_W.is_multiple_of(LANES));
 const CHUNKS: usize = 16;
 /// The most triangles a group of pixels may show to be shaded as whole
 /// triangles (one [`FragmentShader::shade`] per triangle, or one
-/// [`FragmentShader::shade_parts`]) rather than lane by lane.
+/// [`FragmentShader::shade_groups`]) rather than lane by lane.
 pub const BLEND_MAX: usize = 3;
 /// Row groups handed to [`FragmentShader::shade_groups`] at a time.
 pub const GROUPS: usize = 4;
