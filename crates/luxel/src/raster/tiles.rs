@@ -32,6 +32,8 @@ pub const LANES: usize = 8;
 const _: () = assert!(TILE_W.is_multiple_of(LANES));
 /// Contiguous triangle ranges set up in parallel.
 const CHUNKS: usize = 16;
+/// Fewer triangles than this are set up by one worker.
+const SMALL: usize = 4096;
 /// The most triangles a group of pixels may show to be shaded as whole
 /// triangles (one [`FragmentShader::shade`] per triangle, or one
 /// [`FragmentShader::shade_groups`]) rather than lane by lane.
@@ -475,7 +477,9 @@ impl Rasterizer {
         // How far samples reach from pixel centres.
         let margin = offsets.iter().map(|&(x, y)| x.abs().max(y.abs())).max().unwrap_or(0);
         // Set-up and binning, a contiguous range of triangles per chunk.
-        self.setups.par_iter_mut().zip(self.bins.par_iter_mut()).enumerate().for_each(|(chunk, (setups, bins))| {
+        // (Few triangles: one worker sets them all up; splitting costs more.)
+        let min_len = if triangles.len() < SMALL { CHUNKS } else { 1 };
+        self.setups.par_iter_mut().zip(self.bins.par_iter_mut()).enumerate().with_min_len(min_len).for_each(|(chunk, (setups, bins))| {
             setups.clear();
             bins.resize_with(tiles, Vec::new);
             bins.truncate(tiles);
