@@ -118,7 +118,7 @@ unsafe fn shade(groups: &[Parts<'_>; GROUPS], plane: impl Fn(usize, usize) -> __
     let (a, b, c) = (mul(sub(sub(one, l1), l2), of(6)), mul(l1, of(7)), mul(l2, of(8)));
     let s = div(one, add(add(a, b), c));
     let (wa, wb, wc) = (mul(a, s), mul(b, s), mul(c, s));
-    // The varyings (LectureShader::interpolate).
+    // The varyings (LectureShader::shade).
     let corner = |j: usize, k: usize| map(|g| corner(g, j, k));
     let v: [V; 6] = std::array::from_fn(|k| add(add(mul(wa, corner(0, k)), mul(wb, corner(1, k))), mul(wc, corner(2, k))));
     // lecture.frag (gl_exact::lecture_frag_lanes).

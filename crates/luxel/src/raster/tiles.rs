@@ -611,10 +611,11 @@ impl<S: FragmentShader> Pass<'_, S> {
 
     /// Shades a rasterised single-sample tile straight into the image rows,
     /// eight neighbouring pixels at a time: a group that shows at most
-    /// [`BLEND_MAX`] triangles goes whole to a shader that takes such groups
-    /// ([`FragmentShader::shade_parts`]), or else is shaded once per
-    /// triangle with its set-up shared by all lanes, and the results are
-    /// merged lane by lane; a group of more triangles gathers each lane's own.
+    /// [`BLEND_MAX`] triangles is queued for a shader that takes such groups
+    /// [`GROUPS`] at a time ([`FragmentShader::shade_groups`]), or else is
+    /// shaded once per triangle with its set-up shared by all lanes, and the
+    /// results are merged lane by lane; a group of more triangles gathers
+    /// each lane's own.
     #[inline(always)]
     fn shade_tile_single<P: Pixel>(&self, scratch: &mut Scratch, (x0, x1): (usize, usize), top: i32, rows: usize, image: &mut [P], w: usize) {
         let clear = P::from_rgba(self.target.background);
@@ -779,5 +780,43 @@ mod tests {
         for k in 0..3 {
             assert!((f.weights[k][0] - p[k] / sum).abs() < 1e-6, "{k}: {} vs {}", f.weights[k][0], p[k] / sum);
         }
+    }
+
+    /// Colours from the weights and the triangle; queues groups or not.
+    struct Probe(bool);
+
+    impl FragmentShader for Probe {
+        fn shade(&self, f: &Fragments<'_>) -> [Lanes; 4] {
+            let tri = std::array::from_fn(|i| f.triangle(i) as f32);
+            [f.weights[0], f.weights[1], f.weights[2], tri]
+        }
+
+        fn shades_groups(&self) -> bool {
+            self.0
+        }
+    }
+
+    #[test]
+    fn queued_groups_shaded_by_triangle_draw_what_single_calls_draw() {
+        // A fan of thin triangles, so that many row groups show two or three.
+        let (w, h) = (70, 40);
+        let mut v = vec![ScreenVertex { fixed: [35 * 256, 20 * 256], win: [35.5, 20.5], z: 0.0, rw: 1.0 }];
+        let n = 24;
+        for k in 0..=n {
+            let a = std::f32::consts::TAU * k as f32 / n as f32;
+            let (x, y) = (35.5 + 40.0 * a.cos(), 20.5 + 40.0 * a.sin());
+            v.push(ScreenVertex { fixed: [((x - 0.5) * 256.0).round() as i64, ((y - 0.5) * 256.0).round() as i64], win: [x, y], z: 0.5 * a.sin(), rw: 1.0 / (2.0 + a.cos()) });
+        }
+        let tris: Vec<[u32; 3]> = (1..=n as u32).map(|k| [0, k, k + 1]).collect();
+        let target = Target { width: w, height: h, cull: Cull::Back, samples: 1, background: [0.0; 4] };
+        let draw = |queued: bool| {
+            let mut image = vec![[-1f32; 4]; (w * h) as usize];
+            Rasterizer::new().draw(&v, &tris, &target, &Probe(queued), &mut image);
+            image
+        };
+        let (single, queued) = (draw(false), draw(true));
+        assert!(single.iter().all(|c| c[0] >= 0.0), "every pixel drawn or cleared");
+        assert!(single.iter().filter(|c| c[3] > 0.0).count() > 1000);
+        assert!(single == queued, "the queued groups differ on {} pixels", single.iter().zip(&queued).filter(|(a, b)| a != b).count());
     }
 }
