@@ -342,6 +342,15 @@ impl LectureShader<'_> {
     }
 }
 
+/// Below this `cosAlpha`, lecture.frag's `pow(cosAlpha, 64)` (at most
+/// 0.72⁶⁴ ≈ 7.4·10⁻¹⁰) changes none of its outputs: it is added last to
+/// values of at least 0.2 (red, green: as `0.7·s`) or 1 (alpha), and is
+/// under half their unit in the last place (7.5·10⁻⁹ at 0.2). So the lane
+/// shaders may take it as zero, bit for bit the same frame — and must: the
+/// squarings of smaller values reach subnormal numbers, which the
+/// processor handles in microcode, many times slower.
+pub(super) const NEGLIGIBLE_COS_ALPHA: f32 = 0.72;
+
 /// lecture.frag on [`LANES`] fragments at once, every step a loop over the
 /// lanes (which the compiler turns into SIMD): the same operations, in the
 /// same order, as [`lecture_frag_f32`].
@@ -372,6 +381,7 @@ fn lecture_frag_lanes(normal: [Lanes; 3], eye: [Lanes; 3], light: [f32; 3]) -> [
         let nl = -d;
         let r = [-l[0][i] - 2.0 * nl * n[0][i], -l[1][i] - 2.0 * nl * n[1][i], -l[2][i] - 2.0 * nl * n[2][i]];
         let mut s = (e[0][i] * r[0] + e[1][i] * r[1] + e[2][i] * r[2]).clamp(0.0, 1.0);
+        s = if s < NEGLIGIBLE_COS_ALPHA { 0.0 } else { s };
         for _ in 0..6 {
             s *= s;
         }
@@ -488,6 +498,44 @@ mod tests {
                 assert_eq!(lanes[k][i], one[k], "lane {i}, channel {k}");
             }
         }
+    }
+
+    #[test]
+    fn a_negligible_highlight_taken_as_zero_changes_no_output() {
+        // Directions all round (a fixed pseudo-random sequence), so that
+        // cosAlpha covers [0, 1], including the values whose 64th power is
+        // tiny but not zero: the lanes (which take those as zero) must give
+        // what the scalar shader gives, bit for bit.
+        let mut state = 0x9e37_79b9_u32;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        let (mut cut, mut checked) = (0, 0);
+        for _ in 0..2000 {
+            let mut n = [[0f32; LANES]; 3];
+            let mut e = [[0f32; LANES]; 3];
+            for i in 0..LANES {
+                for k in 0..3 {
+                    n[k][i] = next();
+                    e[k][i] = 3.0 * next();
+                }
+            }
+            let light = [next(), 4.0 * next(), 4.0];
+            let lanes = lecture_frag_lanes(n, e, light);
+            for i in 0..LANES {
+                let (nv, ev) = ([n[0][i], n[1][i], n[2][i]], [e[0][i], e[1][i], e[2][i]]);
+                let l = [light[0] + ev[0], light[1] + ev[1], light[2] + ev[2]];
+                let (_, s) = lecture_terms(nv, ev, l, 64.0);
+                cut += usize::from(s > 0.0 && s < NEGLIGIBLE_COS_ALPHA.powi(64));
+                checked += 1;
+                let one = lecture_frag_f32(nv, ev, l);
+                assert_eq!(lanes.map(|c| c[i].to_bits()), one.map(f32::to_bits), "lane {i}: {nv:?} {ev:?}");
+            }
+        }
+        assert!(cut > checked / 20, "only {cut} of {checked} fragments had a negligible highlight");
     }
 
     #[test]

@@ -14,10 +14,11 @@
 
 #![allow(unsafe_code)]
 
+use super::gl_exact::NEGLIGIBLE_COS_ALPHA;
 use super::tiles::{Lanes, Parts, GROUPS, LANES};
 use std::arch::x86_64::{
     __m256, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_cmpeq_epi32, _mm256_div_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
-    _mm256_mul_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps, _mm256_sqrt_ps, _mm256_storeu_ps, _mm256_sub_ps, _mm256_xor_ps,
+    _mm256_mul_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps, _mm256_sqrt_ps, _mm256_storeu_ps, _mm256_sub_ps, _mm256_xor_ps, _mm256_and_ps, _mm256_cmp_ps, _CMP_NLT_UQ,
 };
 
 /// One value of every group.
@@ -137,7 +138,9 @@ unsafe fn shade(groups: &[Parts<'_>; GROUPS], plane: impl Fn(usize, usize) -> __
     let neg = |x: V| map(|g| _mm256_xor_ps(x[g], splat(-0.0)));
     let twice_nl = mul(all(2.0), neg(d));
     let (rx, ry, rz) = (sub(neg(lx), mul(twice_nl, nx)), sub(neg(ly), mul(twice_nl, ny)), sub(neg(lz), mul(twice_nl, nz)));
-    let mut s = clamp(add(add(mul(ex, rx), mul(ey, ry)), mul(ez, rz)));
+    let s = clamp(add(add(mul(ex, rx), mul(ey, ry)), mul(ez, rz)));
+    // Negligible values as zero (NaN stays: "not less than" holds for it).
+    let mut s = map(|g| _mm256_and_ps(s[g], _mm256_cmp_ps::<_CMP_NLT_UQ>(s[g], splat(NEGLIGIBLE_COS_ALPHA))));
     for _ in 0..6 {
         s = mul(s, s);
     }

@@ -641,10 +641,12 @@ impl<S: FragmentShader> Pass<'_, S> {
                 let depths: &[f32; LANES] = depth[pixel..pixel + LANES].try_into().expect("tiles are whole groups wide");
                 // The group's first BLEND_MAX triangles and their lanes (`left`: the lanes of any more).
                 // Without branches: a part with no lanes left takes lane 0's entry and no lanes.
+                // (Written where the batch keeps them: a copy made from
+                // these word stores would stall on store forwarding.)
                 let mut left = covered;
-                let mut parts = [(0u32, 0u32); BLEND_MAX];
+                let slot = &mut batch[queued];
                 let mut n = 0;
-                for part in &mut parts {
+                for part in &mut slot.part {
                     let code = codes[left.trailing_zeros() as usize % LANES];
                     let lanes = lanes_of(code) & left;
                     *part = (code, lanes);
@@ -653,7 +655,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                 }
                 if batching && left == 0 {
                     // Queued; shaded with the next GROUPS − 1.
-                    batch[queued] = Parts { setups: self.setups, part: parts, count: n, at: (x, y), depth: depths };
+                    (slot.count, slot.at, slot.depth) = (n, (x, y), depths);
                     targets[queued] = (r * w + x, out.len(), covered);
                     queued += 1;
                     if queued == GROUPS {
@@ -665,7 +667,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                 // Shaded, then merged into the group's pixels by lanes.
                 let mut shaded = [clear; LANES];
                 if left == 0 {
-                    for &(code, lanes) in &parts[..n] {
+                    for &(code, lanes) in &batch[queued].part[..n] {
                         merge(&mut shaded, &self.shader.shade(&Fragments::uniform(self.setups, code, lanes, (x, y), depths)), lanes);
                     }
                 } else {
