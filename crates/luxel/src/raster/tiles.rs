@@ -12,7 +12,9 @@
 //! gathers each lane's own. Multisampled tiles gather each pixel's distinct
 //! triangles, weighted by the samples they cover.
 //!
-//! Tiles are processed in parallel; within a tile, triangles arrive in
+//! Bands of tiles are processed in parallel, handed to the workers one at a
+//! time in decreasing order of work, so that they finish together; within a
+//! tile, triangles arrive in
 //! their drawing order, so the depth test (`LESS`) keeps the first of equal
 //! depths exactly as OpenGL does, and the image does not depend on the
 //! number of threads. Buffers live in the [`Rasterizer`] and are reused
@@ -21,6 +23,8 @@
 use super::setup::{Cull, ScreenVertex, Setup};
 use super::simd::{simd_in_use, with_simd};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Tile width in pixels.
 pub const TILE_W: usize = 64;
@@ -444,6 +448,8 @@ pub struct Target {
 pub struct Rasterizer {
     setups: Vec<Vec<Setup>>,
     bins: Vec<Vec<Vec<u32>>>,
+    /// This frame's bands by decreasing work: (triangles binned, band).
+    order: Vec<(usize, usize)>,
 }
 
 /// One worker's tile buffers.
@@ -502,15 +508,26 @@ impl Rasterizer {
                 }
             });
         });
+        // Bands by decreasing work (triangles binned), handed to the workers
+        // one at a time: the last bands, whose end is the frame's, are
+        // small, so the workers finish together.
+        self.order.clear();
+        self.order.extend((0..bands).map(|band| (self.bins.iter().map(|b| b[band * tiles_x..][..tiles_x].iter().map(Vec::len).sum::<usize>()).sum::<usize>(), band)));
+        self.order.sort_unstable_by(|a, b| b.cmp(a));
+        let rows: Vec<Mutex<Option<&mut [P]>>> = image.chunks_mut(w * TILE_H).map(|rows| Mutex::new(Some(rows))).collect();
+        let next = AtomicUsize::new(0);
         let pass = Pass { setups: &self.setups, bins: &self.bins, target, shader, offsets, tiles_x };
-        image.par_chunks_mut(w * TILE_H).enumerate().for_each_init(
-            || Scratch {
+        rayon::broadcast(|_| {
+            let mut scratch = Scratch {
                 depth: vec![0.0; TILE_W * TILE_H * offsets.len()],
                 id: vec![NONE; TILE_W * TILE_H * offsets.len()],
                 color: vec![[0.0; 4]; TILE_W * TILE_H],
-            },
-            |scratch, (band, rows)| pass.band(scratch, band, rows),
-        );
+            };
+            while let Some(&(_, band)) = self.order.get(next.fetch_add(1, Ordering::Relaxed)) {
+                let rows = rows[band].lock().map(|mut r| r.take()).ok().flatten().expect("each band is taken once");
+                pass.band(&mut scratch, band, rows);
+            }
+        });
     }
 }
 
