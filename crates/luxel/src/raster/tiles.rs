@@ -418,6 +418,40 @@ fn lanes_of(codes: &[u32; LANES], code: u32) -> u32 {
     codes.iter().enumerate().fold(0u32, |m, (i, &c)| m | u32::from(c == code) << i)
 }
 
+/// The depth test (`LESS`) of triangle `id` over pixels `a .. b` of a tile
+/// row whose first pixel is `x0` (`depths`, `ids`: the row, [`TILE_W`]
+/// pixels), depth `z_row + dzdx·(x + fx)` at pixel `x`: eight aligned
+/// pixels at a time, the span's ends by lane mask — no scalar remainder,
+/// whose varying trip count the processor mispredicts. The same arithmetic
+/// as the portable loop, so the same depths bit for bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+#[allow(unsafe_code)]
+fn depth_test_avx2(depths: &mut [f32], ids: &mut [u32], x0: i32, (a, b): (i32, i32), (z_row, dzdx, fx): (f32, f32, f32), id: u32) {
+    use std::arch::x86_64::{
+        _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_cvtepi32_ps,
+        _mm256_loadu_ps, _mm256_mul_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_storeu_ps, _CMP_LT_OQ,
+    };
+    assert!(depths.len() == TILE_W && ids.len() == TILE_W && x0 <= a && a < b && b <= x0 + TILE_W as i32);
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let (from, to) = (_mm256_set1_epi32(a - 1), _mm256_set1_epi32(b));
+    let (z_row, dzdx, fx, id) = (_mm256_set1_ps(z_row), _mm256_set1_ps(dzdx), _mm256_set1_ps(fx), _mm256_castsi256_ps(_mm256_set1_epi32(id as i32)));
+    for g in (a - x0) as usize / LANES..=(b - 1 - x0) as usize / LANES {
+        let x = _mm256_add_epi32(_mm256_set1_epi32(x0 + (g * LANES) as i32), lane);
+        let inside = _mm256_castsi256_ps(_mm256_and_si256(_mm256_cmpgt_epi32(x, from), _mm256_cmpgt_epi32(to, x)));
+        let z = _mm256_add_ps(z_row, _mm256_mul_ps(dzdx, _mm256_add_ps(_mm256_cvtepi32_ps(x), fx)));
+        // SAFETY: group g lies within the row (checked above: the span is in the tile).
+        unsafe {
+            let (dp, ip) = (depths.as_mut_ptr().add(g * LANES), ids.as_mut_ptr().add(g * LANES).cast::<f32>());
+            let d = _mm256_loadu_ps(dp);
+            let closer = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, d));
+            _mm256_storeu_ps(dp, _mm256_blendv_ps(d, z, closer));
+            _mm256_storeu_ps(ip, _mm256_blendv_ps(_mm256_loadu_ps(ip), id, closer));
+        }
+    }
+}
+
 /// Converts `colors` and writes them into the lanes `lanes` of `pixels`.
 #[inline(always)]
 fn merge<P: Pixel>(pixels: &mut [P; LANES], colors: &[Lanes; 4], lanes: u32) {
@@ -554,18 +588,20 @@ impl<S: FragmentShader> Pass<'_, S> {
             unsafe { self.band_avx2(scratch, band, rows) };
             return;
         }
-        self.band_inline(scratch, band, rows);
+        self.band_inline::<P, false>(scratch, band, rows);
     }
 
     /// [`Self::band_inline`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn band_avx2<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
-        self.band_inline(scratch, band, rows);
+        self.band_inline::<P, true>(scratch, band, rows);
     }
 
+    /// A band of tiles; `AVX2`: inlined into [`Self::band_avx2`], so the
+    /// depth test may use AVX2 intrinsics.
     #[inline(always)]
-    fn band_inline<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
+    fn band_inline<P: Pixel, const AVX2: bool>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
         let (w, h) = (self.target.width as usize, self.target.height as usize);
         let rows_here = rows.len() / w;
         // The band's first output row is GL row `top`.
@@ -599,6 +635,15 @@ impl<S: FragmentShader> Pass<'_, S> {
                             let dy = y as f32 + 0.5 + oy as f32 / 256.0 - s.origin[1];
                             let z_row = s.depth[0] + s.depth[2] * dy;
                             let fx = 0.5 + ox as f32 / 256.0 - s.origin[0];
+                            #[cfg(target_arch = "x86_64")]
+                            if AVX2 {
+                                let row = k * plane + row;
+                                let (depths, ids) = (&mut scratch.depth[row..row + TILE_W], &mut scratch.id[row..row + TILE_W]);
+                                // SAFETY: AVX2 is only set in `band_avx2`, which runs where the processor has it.
+                                #[allow(unsafe_code)]
+                                unsafe { depth_test_avx2(depths, ids, x0 as i32, (a, b), (z_row, s.depth[1], fx), id) };
+                                continue;
+                            }
                             let span = k * plane + row + (a as usize - x0)..k * plane + row + (b as usize - x0);
                             // The depth test, without branches (it vectorises).
                             let (depths, ids) = (&mut scratch.depth[span.clone()], &mut scratch.id[span]);
