@@ -13,11 +13,10 @@
 //! triangles, weighted by the samples they cover.
 //!
 //! Bands of tiles are processed in parallel, handed to the workers one at a
-//! time in decreasing order of work, so that they finish together; within a
-//! tile, triangles arrive in
-//! their drawing order, so the depth test (`LESS`) keeps the first of equal
-//! depths exactly as OpenGL does, and the image does not depend on the
-//! number of threads. Buffers live in the [`Rasterizer`] and are reused
+//! time in decreasing order of work, so that they finish together. Within a
+//! tile, triangles arrive in their drawing order, so the depth test (`LESS`)
+//! keeps the first of equal depths exactly as OpenGL does, and the image
+//! does not depend on the number of threads. Buffers live in the [`Rasterizer`] and are reused
 //! from frame to frame: nothing is allocated per triangle or per fragment.
 
 use super::setup::{Cull, ScreenVertex, Setup};
