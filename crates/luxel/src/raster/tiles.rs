@@ -554,7 +554,8 @@ impl Rasterizer {
             let mut scratch = Scratch {
                 depth: vec![0.0; TILE_W * TILE_H * offsets.len()],
                 id: vec![NONE; TILE_W * TILE_H * offsets.len()],
-                color: vec![[0.0; 4]; TILE_W * TILE_H],
+                // (Resolved colours: only multisampled tiles need them.)
+                color: if offsets.len() > 1 { vec![[0.0; 4]; TILE_W * TILE_H] } else { Vec::new() },
             };
             while let Some(&(_, band)) = self.order.get(next.fetch_add(1, Ordering::Relaxed)) {
                 let rows = rows[band].lock().map(|mut r| r.take()).ok().flatten().expect("each band is taken once");
