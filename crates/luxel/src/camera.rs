@@ -43,6 +43,9 @@ use crate::math::{Mat4, Ray, Vec3, Vec4};
 
 /// The projection of a camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
+// One per camera: being `Copy` is worth more than the 256 bytes the
+// matrices variant takes.
+#[allow(clippy::large_enum_variant)]
 pub enum Projection {
     /// Pinhole camera with a vertical field of view, radians.
     Perspective {
