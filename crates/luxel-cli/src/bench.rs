@@ -59,6 +59,11 @@ enum BenchCommand {
         /// Frames to time.
         #[arg(long, default_value_t = 20)]
         frames: u32,
+        /// Timed runs of `--frames` each: the best is reported, with the
+        /// median (on a shared machine, the best of a few is the steadiest
+        /// figure).
+        #[arg(long, default_value_t = 1)]
+        runs: u32,
         /// Threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -104,9 +109,9 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             Ok(())
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
-        BenchCommand::Raster { mesh, res, frames, threads, portable } => {
+        BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => {
             luxel::raster::simd::use_portable_code(*portable);
-            raster(mesh, *res, *frames, *threads)
+            raster(mesh, *res, (*frames, *runs), *threads)
         }
         BenchCommand::Render { scene, overrides, reference, time } => {
             let mut scene = load_scene(scene.as_deref())?;
@@ -209,10 +214,10 @@ fn parse_res(s: &str) -> Result<(u32, u32), String> {
     Ok((n(w)?, n(h)?))
 }
 
-fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Option<usize>) -> Result<(), Failure> {
+fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32), threads: Option<usize>) -> Result<(), Failure> {
     use luxel::raster::gl_exact::{look_at, mul, perspective, Frame, GlExact, LectureLight, LectureMaterial};
-    if threads == Some(0) || frames == 0 {
-        return Err(Failure::Input("error: --threads and --frames must be at least 1".into()));
+    if threads == Some(0) || frames == 0 || runs == 0 {
+        return Err(Failure::Input("error: --threads, --frames and --runs must be at least 1".into()));
     }
     let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
     let (mut positions, mut normals, mut indices) = (Vec::new(), Vec::new(), Vec::new());
@@ -250,26 +255,35 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), frames: u32, threads: Opti
     let lights = [LectureLight::Point { position: light, color: [1.0; 3] }];
     let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), lights: &lights, materials: &[LectureMaterial::LECTURE], triangle_material: &[], width: w, height: h };
     let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
-    let (fps, covered) = pool.install(|| {
+    let (mut rates, covered) = pool.install(|| {
         let mut pipeline = GlExact::new();
         let mut image = vec![[0u8; 4]; w as usize * h as usize];
         pipeline.draw(&frame, &mut image);
         let covered = image.iter().filter(|p| p[3] > 0).count();
-        let start = Instant::now();
-        for _ in 0..frames {
-            pipeline.draw(&frame, &mut image);
-            std::hint::black_box(&image);
-        }
-        (f64::from(frames) / start.elapsed().as_secs_f64(), covered)
+        let rates: Vec<f64> = (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                for _ in 0..frames {
+                    pipeline.draw(&frame, &mut image);
+                    std::hint::black_box(&image);
+                }
+                f64::from(frames) / start.elapsed().as_secs_f64()
+            })
+            .collect();
+        (rates, covered)
     });
+    rates.sort_by(f64::total_cmp);
+    let fps = rates[rates.len() - 1];
+    let median = if rates.len() % 2 == 1 { rates[rates.len() / 2] } else { 0.5 * (rates[rates.len() / 2 - 1] + rates[rates.len() / 2]) };
     outln!(
-        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s){}; {covered} pixels covered",
+        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s){}; {covered} pixels covered{}",
         path.display(),
         indices.len(),
         1000.0 / fps,
         fps * indices.len() as f64 / 1e6,
         pool.current_num_threads(),
-        if luxel::raster::simd::simd_in_use() { ", AVX2" } else { ", portable build" }
+        if luxel::raster::simd::simd_in_use() { ", AVX2" } else { ", portable build" },
+        if runs > 1 { format!("; the best of {runs} runs of {frames} frames (median {median:.1} frames/s)") } else { String::new() }
     );
     Ok(())
 }

@@ -130,7 +130,13 @@ fn bench_raster_covers_what_llvmpipe_covers() {
     assert_eq!(code, Some(0), "{err}");
     // The reference frame (../shared/reference/gl/phong_uv960_512x512.json) covers 158,529 pixels.
     assert!(out.contains("960 triangles at 512×512") && out.contains("frames/s") && out.contains("158529 pixels covered"), "{out}");
-    for args in [vec!["bench", "raster", "uv.ply", "--res", "0x5"], vec!["bench", "raster", "uv.ply", "--frames", "0"], vec!["bench", "mesh", "--uv-sphere", "1", "-o", "a.ply"]] {
+    // Several runs: the best, with the median, which is no faster.
+    let (code, out, err) = output(luxel().current_dir(&dir).args(["bench", "raster", "uv.ply", "--res", "64x64", "--frames", "2", "--runs", "3"]));
+    assert_eq!(code, Some(0), "{err}");
+    let number_before = |s: &str, key: &str| -> f64 { s[..s.find(key).unwrap_or_else(|| panic!("{key} in {s}"))].rsplit([' ', '(']).next().unwrap().parse().unwrap() };
+    let (best, median) = (number_before(&out, " frames/s ("), number_before(&out, " frames/s)"));
+    assert!(out.contains("the best of 3 runs of 2 frames") && median <= best && median > 0.0, "{out}");
+    for args in [vec!["bench", "raster", "uv.ply", "--res", "0x5"], vec!["bench", "raster", "uv.ply", "--frames", "0"], vec!["bench", "raster", "uv.ply", "--runs", "0"], vec!["bench", "mesh", "--uv-sphere", "1", "-o", "a.ply"]] {
         assert_eq!(output(luxel().current_dir(&dir).args(&args)).0, Some(2), "{args:?}");
     }
 }
