@@ -759,7 +759,11 @@ impl<S: FragmentShader> Pass<'_, S> {
         for (&(start, len, covered), c) in targets[..queued].iter().zip(&colors) {
             let mut shaded = [clear; LANES];
             merge(&mut shaded, c, covered);
-            image[start..start + len].copy_from_slice(&shaded[..len]);
+            // (A whole group is one fixed-size store, not a `memcpy` call.)
+            match <&mut [P; LANES]>::try_from(&mut image[start..start + len]) {
+                Ok(out) => *out = shaded,
+                Err(_) => image[start..start + len].copy_from_slice(&shaded[..len]),
+            }
         }
     }
 
