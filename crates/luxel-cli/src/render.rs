@@ -126,8 +126,14 @@ fn report(scene: &Scene, stats: &RenderStats, target: &str) {
     if stats.rays.discarded > 0 {
         eprintln!("warning: {} samples were NaN or infinite and were left out", stats.rays.discarded);
     }
+    let threads = if stats.threads == 1 { "1 thread".to_string() } else { format!("{} threads", stats.threads) };
+    if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
+        // Rasterised: no rays, and one fragment pass whatever the spp.
+        eprintln!("{}×{}, rasterised, {:.3} s ({threads}) → {target}", scene.render.width, scene.render.height, stats.seconds);
+        return;
+    }
     eprintln!(
-        "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {} threads) → {target}",
+        "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {threads}) → {target}",
         scene.render.width,
         scene.render.height,
         scene.render.spp,
@@ -135,7 +141,6 @@ fn report(scene: &Scene, stats: &RenderStats, target: &str) {
         stats.mrays_per_second(),
         stats.rays.primary,
         stats.rays.shadow,
-        stats.threads,
     );
 }
 

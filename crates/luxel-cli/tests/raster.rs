@@ -63,6 +63,8 @@ falloff = "none"
     for out in ["frame.pfm", "frame.png"] {
         let (code, _, err) = output(luxel().arg("render").arg(&file).arg("-o").arg(tmp.join(out)));
         assert_eq!(code, Some(0), "{err}");
+        // The report says what was done: rasterised, no rays counted.
+        assert!(err.contains("512×512, rasterised,") && !err.contains("Mrays/s"), "{err}");
     }
     let (w, h, got) = read_pfm(&tmp.join("frame.pfm"));
     assert_eq!((w, h), (512, 512));
