@@ -16,8 +16,9 @@
 //! time in decreasing order of work, so that they finish together. Within a
 //! tile, triangles arrive in their drawing order, so the depth test (`LESS`)
 //! keeps the first of equal depths exactly as OpenGL does, and the image
-//! does not depend on the number of threads. Buffers live in the [`Rasterizer`] and are reused
-//! from frame to frame: nothing is allocated per triangle or per fragment.
+//! does not depend on the number of threads. Buffers live in the
+//! [`Rasterizer`] and are reused from frame to frame: nothing is allocated
+//! per triangle or per fragment.
 
 use super::setup::{Cull, ScreenVertex, Setup};
 use super::simd::{simd_in_use, with_simd};
@@ -461,6 +462,18 @@ fn merge<P: Pixel>(pixels: &mut [P; LANES], colors: &[Lanes; 4], lanes: u32) {
     }
 }
 
+/// Writes a group's pixels into `out` (the group's pixels in the image: all
+/// [`LANES`], or fewer at a tile's right edge) — a whole group as one
+/// fixed-size store, not a `memcpy` call.
+#[inline(always)]
+fn store<P: Pixel>(out: &mut [P], shaded: &[P; LANES]) {
+    if let Ok(out) = <&mut [P; LANES]>::try_from(&mut *out) {
+        *out = *shaded;
+    } else {
+        out.copy_from_slice(&shaded[..out.len()]);
+    }
+}
+
 /// How a frame is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Target {
@@ -735,11 +748,7 @@ impl<S: FragmentShader> Pass<'_, S> {
                 } else {
                     merge(&mut shaded, &self.shader.shade(&Fragments::gather(self.setups, codes, covered.trailing_zeros() as usize, (x, y), depths)), covered);
                 }
-                if let Ok(out) = <&mut [P; LANES]>::try_from(&mut *out) {
-                    *out = shaded;
-                } else {
-                    out.copy_from_slice(&shaded[..out.len()]);
-                }
+                store(out, &shaded);
             }
         }
         if queued > 0 {
@@ -759,11 +768,7 @@ impl<S: FragmentShader> Pass<'_, S> {
         for (&(start, len, covered), c) in targets[..queued].iter().zip(&colors) {
             let mut shaded = [clear; LANES];
             merge(&mut shaded, c, covered);
-            // (A whole group is one fixed-size store, not a `memcpy` call.)
-            match <&mut [P; LANES]>::try_from(&mut image[start..start + len]) {
-                Ok(out) => *out = shaded,
-                Err(_) => image[start..start + len].copy_from_slice(&shaded[..len]),
-            }
+            store(&mut image[start..start + len], &shaded);
         }
     }
 
