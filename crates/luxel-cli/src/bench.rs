@@ -110,7 +110,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
         BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => {
-            luxel::raster::simd::use_portable_code(*portable);
+            luxel::simd::use_portable_code(*portable);
             raster(mesh, *res, (*frames, *runs), *threads)
         }
         BenchCommand::Render { scene, overrides, reference, time } => {
@@ -282,7 +282,7 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32)
         1000.0 / fps,
         fps * indices.len() as f64 / 1e6,
         pool.current_num_threads(),
-        if luxel::raster::simd::simd_in_use() { ", AVX2" } else { ", portable build" },
+        if luxel::simd::simd_in_use() { ", AVX2" } else { ", portable build" },
         if runs > 1 { format!("; the best of {runs} runs of {frames} frames (median {median:.1} frames/s)") } else { String::new() }
     );
     Ok(())

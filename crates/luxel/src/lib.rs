@@ -83,6 +83,7 @@ pub mod raster;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod simd;
 pub mod textures;
 
 /// The names most programs need.

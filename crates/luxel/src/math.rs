@@ -33,6 +33,29 @@ impl Ray {
     }
 }
 
+/// `(sin 2πu, cos 2πu)`: the sine and cosine of `u` turns, for the warps
+/// that draw an azimuth from a uniform number. Branch-free (the quadrant by
+/// rounding, then Taylor polynomials on [−π/4, π/4] to degree 15 and 16,
+/// whose truncation errors are below 10⁻¹⁷), so it vectorises inside the
+/// lane loops of [`crate::integrators::packet`]; within 2·10⁻¹⁶ of the
+/// exact values for `|u| < 2⁴⁰`.
+#[inline(always)]
+#[must_use]
+pub fn sin_cos_turns(u: f64) -> (f64, f64) {
+    // Round to the nearest quarter turn by the 1.5·2⁵² trick (exact here,
+    // and SSE2 has no rounding instruction).
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let q = (u * 4.0 + ROUND) - ROUND;
+    let x = (u - q * 0.25) * std::f64::consts::TAU;
+    let x2 = x * x;
+    let sin = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0 + x2 * (-1.0 / 39_916_800.0 + x2 * (1.0 / 6_227_020_800.0 + x2 * (-1.0 / 1_307_674_368_000.0))))))));
+    let cos = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0 + x2 * (1.0 / 479_001_600.0 + x2 * (-1.0 / 87_178_291_200.0 + x2 * (1.0 / 20_922_789_888_000.0))))))));
+    // Rotate by the quadrant k: (sin, cos) of x + k·π/2.
+    let k = q as i64 & 3;
+    let (s, c) = if k & 1 == 0 { (sin, cos) } else { (cos, -sin) };
+    if k & 2 == 0 { (s, c) } else { (-s, -c) }
+}
+
 /// GLSL `reflect(i, n) = i − 2·dot(n, i)·n`: the incident vector `i`
 /// mirrored about the plane with unit normal `n`.
 ///
@@ -87,6 +110,23 @@ pub fn surface_epsilon(p: Vec3) -> f64 {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn sin_cos_turns_matches_the_library() {
+        let mut worst = 0f64;
+        for i in -40_000..=40_000 {
+            let u = f64::from(i) / 10_000.0 + 1e-5 * f64::from(i % 7);
+            let (s, c) = super::sin_cos_turns(u);
+            let phi = u * std::f64::consts::TAU;
+            worst = worst.max((s - phi.sin()).abs()).max((c - phi.cos()).abs());
+        }
+        // The library's own argument 2πu is rounded; the turns are not.
+        assert!(worst < 2e-15, "{worst:e}");
+        assert_eq!(super::sin_cos_turns(0.0), (0.0, 1.0));
+        assert_eq!(super::sin_cos_turns(0.25), (1.0, 0.0));
+        assert_eq!(super::sin_cos_turns(0.5).1, -1.0);
+    }
+
     use super::*;
 
     #[test]

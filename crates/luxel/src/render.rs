@@ -7,6 +7,7 @@
 
 use crate::color::Color;
 use crate::film::{Film, FilmAllocError};
+use crate::integrators::packet::PacketScene;
 use crate::integrators::{radiance, RayCount};
 use crate::sampling::{cmj, pixel_pattern, Sampler};
 use crate::scene::Scene;
@@ -92,14 +93,41 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
     radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
 }
 
+/// The packet form of `scene` when its integrator is `path` and the
+/// packets cover it ([`PacketScene::new`]), else `None`.
+#[must_use]
+pub fn packets_for(scene: &Scene) -> Option<PacketScene> {
+    (scene.render.integrator == crate::scene::IntegratorKind::Path).then(|| PacketScene::new(scene)).flatten()
+}
+
+/// Calls `sink` with the radiance of each of samples `samples` of pixel
+/// (x, y), in order, sample `s` taken at film point `place(s)`: in packets
+/// where `packets` is given (from [`packets_for`]), else one by one.
+pub fn pixel_samples(
+    scene: &Scene,
+    packets: Option<&PacketScene>,
+    (x, y): (u32, u32),
+    samples: std::ops::Range<u32>,
+    place: impl Fn(u32) -> (f64, f64),
+    rays: &mut RayCount,
+    mut sink: impl FnMut(Color),
+) {
+    match packets {
+        Some(p) => p.pixel(scene, x, y, samples, place, rays, sink),
+        None => {
+            for s in samples {
+                sink(sample_radiance(scene, x, y, s, place(s), rays));
+            }
+        }
+    }
+}
+
 /// The value of pixel (x, y): the mean of its samples' radiance.
 #[must_use]
-pub fn render_pixel(scene: &Scene, x: u32, y: u32, rays: &mut RayCount) -> Color {
+pub fn render_pixel(scene: &Scene, packets: Option<&PacketScene>, x: u32, y: u32, rays: &mut RayCount) -> Color {
     let spp = scene.render.spp.max(1);
     let mut sum = Color::ZERO;
-    for s in 0..spp {
-        sum += sample_radiance(scene, x, y, s, sample_position(scene, x, y, s), rays);
-    }
+    pixel_samples(scene, packets, (x, y), 0..spp, |s| sample_position(scene, x, y, s), rays, |c| sum += c);
     sum / f64::from(spp)
 }
 
@@ -113,9 +141,10 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
     }
     let w = scene.render.width;
     let mut film = Film::new(w, scene.render.height).map_err(RenderError::Film)?;
+    let packets = packets_for(scene);
     let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |y, row, rays| {
         for (x, px) in row.iter_mut().enumerate() {
-            let c = render_pixel(scene, x as u32, y, rays);
+            let c = render_pixel(scene, packets.as_ref(), x as u32, y, rays);
             *px = [c.x as f32, c.y as f32, c.z as f32];
         }
     })?;
@@ -210,6 +239,7 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
     let mut total = RenderStats { seconds: 0.0, samples: 0, rays: RayCount::default(), threads: 0 };
     let mut spp = 0u32;
     let quiet = RenderOptions { threads: options.threads, progress: None };
+    let packets = packets_for(scene);
     while spp == 0 || start.elapsed() < budget {
         // As many samples per pass as the time left allows (one at first, at
         // most doubling): fewer passes, the same samples.
@@ -221,13 +251,15 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
             for (x, a) in row.iter_mut().enumerate() {
                 let x = x as u32;
                 let pattern = pixel_pattern(scene.render.seed, x, y);
-                for s in first..first + k {
+                let place = |s| {
                     let (u, v) = sobol_pair(s, pattern);
                     let (dx, dy) = scene.render.filter.offset(u, v);
-                    let c = sample_radiance(scene, x, y, s, (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy), rays);
+                    (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy)
+                };
+                pixel_samples(scene, packets.as_ref(), (x, y), first..first + k, place, rays, |c| {
                     let l = luminance(c);
                     *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
-                }
+                });
             }
         })?;
         total.rays.add(stats.rays);

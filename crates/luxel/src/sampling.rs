@@ -180,13 +180,95 @@ impl Sampler {
                 if let Some(v) = pending.take() {
                     return v;
                 }
-                let pair = (*dim - 1) / 2;
-                let pair_seed = (mix64(u64::from(*seed) << 32 | u64::from(pair)) >> 16) as u32;
-                let (x, y) = sobol_pair_bits(*index_reversed, pair_seed);
+                let (x, y) = sobol_pair_bits(*index_reversed, pair_seed(*seed, (*dim - 1) / 2));
                 *pending = Some(unit(y));
                 unit(x)
             }
         }
+    }
+}
+
+/// The scramble of pair `pair` of dimensions (dimensions 2·pair and
+/// 2·pair + 1) for the pixel seed `seed`: each pair is its own padded
+/// (0, 2)-sequence.
+#[inline]
+fn pair_seed(seed: u32, pair: u32) -> u32 {
+    (mix64(u64::from(seed) << 32 | u64::from(pair)) >> 16) as u32
+}
+
+/// [`Sampler`] for `N` successive samples of one pixel at once (the
+/// packets of [`crate::integrators::packet`]): lane `l` gives exactly the
+/// numbers `Sampler::new(kind, seed, x, y, first + l)` would, and every lane
+/// takes its next dimension together, so the Sobol pairs are computed in
+/// lanes (one pair scramble for all of them).
+#[derive(Clone, Debug)]
+pub struct LaneSampler<const N: usize> {
+    lanes: LaneKind<N>,
+    /// The first dimension not yet computed.
+    dim: u32,
+    /// The numbers of the last [`AHEAD`] dimensions computed, and how many
+    /// of them are taken.
+    ahead: [[f64; N]; AHEAD],
+    taken: usize,
+}
+
+/// Dimensions a [`LaneSampler`] computes at a time: one pair (more at
+/// a time measured no faster).
+const AHEAD: usize = 2;
+
+#[derive(Clone, Debug)]
+enum LaneKind<const N: usize> {
+    Sobol { index_reversed: [u32; N], seed: u32 },
+    Independent([Rng; N]),
+}
+
+impl<const N: usize> LaneSampler<N> {
+    /// The samplers of samples `first .. first + N` of pixel (x, y).
+    #[must_use]
+    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, first: u32) -> Self {
+        let sample = |l: usize| first.wrapping_add(l as u32);
+        let lanes = match kind {
+            SamplerKind::Sobol => LaneKind::Sobol {
+                index_reversed: std::array::from_fn(|l| sample(l).reverse_bits()),
+                seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y),
+            },
+            SamplerKind::Independent => LaneKind::Independent(std::array::from_fn(|l| Rng::for_sample(seed, x, y, sample(l)))),
+        };
+        Self { lanes, dim: 0, ahead: [[0.0; N]; AHEAD], taken: AHEAD }
+    }
+
+    /// The next number of every lane, in [0, 1).
+    #[inline(always)]
+    pub fn next(&mut self) -> [f64; N] {
+        if self.taken == AHEAD {
+            self.refill();
+        }
+        self.taken += 1;
+        self.ahead[self.taken - 1]
+    }
+
+    /// Computes the next [`AHEAD`] dimensions.
+    #[inline(always)]
+    fn refill(&mut self) {
+        match &mut self.lanes {
+            LaneKind::Independent(r) => {
+                for d in 0..AHEAD {
+                    self.ahead[d] = std::array::from_fn(|l| r[l].next_f64());
+                }
+            }
+            LaneKind::Sobol { index_reversed, seed } => {
+                let seeds: [u32; AHEAD / 2] = std::array::from_fn(|p| pair_seed(*seed, self.dim / 2 + p as u32));
+                for (p, &s) in seeds.iter().enumerate() {
+                    for l in 0..N {
+                        let (x, y) = sobol_pair_bits(index_reversed[l], s);
+                        self.ahead[2 * p][l] = unit(x);
+                        self.ahead[2 * p + 1][l] = unit(y);
+                    }
+                }
+            }
+        }
+        self.dim += AHEAD as u32;
+        self.taken = 0;
     }
 }
 
@@ -290,8 +372,8 @@ pub fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
 #[must_use]
 pub fn cosine_hemisphere(u1: f64, u2: f64) -> crate::math::Vec3 {
     let r = u1.sqrt();
-    let phi = 2.0 * std::f64::consts::PI * u2;
-    crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), (1.0 - u1).max(0.0).sqrt())
+    let (sin, cos) = crate::math::sin_cos_turns(u2);
+    crate::math::Vec3::new(r * cos, r * sin, (1.0 - u1).max(0.0).sqrt())
 }
 
 /// The unit direction at `cos θ` from +z and azimuth `2π·u` (the last step
@@ -300,8 +382,8 @@ pub fn cosine_hemisphere(u1: f64, u2: f64) -> crate::math::Vec3 {
 #[must_use]
 pub fn spherical(cos_theta: f64, u: f64) -> crate::math::Vec3 {
     let sin = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
-    let phi = 2.0 * std::f64::consts::PI * u;
-    crate::math::Vec3::new(sin * phi.cos(), sin * phi.sin(), cos_theta)
+    let (sin_phi, cos_phi) = crate::math::sin_cos_turns(u);
+    crate::math::Vec3::new(sin * cos_phi, sin * sin_phi, cos_theta)
 }
 
 /// A direction in the cone of half-angle acos(`cos_max`) around +z, uniform in solid angle.

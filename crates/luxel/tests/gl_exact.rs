@@ -146,9 +146,9 @@ fn the_portable_build_draws_what_the_simd_build_does() {
             height: 100,
         };
         let simd = render(&frame);
-        luxel::raster::simd::use_portable_code(true);
+        luxel::simd::use_portable_code(true);
         let portable = render(&frame);
-        luxel::raster::simd::use_portable_code(false);
+        luxel::simd::use_portable_code(false);
         assert!(simd.iter().filter(|c| c[3] > 0.0).count() > 3000);
         let differ = simd.iter().zip(&portable).filter(|(a, b)| a.map(f32::to_bits) != b.map(f32::to_bits)).count();
         assert_eq!(differ, 0, "{stacks} stacks: {differ} pixels differ between the builds");

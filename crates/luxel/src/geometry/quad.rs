@@ -47,6 +47,13 @@ impl Quad {
         Self { origin, edge_u, edge_v, normal, dual_u: edge_v.cross(normal) * inv_nn, dual_v: normal.cross(edge_u) * inv_nn }
     }
 
+    /// `(edge_u × edge_v, dual_u, dual_v)`: the unnormalised normal and the
+    /// dual basis [`Quad::intersect`] tests with (for tests in lanes).
+    #[must_use]
+    pub fn basis(&self) -> (Vec3, Vec3, Vec3) {
+        (self.normal, self.dual_u, self.dual_v)
+    }
+
     /// Nearest hit in `(t_min, t_max)`. Edges are inclusive, so two quads
     /// sharing an edge leave no crack.
     #[inline]

@@ -4,8 +4,9 @@
 //! |--------------|-------|--------|
 //! | `"phong"`    | the lecture's local model, ambient + Σ (diffuse + specular), shadow rays | [`phong`] |
 //! | `"whitted"`  | Phong plus recursive mirror reflection and refraction (Snell, Fresnel) | [`whitted`] |
-//! | `"path"`     | the rendering equation by Monte Carlo path tracing (NEE + MIS) | [`path`] |
+//! | `"path"`     | the rendering equation by Monte Carlo path tracing (NEE + MIS) | [`path`]; [`packet`] traces the scenes it covers eight samples at a time |
 
+pub mod packet;
 pub mod path;
 pub mod phong;
 pub mod whitted;

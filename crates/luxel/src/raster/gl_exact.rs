@@ -20,7 +20,7 @@
 
 use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
-use super::simd::with_simd;
+use crate::simd::with_simd;
 use super::tiles::{by_triangle, FragmentShader, Fragments, Lanes, Parts, Pixel, Rasterizer, Target, GROUPS, LANES};
 use rayon::prelude::*;
 
@@ -198,7 +198,7 @@ impl GlExact {
         // Whether every fragment has the lecture's material (so none need be looked up).
         let lecture_material = !f.materials.is_empty() && f.materials.iter().all(|m| *m == LectureMaterial::LECTURE);
         // Only the lecture's light and material: the AVX2 shader where it runs.
-        let avx2 = super::simd::simd_in_use() && lecture_light.is_some() && lecture_material;
+        let avx2 = crate::simd::simd_in_use() && lecture_light.is_some() && lecture_material;
         #[cfg(target_arch = "x86_64")]
         let avx512 = avx2 && std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl");
         #[cfg(not(target_arch = "x86_64"))]

@@ -19,6 +19,5 @@ mod lecture_avx2;
 pub mod pipeline;
 pub mod setup;
 pub mod shadow_map;
-pub mod simd;
 pub mod tessellate;
 pub mod tiles;

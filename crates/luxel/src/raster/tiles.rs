@@ -21,7 +21,7 @@
 //! per triangle or per fragment.
 
 use super::setup::{Cull, ScreenVertex, Setup};
-use super::simd::{simd_in_use, with_simd};
+use crate::simd::{simd_in_use, with_simd};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -591,7 +591,7 @@ struct Pass<'a, S> {
 impl<S: FragmentShader> Pass<'_, S> {
     /// Draws band `band` of tiles (output rows `band·TILE_H ..`, `rows`),
     /// with the AVX2 build where [`simd_in_use`]. (Not through
-    /// [`super::simd::with_simd`]: a closure this large would not be inlined
+    /// [`crate::simd::with_simd`]: a closure this large would not be inlined
     /// into the AVX2 function, and so would not be compiled for AVX2.)
     #[allow(unsafe_code)]
     fn band<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {

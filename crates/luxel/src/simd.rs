@@ -1,5 +1,6 @@
 //! Run-time dispatch to code compiled for AVX2 with FMA: the rasteriser's
-//! hot loops (vertex stage, set-up and binning, tiles) are written once, as
+//! hot loops (vertex stage, set-up and binning, tiles) and the path
+//! tracer's packets ([`crate::integrators::packet`]) are written once, as
 //! lane-wise loops over arrays, and compiled twice — for the portable
 //! x86-64 baseline (SSE2) and for AVX2 — and the AVX2 build runs where the
 //! processor has it. Fused multiply-adds appear only where the code asks

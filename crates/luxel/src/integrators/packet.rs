@@ -1,0 +1,435 @@
+//! The `path` integrator eight samples at a time: the same estimator as
+//! [`super::path`] (next-event estimation with MIS, Russian roulette,
+//! Mitsuba's `max_depth`), with eight paths of one pixel advanced together
+//! bounce by bounce as structure-of-arrays lanes, so that every stage is a
+//! loop over lanes the compiler vectorises (AVX2 where the processor has it,
+//! [`crate::simd`]): the ray–surface tests, the light samples, the shadow
+//! tests, the cosine-weighted BSDF samples and the sampler itself
+//! ([`LaneSampler`]).
+//!
+//! Render uses it for the scenes it covers, and [`super::path`] for all
+//! others ([`PacketScene::new`] decides):
+//! - at most [`MAX_PRIMITIVES`] planar primitives — quads, triangles and
+//!   flat-shaded meshes, untransformed — tested all at once, each surface
+//!   against all eight rays (no hierarchy: below this size one pass over the
+//!   list costs less than a traversal);
+//! - Lambertian materials (`diffuse` only: no `specular`, mirror, glass or
+//!   texture), emitting or not;
+//! - light from emitting quads and triangles only (no point, spot,
+//!   directional or environment lights, black background).
+//!
+//! That is the Cornell box class of scene. Lane `l` of a packet is sample
+//! `first + l` with the numbers [`crate::sampling::Sampler`] would give it,
+//! so an image depends only on (seed, pixel, sample) as before, whatever the
+//! packets or threads. The results differ from [`super::path`]'s only in
+//! rounding: a ray leaving a surface ignores that (planar) surface instead
+//! of starting a small offset away from it.
+
+use super::RayCount;
+use crate::color::Color;
+use crate::geometry::{Quad, Shape};
+use crate::lights::EmitterShape;
+use crate::materials::Model;
+use crate::math::Vec3;
+use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, LaneSampler};
+use crate::scene::Scene;
+use std::f64::consts::FRAC_1_PI;
+use std::ops::Range;
+
+/// Paths per packet.
+pub const LANES: usize = 8;
+/// The most primitives a scene may have to be traced in packets.
+pub const MAX_PRIMITIVES: usize = 64;
+/// No primitive.
+const NONE: u64 = u64::MAX;
+
+type Lanes = [f64; LANES];
+type Mask = [bool; LANES];
+/// A primitive index per lane (64-bit, as wide as the `f64` lanes they are
+/// selected with).
+type Ids = [u64; LANES];
+/// A vector per lane, as three coordinate arrays.
+type Vec3s = [Lanes; 3];
+
+/// A planar primitive as the lane tests see it: the parallelogram or
+/// triangle `origin + a·edge_u + b·edge_v` with `a, b ≥ 0`, `a, b ≤ 1` and
+/// `a + b ≤ limit` (2 for a parallelogram, 1 for a triangle), tested as
+/// [`Quad::intersect`] tests (its normal and dual basis).
+#[derive(Clone, Copy, Debug)]
+struct Planar {
+    origin: Vec3,
+    normal: Vec3,
+    dual_u: Vec3,
+    dual_v: Vec3,
+    limit: f64,
+}
+
+/// What shading needs of a primitive.
+#[derive(Clone, Copy, Debug)]
+struct Surface {
+    /// The unit geometric normal (`edge_u × edge_v`, normalised).
+    normal: Vec3,
+    /// `kd`, scaled down where a channel exceeds 1 (as [`crate::materials::bsdf::Bsdf`] does).
+    kd: Color,
+    /// Whether the surface reflects nothing (the path ends there).
+    black: bool,
+    emission: Color,
+    two_sided_emission: bool,
+    /// The area of the emitter the primitive belongs to, for the MIS weight
+    /// of a path that hits it; 0 where it is not a sampled emitter.
+    emitter_area: f64,
+}
+
+/// A sampled emitter: a parallelogram or a triangle.
+#[derive(Clone, Copy, Debug)]
+struct Emitter {
+    /// Its primitive (which its shadow rays ignore: they end on it).
+    primitive: u64,
+    origin: Vec3,
+    edge_u: Vec3,
+    edge_v: Vec3,
+    triangle: bool,
+    normal: Vec3,
+    area: f64,
+    emission: Color,
+    two_sided: bool,
+}
+
+/// A scene as the packet tracer holds it (built per render: it copies the
+/// few numbers it needs).
+#[derive(Clone, Debug)]
+pub struct PacketScene {
+    planar: Vec<Planar>,
+    surfaces: Vec<Surface>,
+    emitters: Vec<Emitter>,
+    max_depth: u32,
+    rr_depth: u32,
+}
+
+impl PacketScene {
+    /// The packet form of `scene`, or `None` when the scene has something
+    /// the packets do not cover (see the module documentation).
+    #[must_use]
+    pub fn new(scene: &Scene) -> Option<Self> {
+        if !scene.lights.is_empty() || scene.environment() != Color::ZERO {
+            return None;
+        }
+        let meshes = scene.meshes();
+        let mut planar = Vec::new();
+        let mut surfaces = Vec::new();
+        let mut first_primitive = Vec::with_capacity(scene.objects.len());
+        for object in &scene.objects {
+            first_primitive.push(planar.len() as u64);
+            let m = &scene.materials[object.material];
+            let lambertian = matches!(m.model, Model::Classic)
+                && m.specular == Color::ZERO
+                && m.specular_texture.is_none()
+                && m.diffuse_texture.is_none()
+                && !m.fresnel
+                && m.reflectivity == Color::ZERO;
+            if object.transform.is_some() || !lambertian {
+                return None;
+            }
+            let mut add = |origin: Vec3, edge_u: Vec3, edge_v: Vec3, limit: f64| {
+                let (normal, dual_u, dual_v) = Quad::new(origin, edge_u, edge_v).basis();
+                planar.push(Planar { origin, normal, dual_u, dual_v, limit });
+                let total = m.diffuse.max_element();
+                let kd = if total > 1.0 { m.diffuse / total } else { m.diffuse };
+                surfaces.push(Surface {
+                    normal: normal.normalize(),
+                    kd,
+                    black: crate::color::luminance(kd) <= 0.0,
+                    emission: m.emission,
+                    two_sided_emission: m.two_sided_emission,
+                    emitter_area: 0.0,
+                });
+            };
+            match &object.shape {
+                Shape::Quad(q) => add(q.origin, q.edge_u, q.edge_v, 2.0),
+                Shape::Triangle(t) => add(t.a, t.b - t.a, t.c - t.a, 1.0),
+                Shape::Mesh(range) if !range.smooth && range.count as usize <= MAX_PRIMITIVES => {
+                    for t in range.first..range.first + range.count {
+                        let [a, b, c] = meshes.corners(t);
+                        add(a, b - a, c - a, 1.0);
+                    }
+                }
+                _ => return None,
+            }
+            if planar.len() > MAX_PRIMITIVES {
+                return None;
+            }
+        }
+        let mut emitters = Vec::new();
+        for e in &scene.emitters {
+            let m = &scene.materials[scene.objects[e.object].material];
+            let (origin, edge_u, edge_v, triangle, normal) = match &e.shape {
+                EmitterShape::Parallelogram { origin, u, v, normal } => (*origin, *u, *v, false, *normal),
+                EmitterShape::Triangle([a, b, c]) => (*a, *b - *a, *c - *a, true, (*b - *a).cross(*c - *a).normalize()),
+                _ => return None,
+            };
+            let primitive = first_primitive[e.object];
+            surfaces[primitive as usize].emitter_area = e.area;
+            emitters.push(Emitter { primitive, origin, edge_u, edge_v, triangle, normal, area: e.area, emission: m.emission, two_sided: m.two_sided_emission });
+        }
+        Some(Self { planar, surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
+    }
+
+    /// Calls `sink` with the radiance of each of samples `samples` of pixel
+    /// (x, y), in order, sample `s` taken at film point `place(s)`. A sample
+    /// that is NaN or infinite gives black and is counted as discarded.
+    pub fn pixel(&self, scene: &Scene, x: u32, y: u32, samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(crate::color::Color)) {
+        let (w, h) = (scene.render.width, scene.render.height);
+        let mut first = samples.start;
+        while first < samples.end {
+            let n = ((samples.end - first) as usize).min(LANES);
+            let (mut origin, mut dir) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+            let mut live = [false; LANES];
+            for l in 0..n {
+                let at = place(first + l as u32);
+                let ray = scene.camera.ray(at.0, at.1, w, h);
+                let d = ray.dir.normalize();
+                for a in 0..3 {
+                    origin[a][l] = ray.origin[a];
+                    dir[a][l] = d[a];
+                }
+                live[l] = true;
+            }
+            let mut sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y, first);
+            let l = self.trace(origin, dir, live, &mut sampler, rays);
+            for lane in l.iter().take(n) {
+                let c = Color::from_array(*lane);
+                if c.is_finite() {
+                    sink(c);
+                } else {
+                    rays.discarded += 1;
+                    sink(Color::ZERO);
+                }
+            }
+            first += n as u32;
+        }
+    }
+
+    /// The radiance of each lane's camera ray (`live` lanes only), by the
+    /// AVX2 build where the processor has it.
+    #[allow(unsafe_code)]
+    fn trace(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::simd_in_use() {
+            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") && std::arch::is_x86_feature_detected!("avx512dq") {
+                // SAFETY: the processor has the features `trace_avx512` is compiled for.
+                return unsafe { self.trace_avx512(origin, dir, live, sampler, rays) };
+            }
+            // SAFETY: the processor has the features `trace_avx2` is compiled for.
+            return unsafe { self.trace_avx2(origin, dir, live, sampler, rays) };
+        }
+        self.trace_lanes(origin, dir, live, sampler, rays)
+    }
+
+    /// [`Self::trace_lanes`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn trace_avx2(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
+        self.trace_lanes(origin, dir, live, sampler, rays)
+    }
+
+    /// [`Self::trace_lanes`] compiled for AVX-512: eight `f64` lanes are
+    /// one register, and there are 32 of them.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
+    fn trace_avx512(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
+        self.trace_lanes(origin, dir, live, sampler, rays)
+    }
+
+    /// The bounce loop of [`super::path`] over eight lanes.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn trace_lanes(&self, mut o: Vec3s, mut d: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
+        let get = |v: &Vec3s, l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
+        let set = |v: &mut Vec3s, l: usize, x: Vec3| {
+            v[0][l] = x.x;
+            v[1][l] = x.y;
+            v[2][l] = x.z;
+        };
+        let mut radiance = [[0.0; LANES]; 3];
+        let mut beta = [[1.0; LANES]; 3];
+        let mut alive = live;
+        let mut exclude = [NONE; LANES];
+        let mut prev_point = o;
+        let mut prev_pdf = [0.0; LANES];
+        // Per-lane values of the current vertex.
+        let mut point = [[0.0; LANES]; 3];
+        let mut n = [[0.0; LANES]; 3];
+        let mut kd = [[0.0; LANES]; 3];
+        for depth in 1..=self.max_depth {
+            let count = alive.iter().filter(|&&a| a).count() as u64;
+            if count == 0 {
+                break;
+            }
+            rays.primary += count;
+            let (t, id) = self.nearest(&o, &d, &exclude, &alive);
+            // Gather the surfaces hit; add what they emit toward the path.
+            for l in 0..LANES {
+                alive[l] &= id[l] != NONE;
+                let s = &self.surfaces[if id[l] == NONE { 0 } else { id[l] as usize }];
+                let (ray_o, ray_d) = (get(&o, l), get(&d, l));
+                let p = ray_o + t[l] * ray_d;
+                let wo = -ray_d;
+                let cos_o = s.normal.dot(wo);
+                if alive[l] && s.emission != Color::ZERO && (s.two_sided_emission || cos_o > 0.0) {
+                    let w = if depth == 1 || s.emitter_area == 0.0 {
+                        1.0
+                    } else {
+                        let to = p - get(&prev_point, l);
+                        let cos = s.normal.dot(-to.normalize()).abs();
+                        let pdf = if cos == 0.0 { 0.0 } else { to.length_squared() / (cos * s.emitter_area) };
+                        power_heuristic(prev_pdf[l], pdf)
+                    };
+                    let add = get(&beta, l) * s.emission * w;
+                    let sum = get(&radiance, l) + add;
+                    set(&mut radiance, l, sum);
+                }
+                alive[l] &= !s.black;
+                set(&mut point, l, p);
+                set(&mut n, l, if cos_o < 0.0 { -s.normal } else { s.normal });
+                set(&mut kd, l, s.kd);
+            }
+            if depth == self.max_depth {
+                break;
+            }
+            for e in &self.emitters {
+                let (u0, u1, _u2) = (sampler.next(), sampler.next(), sampler.next());
+                self.next_event(e, &point, &n, &kd, &beta, &id, &alive, [&u0, &u1], &mut radiance, rays);
+            }
+            // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
+            // `Bsdf::sample`, though Lambert is the only lobe).
+            let (_lobe, u1, u2) = (sampler.next(), sampler.next(), sampler.next());
+            for l in 0..LANES {
+                let nl = get(&n, l);
+                let wi = Frame::new(nl).to_world(cosine_hemisphere(u1[l], u2[l]));
+                let cos = nl.dot(wi);
+                let pdf = if cos > 0.0 { cos * FRAC_1_PI } else { 0.0 };
+                let weight = get(&kd, l) * FRAC_1_PI * cos / pdf;
+                alive[l] &= pdf > 0.0 && weight != Color::ZERO;
+                let b = get(&beta, l) * weight;
+                set(&mut beta, l, b);
+                set(&mut d, l, wi);
+                prev_pdf[l] = pdf;
+            }
+            // Russian roulette: end dim paths, reweighting the survivors.
+            if depth >= self.rr_depth {
+                let u = sampler.next();
+                for l in 0..LANES {
+                    let b = get(&beta, l);
+                    let q = (1.0 - b.max_element()).max(0.05);
+                    alive[l] &= u[l] >= q;
+                    set(&mut beta, l, b / (1.0 - q));
+                }
+            }
+            o = point;
+            prev_point = point;
+            exclude = id;
+        }
+        std::array::from_fn(|l| [radiance[0][l], radiance[1][l], radiance[2][l]])
+    }
+
+    /// The nearest surface along each `alive` lane's ray (`NONE` where
+    /// there is none or the lane is dead), ignoring primitive `exclude`.
+    /// The distances are kept as fractions (the nearest compared by cross
+    /// multiplication), so the loop over primitives divides nothing.
+    #[inline(always)]
+    fn nearest(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> (Lanes, Ids) {
+        let mut num: Lanes = std::array::from_fn(|l| if alive[l] { f64::INFINITY } else { -1.0 });
+        let mut den = [1.0; LANES];
+        let mut id = [NONE; LANES];
+        for (k, p) in self.planar.iter().enumerate() {
+            let k = k as u64;
+            for l in 0..LANES {
+                let (t_num, t_den, inside) = p.hit(o, d, l);
+                let hit = inside & (t_num * den[l] < num[l] * t_den) & (exclude[l] != k);
+                num[l] = if hit { t_num } else { num[l] };
+                den[l] = if hit { t_den } else { den[l] };
+                id[l] = if hit { k } else { id[l] };
+            }
+        }
+        (std::array::from_fn(|l| num[l] / den[l]), id)
+    }
+
+    /// Next-event estimation from each lane's vertex to emitter `e`, at
+    /// the uniform numbers `u`: adds `beta · f · Le · cos / pdf` with the
+    /// power heuristic against BSDF sampling where the shadow ray is clear.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn next_event(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
+        let mut wi = [[0.0; LANES]; 3];
+        let mut dist = [0.0; LANES];
+        let mut add = [[0.0; LANES]; 3];
+        let mut valid = [false; LANES];
+        for l in 0..LANES {
+            let p = Vec3::new(point[0][l], point[1][l], point[2][l]);
+            let nl = Vec3::new(n[0][l], n[1][l], n[2][l]);
+            let (a, b) = if e.triangle {
+                // Uniform on the triangle (as `AreaLight::sample` draws it).
+                let s = u[0][l].sqrt();
+                (u[1][l] * s, s - u[1][l] * s)
+            } else {
+                (u[0][l], u[1][l])
+            };
+            let q = e.origin + e.edge_u * a + e.edge_v * b;
+            let to = q - p;
+            let dist2 = to.length_squared();
+            let length = to.length();
+            let dir = to / length;
+            let cos_light = e.normal.dot(-dir);
+            let pdf = dist2 / (cos_light.abs() * e.area);
+            let cos = nl.dot(dir);
+            valid[l] = alive[l] & (cos_light != 0.0) & (dist2 > 0.0) & (cos > 0.0) & (e.two_sided | (cos_light > 0.0));
+            let f = Vec3::new(kd[0][l], kd[1][l], kd[2][l]) * FRAC_1_PI;
+            let c = f * e.emission * (cos / pdf) * power_heuristic(pdf, cos * FRAC_1_PI) * Vec3::new(beta[0][l], beta[1][l], beta[2][l]);
+            for a in 0..3 {
+                wi[a][l] = dir[a];
+                add[a][l] = c[a];
+            }
+            dist[l] = if valid[l] { length } else { -1.0 };
+        }
+        rays.shadow += valid.iter().filter(|&&v| v).count() as u64;
+        // A blocked lane's distance becomes −1, so nothing further blocks it
+        // (and the flag stays in the `f64` lanes).
+        for (k, p) in self.planar.iter().enumerate() {
+            let k = k as u64;
+            if k == e.primitive {
+                continue;
+            }
+            for l in 0..LANES {
+                let (t_num, t_den, inside) = p.hit(point, &wi, l);
+                let blocked = inside & (t_num < dist[l] * t_den) & (id[l] != k);
+                dist[l] = if blocked { -1.0 } else { dist[l] };
+            }
+        }
+        for l in 0..LANES {
+            let clear = dist[l] > 0.0;
+            for a in 0..3 {
+                radiance[a][l] += if clear { add[a][l] } else { 0.0 };
+            }
+        }
+    }
+}
+
+impl Planar {
+    /// Lane `l`'s ray against the primitive: the distance to its plane as a
+    /// fraction `t_num / t_den` with `t_den ≥ 0`, and whether the ray meets
+    /// the primitive at a positive distance. The point's coordinates
+    /// `(a, b)` in the edge basis are tested scaled by `t_den`, so nothing
+    /// is divided.
+    #[inline(always)]
+    fn hit(&self, o: &Vec3s, d: &Vec3s, l: usize) -> (f64, f64, bool) {
+        let (ro, rd) = (Vec3::new(o[0][l], o[1][l], o[2][l]), Vec3::new(d[0][l], d[1][l], d[2][l]));
+        let den = self.normal.dot(rd);
+        let sign = 1f64.copysign(den);
+        let (t_num, t_den) = ((self.origin - ro).dot(self.normal) * sign, den.abs());
+        // (ro + t·rd − origin)·dual, times t_den.
+        let rel = ro - self.origin;
+        let a = rel.dot(self.dual_u) * t_den + t_num * rd.dot(self.dual_u);
+        let b = rel.dot(self.dual_v) * t_den + t_num * rd.dot(self.dual_v);
+        (t_num, t_den, (t_num > 0.0) & (a >= 0.0) & (b >= 0.0) & (a <= t_den) & (b <= t_den) & (a + b <= self.limit * t_den))
+    }
+}

@@ -1,0 +1,121 @@
+//! The packet tracer (`integrators::packet`) against the path integrator it
+//! stands in for: which scenes it takes, and that it computes the same
+//! estimator — lane `l` of a packet takes the numbers sample `first + l`
+//! takes in `integrators::path`, so the two images agree sample for sample
+//! up to rounding.
+
+mod common;
+
+use luxel::integrators::RayCount;
+use luxel::render::{packets_for, render_pixel};
+use luxel::scene::Scene;
+
+fn cornell_toml() -> String {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
+    std::fs::read_to_string(path).unwrap()
+}
+
+fn cornell(width: u32, spp: u32) -> Scene {
+    let mut scene = common::scene(&cornell_toml());
+    scene.render.width = width;
+    scene.render.height = width;
+    scene.render.spp = spp;
+    scene
+}
+
+/// Every pixel by the packets (`packets`) or one sample at a time.
+fn image(scene: &Scene, packets: bool) -> (Vec<[f64; 3]>, RayCount) {
+    let p = if packets { packets_for(scene) } else { None };
+    assert_eq!(p.is_some(), packets, "the packets must take this scene");
+    let mut rays = RayCount::default();
+    let mut px = Vec::new();
+    for y in 0..scene.render.height {
+        for x in 0..scene.render.width {
+            px.push(render_pixel(scene, p.as_ref(), x, y, &mut rays).to_array());
+        }
+    }
+    (px, rays)
+}
+
+/// The packets and the scalar integrator on one scene: the channel means
+/// agree to 0.2 %, and all but a few pixels (paths that part ways where
+/// rounding decides, at an edge or a roulette threshold) to [`TOLERANCE`].
+/// Relative: `integrators::path` starts each ray 1e-7·(1 + |p|) off the
+/// surface it leaves, which moves its values by about that much.
+const TOLERANCE: f64 = 1e-6;
+
+fn assert_agree(scene: &Scene) {
+    let ((a, ra), (b, rb)) = (image(scene, true), image(scene, false));
+    for c in 0..3 {
+        let (ma, mb) = (a.iter().map(|p| p[c]).sum::<f64>(), b.iter().map(|p| p[c]).sum::<f64>());
+        assert!((ma - mb).abs() <= 2e-3 * mb.abs().max(1e-9), "channel {c}: packets {ma}, scalar {mb}");
+    }
+    let differ = a.iter().zip(&b).filter(|(p, q)| (0..3).any(|c| (p[c] - q[c]).abs() > TOLERANCE * (1.0 + q[c].abs()))).count();
+    assert!(differ * 50 <= a.len(), "{differ} of {} pixels differ", a.len());
+    // The same rays, give or take the parted paths.
+    let (ta, tb) = (ra.total() as f64, rb.total() as f64);
+    assert!((ta - tb).abs() <= 2e-3 * tb, "rays: packets {ra:?}, scalar {rb:?}");
+    assert_eq!((ra.discarded, rb.discarded), (0, 0));
+}
+
+#[test]
+fn packets_trace_the_cornell_box_as_the_path_integrator_does() {
+    // 11 samples per pixel: one full packet and one of three lanes.
+    assert_agree(&cornell(40, 11));
+}
+
+#[test]
+fn packets_trace_triangles_and_triangle_lights_as_the_path_integrator_does() {
+    // The ceiling light as two triangles, and a triangle and a flat-shaded
+    // two-triangle mesh in the room.
+    let toml = cornell_toml().replacen(
+        "[[objects]]\nname = \"light\"\ntype = \"quad\"\norigin = [-0.23, 0.99, -0.18]\nedge_u = [0.46, 0.0, 0.0]\nedge_v = [0.0, 0.0, 0.38]\nmaterial = \"light\"",
+        "[[objects]]\ntype = \"triangle\"\na = [-0.23, 0.99, -0.18]\nb = [0.23, 0.99, -0.18]\nc = [0.23, 0.99, 0.2]\nmaterial = \"light\"\n\
+         [[objects]]\ntype = \"triangle\"\na = [-0.23, 0.99, -0.18]\nb = [0.23, 0.99, 0.2]\nc = [-0.23, 0.99, 0.2]\nmaterial = \"light\"\n\
+         [[objects]]\ntype = \"triangle\"\na = [-0.9, -0.2, -0.9]\nb = [-0.3, -0.2, -0.9]\nc = [-0.6, 0.4, -0.7]\nmaterial = \"red\"",
+        1,
+    );
+    assert!(toml.contains("type = \"triangle\""), "the light's block in scenes/cornell-box.toml changed");
+    let mut scene = common::scene(&toml);
+    scene.render.width = 32;
+    scene.render.height = 32;
+    scene.render.spp = 8;
+    assert_eq!(scene.emitters.len(), 2);
+    assert_agree(&scene);
+}
+
+#[test]
+fn packets_take_only_the_scenes_they_cover() {
+    assert!(packets_for(&cornell(8, 1)).is_some());
+    let with = |extra: &str| {
+        let mut s = common::scene(&(cornell_toml() + extra));
+        s.render.width = 8;
+        s.render.height = 8;
+        s
+    };
+    let not_covered = [
+        ("a sphere", "[[objects]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 0.1\nmaterial = \"white\"\n"),
+        ("a point light", "[[lights]]\ntype = \"point\"\nposition = [0, 0.5, 0]\nintensity = 1\n"),
+        ("a glossy material", "[materials.shiny]\ndiffuse = 0.5\nspecular = 0.3\n[[objects]]\ntype = \"quad\"\norigin = [0, 0, 0]\nedge_u = [0.1, 0, 0]\nedge_v = [0, 0.1, 0]\nmaterial = \"shiny\"\n"),
+        ("a mirror", "[materials.glass]\ndiffuse = 0\nspecular = 0\nreflectivity = 0.9\n[[objects]]\ntype = \"quad\"\norigin = [0, 0, 0]\nedge_u = [0.1, 0, 0]\nedge_v = [0, 0.1, 0]\nmaterial = \"glass\"\n"),
+    ];
+    for (what, extra) in not_covered {
+        assert!(packets_for(&with(extra)).is_none(), "with {what}");
+    }
+    let mut lit = cornell(8, 1);
+    lit.render.background = luxel::color::Color::splat(0.1);
+    assert!(packets_for(&lit).is_none(), "with an environment");
+    let mut whitted = cornell(8, 1);
+    whitted.render.integrator = luxel::scene::IntegratorKind::Whitted;
+    assert!(packets_for(&whitted).is_none(), "under another integrator");
+}
+
+#[test]
+fn the_portable_build_traces_what_the_simd_build_does() {
+    let scene = cornell(24, 8);
+    let simd = image(&scene, true).0;
+    luxel::simd::use_portable_code(true);
+    let portable = image(&scene, true).0;
+    luxel::simd::use_portable_code(false);
+    assert_eq!(simd, portable);
+}
