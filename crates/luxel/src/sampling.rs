@@ -301,9 +301,7 @@ fn unit(x: u32) -> f64 {
     (f64::from(x) * (1.0 / 4_294_967_296.0)).min(ONE_MINUS_EPSILON)
 }
 
-/// The second Sobol dimension of index `i` (as a 32-bit fraction): the
-/// generator matrix applied byte by byte through four 256-entry tables
-/// (the map is linear over GF(2)).
+/// The second Sobol dimension of index `i` (as a 32-bit fraction).
 #[inline]
 #[must_use]
 pub fn sobol_dim1(i: u32) -> u32 {
@@ -311,42 +309,22 @@ pub fn sobol_dim1(i: u32) -> u32 {
 }
 
 /// [`sobol_dim1`] with its bits reversed (what Owen scrambling works on).
+/// The generator matrix of the second dimension is Pascal's triangle mod 2:
+/// index bit k adds output bit j (counted from the binary point) where
+/// C(k, j) is odd, that is (Lucas) where the bits of j are a subset of
+/// those of k. So output bit j is the parity of the index bits at the
+/// supersets of j — the superset (zeta) transform over the five bits of a
+/// bit position, one shift-mask-xor step per bit, with no table, so it
+/// vectorises in lanes.
 #[inline]
-fn sobol_dim1_reversed(i: u32) -> u32 {
-    let t = &SOBOL_DIM1_REVERSED;
-    t[0][(i & 255) as usize] ^ t[1][(i >> 8 & 255) as usize] ^ t[2][(i >> 16 & 255) as usize] ^ t[3][(i >> 24) as usize]
+fn sobol_dim1_reversed(mut x: u32) -> u32 {
+    x ^= (x >> 1) & 0x5555_5555;
+    x ^= (x >> 2) & 0x3333_3333;
+    x ^= (x >> 4) & 0x0f0f_0f0f;
+    x ^= (x >> 8) & 0x00ff_00ff;
+    x ^= (x >> 16) & 0x0000_ffff;
+    x
 }
-
-/// The tables of [`sobol_dim1_reversed`], built at compile time: entry `b`
-/// of table `k` is the generator columns of byte `k`'s set bits, XORed and
-/// bit-reversed.
-static SOBOL_DIM1_REVERSED: [[u32; 256]; 4] = {
-    let mut v = [0u32; 32];
-    v[0] = 1 << 31;
-    let mut k = 1;
-    while k < 32 {
-        v[k] = v[k - 1] ^ (v[k - 1] >> 1);
-        k += 1;
-    }
-    let mut t = [[0u32; 256]; 4];
-    let mut byte = 0;
-    while byte < 4 {
-        let mut b = 0;
-        while b < 256 {
-            let (mut acc, mut bit) = (0u32, 0);
-            while bit < 8 {
-                if b >> bit & 1 == 1 {
-                    acc ^= v[byte * 8 + bit];
-                }
-                bit += 1;
-            }
-            t[byte][b] = acc.reverse_bits();
-            b += 1;
-        }
-        byte += 1;
-    }
-    t
-};
 
 /// Laine and Karras' hash, as refined by Burley: an Owen scramble of the
 /// bits of `x` from the top (applied to the reversed bits).
@@ -474,7 +452,7 @@ mod tests {
     }
 
     #[test]
-    fn sobol_table_equals_the_bit_loop() {
+    fn sobol_dim1_equals_the_bit_loop() {
         let slow = |mut i: u32| {
             let (mut r, mut v) = (0u32, 1u32 << 31);
             while i != 0 {
@@ -487,6 +465,11 @@ mod tests {
             r
         };
         for i in [0u32, 1, 2, 3, 255, 256, 12345, 0xdead_beef, u32::MAX] {
+            assert_eq!(sobol_dim1(i), slow(i), "{i}");
+        }
+        let mut rng = Rng::for_sample(1, 2, 3, 4);
+        for _ in 0..10_000 {
+            let i = (rng.next_f64() * 4_294_967_296.0) as u32;
             assert_eq!(sobol_dim1(i), slow(i), "{i}");
         }
     }

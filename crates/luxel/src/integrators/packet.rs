@@ -100,6 +100,10 @@ struct Emitter {
 #[derive(Clone, Debug)]
 pub struct PacketScene {
     planar: Vec<Planar>,
+    /// The primitives that can block a shadow ray, with their indices:
+    /// all but those whose plane has the whole scene on one side (the walls
+    /// of a room), which no segment between two points of the scene crosses.
+    occluders: Vec<(u64, Planar)>,
     surfaces: Vec<Surface>,
     emitters: Vec<Emitter>,
     max_depth: u32,
@@ -117,6 +121,7 @@ impl PacketScene {
         let meshes = scene.meshes();
         let mut planar = Vec::new();
         let mut surfaces = Vec::new();
+        let mut corners = Vec::new();
         let mut first_primitive = Vec::with_capacity(scene.objects.len());
         for object in &scene.objects {
             first_primitive.push(planar.len() as u64);
@@ -131,6 +136,10 @@ impl PacketScene {
                 return None;
             }
             let mut add = |origin: Vec3, edge_u: Vec3, edge_v: Vec3, limit: f64| {
+                corners.extend([origin, origin + edge_u, origin + edge_v]);
+                if limit > 1.0 {
+                    corners.push(origin + edge_u + edge_v);
+                }
                 let (normal, dual_u, dual_v) = Quad::new(origin, edge_u, edge_v).basis();
                 planar.push(Planar { origin, normal, dual_u, dual_v, limit });
                 let total = m.diffuse.max_element();
@@ -171,7 +180,22 @@ impl PacketScene {
             surfaces[primitive as usize].emitter_area = e.area;
             emitters.push(Emitter { primitive, origin, edge_u, edge_v, triangle, normal, area: e.area, emission: m.emission, two_sided: m.two_sided_emission });
         }
-        Some(Self { planar, surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
+        // A corner within 1e-9 of the scene's size of a plane counts as on
+        // it: a segment that crosses the plane by less than that is grazing
+        // it (the scalar integrator's ray offsets are 100 times larger).
+        let scale = corners.iter().fold(1.0f64, |m, c| m.max(c.abs().max_element()));
+        let occluders = planar
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| {
+                let unit = p.normal.normalize();
+                let side = |c: &Vec3| unit.dot(*c - p.origin);
+                let bounding = corners.iter().all(|c| side(c) >= -1e-9 * scale) || corners.iter().all(|c| side(c) <= 1e-9 * scale);
+                !bounding
+            })
+            .map(|(k, p)| (k as u64, *p))
+            .collect();
+        Some(Self { planar, occluders, surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
     }
 
     /// Calls `sink` with the radiance of each of samples `samples` of pixel
@@ -215,7 +239,7 @@ impl PacketScene {
     fn trace(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::simd_in_use() {
-            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") && std::arch::is_x86_feature_detected!("avx512dq") {
+            if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512bw") {
                 // SAFETY: the processor has the features `trace_avx512` is compiled for.
                 return unsafe { self.trace_avx512(origin, dir, live, sampler, rays) };
             }
@@ -235,7 +259,7 @@ impl PacketScene {
     /// [`Self::trace_lanes`] compiled for AVX-512: eight `f64` lanes are
     /// one register, and there are 32 of them.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
     fn trace_avx512(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
         self.trace_lanes(origin, dir, live, sampler, rays)
     }
@@ -308,9 +332,9 @@ impl PacketScene {
                 let wi = Frame::new(nl).to_world(cosine_hemisphere(u1[l], u2[l]));
                 let cos = nl.dot(wi);
                 let pdf = if cos > 0.0 { cos * FRAC_1_PI } else { 0.0 };
-                let weight = get(&kd, l) * FRAC_1_PI * cos / pdf;
-                alive[l] &= pdf > 0.0 && weight != Color::ZERO;
-                let b = get(&beta, l) * weight;
+                // f cos / pdf = (kd / π) cos / (cos / π) = kd.
+                alive[l] &= pdf > 0.0;
+                let b = get(&beta, l) * get(&kd, l);
                 set(&mut beta, l, b);
                 set(&mut d, l, wi);
                 prev_pdf[l] = pdf;
@@ -375,27 +399,30 @@ impl PacketScene {
                 (u[0][l], u[1][l])
             };
             let q = e.origin + e.edge_u * a + e.edge_v * b;
+            // The shadow ray runs along `to` itself, to t = 1. With
+            // d² = |to|², c = n·to and c_e = |n_e·to|, the light's density
+            // (by area, in solid angle) is d³ / (c_e A), the BSDF's
+            // c / (π d), and f · Le · cos / pdf · (power heuristic) is
+            // f · Le · c c_e A d⁴ / (d⁸ + (c c_e A / π)²): one division, no root.
             let to = q - p;
-            let dist2 = to.length_squared();
-            let length = to.length();
-            let dir = to / length;
-            let cos_light = e.normal.dot(-dir);
-            let pdf = dist2 / (cos_light.abs() * e.area);
-            let cos = nl.dot(dir);
-            valid[l] = alive[l] & (cos_light != 0.0) & (dist2 > 0.0) & (cos > 0.0) & (e.two_sided | (cos_light > 0.0));
-            let f = Vec3::new(kd[0][l], kd[1][l], kd[2][l]) * FRAC_1_PI;
-            let c = f * e.emission * (cos / pdf) * power_heuristic(pdf, cos * FRAC_1_PI) * Vec3::new(beta[0][l], beta[1][l], beta[2][l]);
+            let d2 = to.length_squared();
+            let c = nl.dot(to);
+            let facing = e.normal.dot(to);
+            let g = c * facing.abs() * e.area;
+            let d8 = (d2 * d2) * (d2 * d2);
+            let weight = g * (d2 * d2) / (d8 + (g * FRAC_1_PI) * (g * FRAC_1_PI));
+            valid[l] = alive[l] & (facing != 0.0) & (d2 > 0.0) & (c > 0.0) & (e.two_sided | (facing < 0.0));
+            let contribution = Vec3::new(kd[0][l], kd[1][l], kd[2][l]) * FRAC_1_PI * e.emission * weight * Vec3::new(beta[0][l], beta[1][l], beta[2][l]);
             for a in 0..3 {
-                wi[a][l] = dir[a];
-                add[a][l] = c[a];
+                wi[a][l] = to[a];
+                add[a][l] = contribution[a];
             }
-            dist[l] = if valid[l] { length } else { -1.0 };
+            dist[l] = if valid[l] { 1.0 } else { -1.0 };
         }
         rays.shadow += valid.iter().filter(|&&v| v).count() as u64;
         // A blocked lane's distance becomes −1, so nothing further blocks it
         // (and the flag stays in the `f64` lanes).
-        for (k, p) in self.planar.iter().enumerate() {
-            let k = k as u64;
+        for &(k, ref p) in &self.occluders {
             if k == e.primitive {
                 continue;
             }
