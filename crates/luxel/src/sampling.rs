@@ -196,79 +196,71 @@ fn pair_seed(seed: u32, pair: u32) -> u32 {
     (mix64(u64::from(seed) << 32 | u64::from(pair)) >> 16) as u32
 }
 
-/// [`Sampler`] for `N` successive samples of one pixel at once (the
-/// packets of [`crate::integrators::packet`]): lane `l` gives exactly the
-/// numbers `Sampler::new(kind, seed, x, y, first + l)` would, and every lane
-/// takes its next dimension together, so the Sobol pairs are computed in
-/// lanes (one pair scramble for all of them).
-#[derive(Clone, Debug)]
-pub struct LaneSampler<const N: usize> {
-    lanes: LaneKind<N>,
-    /// The first dimension not yet computed.
-    dim: u32,
-    /// The numbers of the last [`AHEAD`] dimensions computed, and how many
-    /// of them are taken.
-    ahead: [[f64; N]; AHEAD],
-    taken: usize,
+/// [`Sampler`] for many samples of one pixel at once, in lanes (the
+/// wavefronts of [`crate::integrators::packet`]): each sample is named by a
+/// [`LaneSampler::key`], and [`LaneSampler::fill`] gives any run of
+/// dimensions of eight (or `N`) samples together — exactly the numbers
+/// `Sampler::new(kind, seed, x, y, s)` would give them in turn. Random
+/// access to the dimensions is what lets paths at the same depth be packed
+/// into lanes whatever samples they belong to.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneSampler {
+    kind: SamplerKind,
+    /// The pixel's Sobol seed.
+    seed: u32,
 }
 
-/// Dimensions a [`LaneSampler`] computes at a time: one pair (more at
-/// a time measured no faster).
-const AHEAD: usize = 2;
-
-#[derive(Clone, Debug)]
-enum LaneKind<const N: usize> {
-    Sobol { index_reversed: [u32; N], seed: u32 },
-    Independent([Rng; N]),
-}
-
-impl<const N: usize> LaneSampler<N> {
-    /// The samplers of samples `first .. first + N` of pixel (x, y).
+impl LaneSampler {
+    /// The sampler of pixel (x, y) under `seed`.
     #[must_use]
-    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, first: u32) -> Self {
-        let sample = |l: usize| first.wrapping_add(l as u32);
-        let lanes = match kind {
-            SamplerKind::Sobol => LaneKind::Sobol {
-                index_reversed: std::array::from_fn(|l| sample(l).reverse_bits()),
-                seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y),
-            },
-            SamplerKind::Independent => LaneKind::Independent(std::array::from_fn(|l| Rng::for_sample(seed, x, y, sample(l)))),
-        };
-        Self { lanes, dim: 0, ahead: [[0.0; N]; AHEAD], taken: AHEAD }
+    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32) -> Self {
+        Self { kind, seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y) }
     }
 
-    /// The next number of every lane, in [0, 1).
-    #[inline(always)]
-    pub fn next(&mut self) -> [f64; N] {
-        if self.taken == AHEAD {
-            self.refill();
+    /// The key of sample `s` of pixel (x, y) under `seed` (the same pixel
+    /// and seed as [`LaneSampler::new`]): its reversed index for Sobol, its
+    /// generator's start for independent numbers.
+    #[must_use]
+    pub fn key(&self, seed: u64, x: u32, y: u32, s: u32) -> u64 {
+        match self.kind {
+            SamplerKind::Sobol => u64::from(s.reverse_bits()),
+            SamplerKind::Independent => Rng::for_sample(seed, x, y, s).0,
         }
-        self.taken += 1;
-        self.ahead[self.taken - 1]
     }
 
-    /// Computes the next [`AHEAD`] dimensions.
+    /// Dimensions `first ..` of the samples with keys `keys`, one array of
+    /// lanes per dimension, as many as `out` holds.
     #[inline(always)]
-    fn refill(&mut self) {
-        match &mut self.lanes {
-            LaneKind::Independent(r) => {
-                for d in 0..AHEAD {
-                    self.ahead[d] = std::array::from_fn(|l| r[l].next_f64());
+    pub fn fill<const N: usize>(&self, first: u32, keys: &[u64; N], out: &mut [[f64; N]]) {
+        match self.kind {
+            SamplerKind::Independent => {
+                // SplitMix64 adds its constant before each number: number k
+                // (from 0) of a generator that starts at z is mix64(z + (k+1)·γ).
+                for (j, o) in out.iter_mut().enumerate() {
+                    let step = 0x9e37_79b9_7f4a_7c15u64.wrapping_mul(u64::from(first) + j as u64 + 1);
+                    for l in 0..N {
+                        o[l] = Rng(keys[l].wrapping_add(step).wrapping_sub(0x9e37_79b9_7f4a_7c15)).next_f64();
+                    }
                 }
             }
-            LaneKind::Sobol { index_reversed, seed } => {
-                let seeds: [u32; AHEAD / 2] = std::array::from_fn(|p| pair_seed(*seed, self.dim / 2 + p as u32));
-                for (p, &s) in seeds.iter().enumerate() {
+            SamplerKind::Sobol => {
+                let end = first + out.len() as u32;
+                for pair in first / 2..end.div_ceil(2) {
+                    let s = pair_seed(self.seed, pair);
+                    let (mut a, mut b) = ([0.0; N], [0.0; N]);
                     for l in 0..N {
-                        let (x, y) = sobol_pair_bits(index_reversed[l], s);
-                        self.ahead[2 * p][l] = unit(x);
-                        self.ahead[2 * p + 1][l] = unit(y);
+                        let (x, y) = sobol_pair_bits(keys[l] as u32, s);
+                        a[l] = unit(x);
+                        b[l] = unit(y);
+                    }
+                    for (dim, v) in [(2 * pair, a), (2 * pair + 1, b)] {
+                        if (first..end).contains(&dim) {
+                            out[(dim - first) as usize] = v;
+                        }
                     }
                 }
             }
         }
-        self.dim += AHEAD as u32;
-        self.taken = 0;
     }
 }
 
@@ -449,6 +441,24 @@ mod tests {
             cells[(y * 4.0) as usize * 4 + (x * 4.0) as usize] += 1;
         }
         assert!(cells.iter().all(|&c| c == 1), "{cells:?}");
+    }
+
+    #[test]
+    fn lane_samplers_give_each_sample_its_own_numbers() {
+        for kind in [SamplerKind::Sobol, SamplerKind::Independent] {
+            let lanes = LaneSampler::new(kind, 42, 7, 9);
+            let keys: [u64; 4] = std::array::from_fn(|l| lanes.key(42, 7, 9, 3 + 5 * l as u32));
+            let mut scalar: Vec<Sampler> = (0..4).map(|l| Sampler::new(kind, 42, 7, 9, 3 + 5 * l)).collect();
+            let want: Vec<[f64; 4]> = (0..13).map(|_| std::array::from_fn(|l| scalar[l].next_f64())).collect();
+            // Every run of dimensions, from an even or an odd start.
+            for first in 0..13u32 {
+                for len in 1..=(13 - first) as usize {
+                    let mut got = vec![[0.0; 4]; len];
+                    lanes.fill(first, &keys, &mut got);
+                    assert_eq!(got[..], want[first as usize..first as usize + len], "{kind:?} from {first}, {len}");
+                }
+            }
+        }
     }
 
     #[test]

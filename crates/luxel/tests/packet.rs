@@ -60,8 +60,10 @@ fn assert_agree(scene: &Scene) {
 
 #[test]
 fn packets_trace_the_cornell_box_as_the_path_integrator_does() {
-    // 11 samples per pixel: one full packet and one of three lanes.
+    // 11 samples per pixel: one full packet and one of three lanes; 70:
+    // a full wavefront of 64 paths and one of 6.
     assert_agree(&cornell(40, 11));
+    assert_agree(&cornell(12, 70));
 }
 
 #[test]

@@ -38,6 +38,13 @@ use std::ops::Range;
 
 /// Paths per packet.
 pub const LANES: usize = 8;
+/// The most paths in a wavefront (the samples of one pixel traced together).
+const WAVE: usize = 64;
+/// The most numbers a bounce draws: three per emitter, three for the BSDF
+/// sample, one for Russian roulette ([`PacketScene::new`] limits the emitters).
+const MAX_NUMBERS: usize = 3 * MAX_EMITTERS + 4;
+/// The most emitters a scene may have to be traced in packets.
+pub const MAX_EMITTERS: usize = 8;
 /// The most primitives a scene may have to be traced in packets.
 pub const MAX_PRIMITIVES: usize = 64;
 /// No primitive.
@@ -93,6 +100,114 @@ struct Emitter {
     area: f64,
     emission: Color,
     two_sided: bool,
+}
+
+/// The states of a wavefront of paths, one entry per sample.
+#[derive(Clone, Copy, Debug)]
+struct Paths {
+    o: [[f64; WAVE]; 3],
+    d: [[f64; WAVE]; 3],
+    beta: [[f64; WAVE]; 3],
+    radiance: [[f64; WAVE]; 3],
+    prev_point: [[f64; WAVE]; 3],
+    prev_pdf: [f64; WAVE],
+    exclude: [u64; WAVE],
+    key: [u64; WAVE],
+}
+
+impl Default for Paths {
+    fn default() -> Self {
+        Self {
+            o: [[0.0; WAVE]; 3],
+            d: [[0.0; WAVE]; 3],
+            beta: [[0.0; WAVE]; 3],
+            radiance: [[0.0; WAVE]; 3],
+            prev_point: [[0.0; WAVE]; 3],
+            prev_pdf: [0.0; WAVE],
+            exclude: [NONE; WAVE],
+            key: [0; WAVE],
+        }
+    }
+}
+
+impl Paths {
+    /// Path `i` leaves the camera at `o` along the unit `d`; `key` names its sample.
+    fn start(&mut self, i: usize, o: Vec3, d: Vec3, key: u64) {
+        for a in 0..3 {
+            self.o[a][i] = o[a];
+            self.d[a][i] = d[a];
+            self.beta[a][i] = 1.0;
+            self.radiance[a][i] = 0.0;
+            self.prev_point[a][i] = o[a];
+        }
+        self.prev_pdf[i] = 0.0;
+        self.exclude[i] = NONE;
+        self.key[i] = key;
+    }
+}
+
+/// Eight paths of a wavefront in lanes (fewer at its end: the rest are dead).
+#[derive(Clone, Copy, Debug)]
+struct Packet {
+    o: Vec3s,
+    d: Vec3s,
+    beta: Vec3s,
+    radiance: Vec3s,
+    prev_point: Vec3s,
+    prev_pdf: Lanes,
+    exclude: Ids,
+    key: [u64; LANES],
+    alive: Mask,
+}
+
+impl Packet {
+    /// Paths `lanes` (at most [`LANES`]) of `paths`.
+    #[inline(always)]
+    fn gather(paths: &Paths, lanes: &[u8]) -> Self {
+        let mut p = Packet {
+            o: [[0.0; LANES]; 3],
+            d: [[1.0; LANES]; 3],
+            beta: [[0.0; LANES]; 3],
+            radiance: [[0.0; LANES]; 3],
+            prev_point: [[0.0; LANES]; 3],
+            prev_pdf: [0.0; LANES],
+            exclude: [NONE; LANES],
+            key: [0; LANES],
+            alive: [false; LANES],
+        };
+        for (l, &i) in lanes.iter().enumerate() {
+            let i = i as usize;
+            for a in 0..3 {
+                p.o[a][l] = paths.o[a][i];
+                p.d[a][l] = paths.d[a][i];
+                p.beta[a][l] = paths.beta[a][i];
+                p.radiance[a][l] = paths.radiance[a][i];
+                p.prev_point[a][l] = paths.prev_point[a][i];
+            }
+            p.prev_pdf[l] = paths.prev_pdf[i];
+            p.exclude[l] = paths.exclude[i];
+            p.key[l] = paths.key[i];
+            p.alive[l] = true;
+        }
+        p
+    }
+
+    /// Puts the packet's paths back where [`Packet::gather`] took them.
+    #[inline(always)]
+    fn scatter(&self, paths: &mut Paths, lanes: &[u8]) {
+        for (l, &i) in lanes.iter().enumerate() {
+            let i = i as usize;
+            for a in 0..3 {
+                paths.o[a][i] = self.o[a][l];
+                paths.d[a][i] = self.d[a][l];
+                paths.beta[a][i] = self.beta[a][l];
+                paths.radiance[a][i] = self.radiance[a][l];
+                paths.prev_point[a][i] = self.prev_point[a][l];
+            }
+            paths.prev_pdf[i] = self.prev_pdf[l];
+            paths.exclude[i] = self.exclude[l];
+        }
+    }
 }
 
 /// A scene as the packet tracer holds it (built per render: it copies the
@@ -168,6 +283,9 @@ impl PacketScene {
                 return None;
             }
         }
+        if scene.emitters.len() > MAX_EMITTERS {
+            return None;
+        }
         let mut emitters = Vec::new();
         for e in &scene.emitters {
             let m = &scene.materials[scene.objects[e.object].material];
@@ -203,25 +321,20 @@ impl PacketScene {
     /// that is NaN or infinite gives black and is counted as discarded.
     pub fn pixel(&self, scene: &Scene, x: u32, y: u32, samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(crate::color::Color)) {
         let (w, h) = (scene.render.width, scene.render.height);
+        let sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y);
+        let mut paths = Paths::default();
         let mut first = samples.start;
         while first < samples.end {
-            let n = ((samples.end - first) as usize).min(LANES);
-            let (mut origin, mut dir) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
-            let mut live = [false; LANES];
-            for l in 0..n {
-                let at = place(first + l as u32);
+            let n = ((samples.end - first) as usize).min(WAVE);
+            for i in 0..n {
+                let s = first + i as u32;
+                let at = place(s);
                 let ray = scene.camera.ray(at.0, at.1, w, h);
-                let d = ray.dir.normalize();
-                for a in 0..3 {
-                    origin[a][l] = ray.origin[a];
-                    dir[a][l] = d[a];
-                }
-                live[l] = true;
+                paths.start(i, ray.origin, ray.dir.normalize(), sampler.key(scene.render.seed, x, y, s));
             }
-            let mut sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y, first);
-            let l = self.trace(origin, dir, live, &mut sampler, rays);
-            for lane in l.iter().take(n) {
-                let c = Color::from_array(*lane);
+            self.trace(&mut paths, n, &sampler, rays);
+            for i in 0..n {
+                let c = Vec3::new(paths.radiance[0][i], paths.radiance[1][i], paths.radiance[2][i]);
                 if c.is_finite() {
                     sink(c);
                 } else {
@@ -233,127 +346,152 @@ impl PacketScene {
         }
     }
 
-    /// The radiance of each lane's camera ray (`live` lanes only), by the
-    /// AVX2 build where the processor has it.
+    /// Traces the first `n` paths, by the AVX2 or AVX-512 build where the
+    /// processor has it.
     #[allow(unsafe_code)]
-    fn trace(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
+    fn trace(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::simd_in_use() {
             if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512bw") {
                 // SAFETY: the processor has the features `trace_avx512` is compiled for.
-                return unsafe { self.trace_avx512(origin, dir, live, sampler, rays) };
+                return unsafe { self.trace_avx512(paths, n, sampler, rays) };
             }
             // SAFETY: the processor has the features `trace_avx2` is compiled for.
-            return unsafe { self.trace_avx2(origin, dir, live, sampler, rays) };
+            return unsafe { self.trace_avx2(paths, n, sampler, rays) };
         }
-        self.trace_lanes(origin, dir, live, sampler, rays)
+        self.trace_wave(paths, n, sampler, rays);
     }
 
-    /// [`Self::trace_lanes`] compiled for AVX2 and FMA.
+    /// [`Self::trace_wave`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn trace_avx2(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
-        self.trace_lanes(origin, dir, live, sampler, rays)
+    fn trace_avx2(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
+        self.trace_wave(paths, n, sampler, rays);
     }
 
-    /// [`Self::trace_lanes`] compiled for AVX-512: eight `f64` lanes are
+    /// [`Self::trace_wave`] compiled for AVX-512: eight `f64` lanes are
     /// one register, and there are 32 of them.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
-    fn trace_avx512(&self, origin: Vec3s, dir: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
-        self.trace_lanes(origin, dir, live, sampler, rays)
+    fn trace_avx512(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
+        self.trace_wave(paths, n, sampler, rays);
     }
 
-    /// The bounce loop of [`super::path`] over eight lanes.
+    /// The bounce loop of [`super::path`] over a wavefront of paths: at each
+    /// depth the paths still alive are taken eight at a time into a
+    /// [`Packet`], advanced one bounce, and put back. Every path at a depth
+    /// has drawn the same dimensions, so one run of dimensions serves all.
+    #[inline(always)]
+    fn trace_wave(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
+        let mut alive: [u8; WAVE] = std::array::from_fn(|i| i as u8);
+        let mut count = n;
+        let mut dim = 0u32;
+        let mut u = [[0.0; LANES]; MAX_NUMBERS];
+        for depth in 1..=self.max_depth {
+            if count == 0 {
+                break;
+            }
+            rays.primary += count as u64;
+            let numbers = if depth == self.max_depth { 0 } else { 3 * self.emitters.len() + 3 + usize::from(depth >= self.rr_depth) };
+            let mut still = 0;
+            for chunk in 0..count.div_ceil(LANES) {
+                // (Survivors are written back below where they were read,
+                // never ahead of it.)
+                let (from, to) = (chunk * LANES, (chunk * LANES + LANES).min(count));
+                let mut taken = [0u8; LANES];
+                taken[..to - from].copy_from_slice(&alive[from..to]);
+                let lanes = &taken[..to - from];
+                let mut packet = Packet::gather(paths, lanes);
+                sampler.fill(dim, &packet.key, &mut u[..numbers]);
+                self.bounce(&mut packet, depth, &u, rays);
+                packet.scatter(paths, lanes);
+                for (l, &i) in lanes.iter().enumerate() {
+                    if packet.alive[l] {
+                        alive[still] = i;
+                        still += 1;
+                    }
+                }
+            }
+            count = still;
+            dim += numbers as u32;
+        }
+    }
+
+    /// One bounce of a packet at depth `depth`, with this depth's numbers `u`.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn trace_lanes(&self, mut o: Vec3s, mut d: Vec3s, live: Mask, sampler: &mut LaneSampler<LANES>, rays: &mut RayCount) -> [[f64; 3]; LANES] {
+    fn bounce(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
         let get = |v: &Vec3s, l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
         let set = |v: &mut Vec3s, l: usize, x: Vec3| {
             v[0][l] = x.x;
             v[1][l] = x.y;
             v[2][l] = x.z;
         };
-        let mut radiance = [[0.0; LANES]; 3];
-        let mut beta = [[1.0; LANES]; 3];
-        let mut alive = live;
-        let mut exclude = [NONE; LANES];
-        let mut prev_point = o;
-        let mut prev_pdf = [0.0; LANES];
-        // Per-lane values of the current vertex.
+        // Per-lane values of the vertex.
         let mut point = [[0.0; LANES]; 3];
         let mut n = [[0.0; LANES]; 3];
         let mut kd = [[0.0; LANES]; 3];
-        for depth in 1..=self.max_depth {
-            let count = alive.iter().filter(|&&a| a).count() as u64;
-            if count == 0 {
-                break;
+        let (t, id) = self.nearest(&pk.o, &pk.d, &pk.exclude, &pk.alive);
+        // Gather the surfaces hit; add what they emit toward the path.
+        for l in 0..LANES {
+            pk.alive[l] &= id[l] != NONE;
+            let s = &self.surfaces[if id[l] == NONE { 0 } else { id[l] as usize }];
+            let (ray_o, ray_d) = (get(&pk.o, l), get(&pk.d, l));
+            let p = ray_o + t[l] * ray_d;
+            let wo = -ray_d;
+            let cos_o = s.normal.dot(wo);
+            if pk.alive[l] && s.emission != Color::ZERO && (s.two_sided_emission || cos_o > 0.0) {
+                let w = if depth == 1 || s.emitter_area == 0.0 {
+                    1.0
+                } else {
+                    let to = p - get(&pk.prev_point, l);
+                    let cos = s.normal.dot(-to.normalize()).abs();
+                    let pdf = if cos == 0.0 { 0.0 } else { to.length_squared() / (cos * s.emitter_area) };
+                    power_heuristic(pk.prev_pdf[l], pdf)
+                };
+                let sum = get(&pk.radiance, l) + get(&pk.beta, l) * s.emission * w;
+                set(&mut pk.radiance, l, sum);
             }
-            rays.primary += count;
-            let (t, id) = self.nearest(&o, &d, &exclude, &alive);
-            // Gather the surfaces hit; add what they emit toward the path.
-            for l in 0..LANES {
-                alive[l] &= id[l] != NONE;
-                let s = &self.surfaces[if id[l] == NONE { 0 } else { id[l] as usize }];
-                let (ray_o, ray_d) = (get(&o, l), get(&d, l));
-                let p = ray_o + t[l] * ray_d;
-                let wo = -ray_d;
-                let cos_o = s.normal.dot(wo);
-                if alive[l] && s.emission != Color::ZERO && (s.two_sided_emission || cos_o > 0.0) {
-                    let w = if depth == 1 || s.emitter_area == 0.0 {
-                        1.0
-                    } else {
-                        let to = p - get(&prev_point, l);
-                        let cos = s.normal.dot(-to.normalize()).abs();
-                        let pdf = if cos == 0.0 { 0.0 } else { to.length_squared() / (cos * s.emitter_area) };
-                        power_heuristic(prev_pdf[l], pdf)
-                    };
-                    let add = get(&beta, l) * s.emission * w;
-                    let sum = get(&radiance, l) + add;
-                    set(&mut radiance, l, sum);
-                }
-                alive[l] &= !s.black;
-                set(&mut point, l, p);
-                set(&mut n, l, if cos_o < 0.0 { -s.normal } else { s.normal });
-                set(&mut kd, l, s.kd);
-            }
-            if depth == self.max_depth {
-                break;
-            }
-            for e in &self.emitters {
-                let (u0, u1, _u2) = (sampler.next(), sampler.next(), sampler.next());
-                self.next_event(e, &point, &n, &kd, &beta, &id, &alive, [&u0, &u1], &mut radiance, rays);
-            }
-            // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
-            // `Bsdf::sample`, though Lambert is the only lobe).
-            let (_lobe, u1, u2) = (sampler.next(), sampler.next(), sampler.next());
-            for l in 0..LANES {
-                let nl = get(&n, l);
-                let wi = Frame::new(nl).to_world(cosine_hemisphere(u1[l], u2[l]));
-                let cos = nl.dot(wi);
-                let pdf = if cos > 0.0 { cos * FRAC_1_PI } else { 0.0 };
-                // f cos / pdf = (kd / π) cos / (cos / π) = kd.
-                alive[l] &= pdf > 0.0;
-                let b = get(&beta, l) * get(&kd, l);
-                set(&mut beta, l, b);
-                set(&mut d, l, wi);
-                prev_pdf[l] = pdf;
-            }
-            // Russian roulette: end dim paths, reweighting the survivors.
-            if depth >= self.rr_depth {
-                let u = sampler.next();
-                for l in 0..LANES {
-                    let b = get(&beta, l);
-                    let q = (1.0 - b.max_element()).max(0.05);
-                    alive[l] &= u[l] >= q;
-                    set(&mut beta, l, b / (1.0 - q));
-                }
-            }
-            o = point;
-            prev_point = point;
-            exclude = id;
+            pk.alive[l] &= !s.black & (depth < self.max_depth);
+            set(&mut point, l, p);
+            set(&mut n, l, if cos_o < 0.0 { -s.normal } else { s.normal });
+            set(&mut kd, l, s.kd);
         }
-        std::array::from_fn(|l| [radiance[0][l], radiance[1][l], radiance[2][l]])
+        if depth == self.max_depth {
+            return;
+        }
+        for (k, e) in self.emitters.iter().enumerate() {
+            self.next_event(e, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
+        }
+        // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
+        // `Bsdf::sample`, though Lambert is the only lobe).
+        let b0 = 3 * self.emitters.len();
+        let (u1, u2) = (&u[b0 + 1], &u[b0 + 2]);
+        for l in 0..LANES {
+            let nl = get(&n, l);
+            let wi = Frame::new(nl).to_world(cosine_hemisphere(u1[l], u2[l]));
+            let cos = nl.dot(wi);
+            let pdf = if cos > 0.0 { cos * FRAC_1_PI } else { 0.0 };
+            // f cos / pdf = (kd / π) cos / (cos / π) = kd.
+            pk.alive[l] &= pdf > 0.0;
+            let b = get(&pk.beta, l) * get(&kd, l);
+            set(&mut pk.beta, l, b);
+            set(&mut pk.d, l, wi);
+            pk.prev_pdf[l] = pdf;
+        }
+        // Russian roulette: end dim paths, reweighting the survivors.
+        if depth >= self.rr_depth {
+            let u = &u[b0 + 3];
+            for l in 0..LANES {
+                let b = get(&pk.beta, l);
+                let q = (1.0 - b.max_element()).max(0.05);
+                pk.alive[l] &= u[l] >= q;
+                set(&mut pk.beta, l, b / (1.0 - q));
+            }
+        }
+        pk.o = point;
+        pk.prev_point = point;
+        pk.exclude = id;
     }
 
     /// The nearest surface along each `alive` lane's ray (`NONE` where
