@@ -102,7 +102,8 @@ struct Emitter {
     two_sided: bool,
 }
 
-/// The states of a wavefront of paths, one entry per sample.
+/// The states of a wavefront of paths: those alive first, in order; and
+/// each sample's result once its path has ended.
 #[derive(Clone, Copy, Debug)]
 struct Paths {
     o: [[f64; WAVE]; 3],
@@ -113,6 +114,10 @@ struct Paths {
     prev_pdf: [f64; WAVE],
     exclude: [u64; WAVE],
     key: [u64; WAVE],
+    /// Which sample of the wavefront the path is.
+    sample: [u8; WAVE],
+    /// The radiance of each sample whose path has ended.
+    result: [[f64; 3]; WAVE],
 }
 
 impl Default for Paths {
@@ -126,12 +131,15 @@ impl Default for Paths {
             prev_pdf: [0.0; WAVE],
             exclude: [NONE; WAVE],
             key: [0; WAVE],
+            sample: [0; WAVE],
+            result: [[0.0; 3]; WAVE],
         }
     }
 }
 
 impl Paths {
-    /// Path `i` leaves the camera at `o` along the unit `d`; `key` names its sample.
+    /// Path `i` (sample `i` of the wavefront) leaves the camera at `o`
+    /// along the unit `d`; `key` names its sample for the sampler.
     fn start(&mut self, i: usize, o: Vec3, d: Vec3, key: u64) {
         for a in 0..3 {
             self.o[a][i] = o[a];
@@ -143,6 +151,13 @@ impl Paths {
         self.prev_pdf[i] = 0.0;
         self.exclude[i] = NONE;
         self.key[i] = key;
+        self.sample[i] = i as u8;
+    }
+
+    /// Sample `sample`'s path has ended with lane `l` of `radiance`.
+    #[inline(always)]
+    fn finish(&mut self, sample: u8, radiance: &Vec3s, l: usize) {
+        self.result[sample as usize] = [radiance[0][l], radiance[1][l], radiance[2][l]];
     }
 }
 
@@ -157,13 +172,14 @@ struct Packet {
     prev_pdf: Lanes,
     exclude: Ids,
     key: [u64; LANES],
+    sample: [u8; LANES],
     alive: Mask,
 }
 
 impl Packet {
-    /// Paths `lanes` (at most [`LANES`]) of `paths`.
+    /// Paths `from .. from + lanes` (`lanes` ≤ [`LANES`]) of `paths`.
     #[inline(always)]
-    fn gather(paths: &Paths, lanes: &[u8]) -> Self {
+    fn load(paths: &Paths, from: usize, lanes: usize) -> Self {
         let mut p = Packet {
             o: [[0.0; LANES]; 3],
             d: [[1.0; LANES]; 3],
@@ -173,40 +189,56 @@ impl Packet {
             prev_pdf: [0.0; LANES],
             exclude: [NONE; LANES],
             key: [0; LANES],
+            sample: [0; LANES],
             alive: [false; LANES],
         };
-        for (l, &i) in lanes.iter().enumerate() {
-            let i = i as usize;
-            for a in 0..3 {
-                p.o[a][l] = paths.o[a][i];
-                p.d[a][l] = paths.d[a][i];
-                p.beta[a][l] = paths.beta[a][i];
-                p.radiance[a][l] = paths.radiance[a][i];
-                p.prev_point[a][l] = paths.prev_point[a][i];
-            }
-            p.prev_pdf[l] = paths.prev_pdf[i];
-            p.exclude[l] = paths.exclude[i];
-            p.key[l] = paths.key[i];
-            p.alive[l] = true;
+        let r = from..from + lanes;
+        for a in 0..3 {
+            p.o[a][..lanes].copy_from_slice(&paths.o[a][r.clone()]);
+            p.d[a][..lanes].copy_from_slice(&paths.d[a][r.clone()]);
+            p.beta[a][..lanes].copy_from_slice(&paths.beta[a][r.clone()]);
+            p.radiance[a][..lanes].copy_from_slice(&paths.radiance[a][r.clone()]);
+            p.prev_point[a][..lanes].copy_from_slice(&paths.prev_point[a][r.clone()]);
         }
+        p.prev_pdf[..lanes].copy_from_slice(&paths.prev_pdf[r.clone()]);
+        p.exclude[..lanes].copy_from_slice(&paths.exclude[r.clone()]);
+        p.key[..lanes].copy_from_slice(&paths.key[r.clone()]);
+        p.sample[..lanes].copy_from_slice(&paths.sample[r]);
+        p.alive[..lanes].fill(true);
         p
     }
 
-    /// Puts the packet's paths back where [`Packet::gather`] took them.
+    /// Writes all eight lanes back to paths `from .. from + 8`.
     #[inline(always)]
-    fn scatter(&self, paths: &mut Paths, lanes: &[u8]) {
-        for (l, &i) in lanes.iter().enumerate() {
-            let i = i as usize;
-            for a in 0..3 {
-                paths.o[a][i] = self.o[a][l];
-                paths.d[a][i] = self.d[a][l];
-                paths.beta[a][i] = self.beta[a][l];
-                paths.radiance[a][i] = self.radiance[a][l];
-                paths.prev_point[a][i] = self.prev_point[a][l];
-            }
-            paths.prev_pdf[i] = self.prev_pdf[l];
-            paths.exclude[i] = self.exclude[l];
+    fn store_all(&self, paths: &mut Paths, from: usize) {
+        let r = from..from + LANES;
+        for a in 0..3 {
+            paths.o[a][r.clone()].copy_from_slice(&self.o[a]);
+            paths.d[a][r.clone()].copy_from_slice(&self.d[a]);
+            paths.beta[a][r.clone()].copy_from_slice(&self.beta[a]);
+            paths.radiance[a][r.clone()].copy_from_slice(&self.radiance[a]);
+            paths.prev_point[a][r.clone()].copy_from_slice(&self.prev_point[a]);
         }
+        paths.prev_pdf[r.clone()].copy_from_slice(&self.prev_pdf);
+        paths.exclude[r.clone()].copy_from_slice(&self.exclude);
+        paths.key[r.clone()].copy_from_slice(&self.key);
+        paths.sample[r].copy_from_slice(&self.sample);
+    }
+
+    /// Writes lane `l` back as path `i`.
+    #[inline(always)]
+    fn store(&self, l: usize, paths: &mut Paths, i: usize) {
+        for a in 0..3 {
+            paths.o[a][i] = self.o[a][l];
+            paths.d[a][i] = self.d[a][l];
+            paths.beta[a][i] = self.beta[a][l];
+            paths.radiance[a][i] = self.radiance[a][l];
+            paths.prev_point[a][i] = self.prev_point[a][l];
+        }
+        paths.prev_pdf[i] = self.prev_pdf[l];
+        paths.exclude[i] = self.exclude[l];
+        paths.key[i] = self.key[l];
+        paths.sample[i] = self.sample[l];
     }
 }
 
@@ -334,7 +366,7 @@ impl PacketScene {
             }
             self.trace(&mut paths, n, &sampler, rays);
             for i in 0..n {
-                let c = Vec3::new(paths.radiance[0][i], paths.radiance[1][i], paths.radiance[2][i]);
+                let c = Vec3::from_array(paths.result[i]);
                 if c.is_finite() {
                     sink(c);
                 } else {
@@ -378,12 +410,13 @@ impl PacketScene {
     }
 
     /// The bounce loop of [`super::path`] over a wavefront of paths: at each
-    /// depth the paths still alive are taken eight at a time into a
-    /// [`Packet`], advanced one bounce, and put back. Every path at a depth
-    /// has drawn the same dimensions, so one run of dimensions serves all.
+    /// depth the paths still alive, kept at the front of `paths`, are taken
+    /// eight at a time into a [`Packet`] and advanced one bounce; the
+    /// survivors are written back packed, the others' radiance is put in
+    /// their sample's slot. Every path at a depth has drawn the same
+    /// dimensions, so one run of dimensions serves all.
     #[inline(always)]
     fn trace_wave(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
-        let mut alive: [u8; WAVE] = std::array::from_fn(|i| i as u8);
         let mut count = n;
         let mut dim = 0u32;
         let mut u = [[0.0; LANES]; MAX_NUMBERS];
@@ -394,26 +427,32 @@ impl PacketScene {
             rays.primary += count as u64;
             let numbers = if depth == self.max_depth { 0 } else { 3 * self.emitters.len() + 3 + usize::from(depth >= self.rr_depth) };
             let mut still = 0;
-            for chunk in 0..count.div_ceil(LANES) {
-                // (Survivors are written back below where they were read,
-                // never ahead of it.)
-                let (from, to) = (chunk * LANES, (chunk * LANES + LANES).min(count));
-                let mut taken = [0u8; LANES];
-                taken[..to - from].copy_from_slice(&alive[from..to]);
-                let lanes = &taken[..to - from];
-                let mut packet = Packet::gather(paths, lanes);
+            for from in (0..count).step_by(LANES) {
+                let lanes = (count - from).min(LANES);
+                let mut packet = Packet::load(paths, from, lanes);
                 sampler.fill(dim, &packet.key, &mut u[..numbers]);
                 self.bounce(&mut packet, depth, &u, rays);
-                packet.scatter(paths, lanes);
-                for (l, &i) in lanes.iter().enumerate() {
+                // Survivors go back packed (never ahead of where they were read).
+                if still == from && lanes == LANES && packet.alive == [true; LANES] {
+                    packet.store_all(paths, from);
+                    still += LANES;
+                    continue;
+                }
+                for l in 0..lanes {
                     if packet.alive[l] {
-                        alive[still] = i;
+                        packet.store(l, paths, still);
                         still += 1;
+                    } else {
+                        paths.finish(packet.sample[l], &packet.radiance, l);
                     }
                 }
             }
             count = still;
             dim += numbers as u32;
+        }
+        for i in 0..count {
+            let radiance = std::array::from_fn(|a| [paths.radiance[a][i]; LANES]);
+            paths.finish(paths.sample[i], &radiance, 0);
         }
     }
 
