@@ -89,6 +89,9 @@ pub struct Camera {
     true_up: Vec3,
     /// Viewing direction (−z), world space.
     forward: Vec3,
+    /// A perspective camera's field of view and the tangent of half of it
+    /// (used while `projection` still has that field of view).
+    tan_half_fov: (f64, f64),
 }
 
 impl Camera {
@@ -99,7 +102,11 @@ impl Camera {
         let forward = (look_at - position).try_normalize()?;
         let right = forward.cross(up).try_normalize()?;
         let true_up = right.cross(forward);
-        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, unproject: Mat4::IDENTITY, right, true_up, forward })
+        let tan_half_fov = match projection {
+            Projection::Perspective { fov } => (fov, (0.5 * fov).tan()),
+            _ => (f64::NAN, f64::NAN),
+        };
+        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, unproject: Mat4::IDENTITY, right, true_up, forward, tan_half_fov })
     }
 
     /// A camera given by OpenGL `view` and `projection` matrices; `None`
@@ -131,6 +138,7 @@ impl Camera {
             right,
             true_up,
             forward,
+            tan_half_fov: (f64::NAN, f64::NAN),
         })
     }
 
@@ -201,7 +209,7 @@ impl Camera {
         let sy = 1.0 - 2.0 * y / h;
         match self.projection {
             Projection::Perspective { fov } => {
-                let t = (0.5 * fov).tan();
+                let t = if fov == self.tan_half_fov.0 { self.tan_half_fov.1 } else { (0.5 * fov).tan() };
                 let dir = self.forward + (sx * t) * self.right + (sy * t) * self.true_up;
                 Ray::new(self.position, dir.normalize())
             }

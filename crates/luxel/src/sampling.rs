@@ -36,9 +36,23 @@ pub fn permute(mut i: u32, len: u32, pattern: u32) -> u32 {
         i &= w;
         i ^= i >> 5;
         if i < len {
-            return (i.wrapping_add(p)) % len;
+            return modulo(i.wrapping_add(p), len);
         }
     }
+}
+
+/// `x % len`, by a mask where `len` is a power of two (sample counts
+/// usually are; the same result without a division).
+#[inline]
+fn modulo(x: u32, len: u32) -> u32 {
+    if len.is_power_of_two() { x & (len - 1) } else { x % len }
+}
+
+/// `x / d`, by the exact reciprocal where `d` is a power of two (the same
+/// result without a division).
+#[inline]
+fn divide(x: f64, d: u32) -> f64 {
+    if d.is_power_of_two() { x * f64::from_bits(u64::from(1023 - d.trailing_zeros()) << 52) } else { x / f64::from(d) }
 }
 
 /// Kensler's hashed uniform float in [0, 1) for index `i` and pattern `p`.
@@ -65,12 +79,13 @@ pub fn cmj(s: u32, n: u32, pattern: u32) -> (f64, f64) {
     let m = (f64::from(n).sqrt() as u32).max(1);
     let rows = n.div_ceil(m);
     let s = permute(s, n, pattern.wrapping_mul(0x5163_3e2d));
-    let sx = permute(s % m, m, pattern.wrapping_mul(0x68bc_21eb));
-    let sy = permute(s / m, rows, pattern.wrapping_mul(0x02e5_be93));
+    let (column, row) = if m.is_power_of_two() { (s & (m - 1), s >> m.trailing_zeros()) } else { (s % m, s / m) };
+    let sx = permute(column, m, pattern.wrapping_mul(0x68bc_21eb));
+    let sy = permute(row, rows, pattern.wrapping_mul(0x02e5_be93));
     let jx = hash_float(s, pattern.wrapping_mul(0x967a_889b));
     let jy = hash_float(s, pattern.wrapping_mul(0x368c_c8b7));
-    let x = (f64::from(sx) + (f64::from(sy) + jx) / f64::from(rows)) / f64::from(m);
-    let y = (f64::from(s) + jy) / f64::from(n);
+    let x = divide(f64::from(sx) + divide(f64::from(sy) + jx, rows), m);
+    let y = divide(f64::from(s) + jy, n);
     (x.min(ONE_MINUS_EPSILON), y.min(ONE_MINUS_EPSILON))
 }
 
@@ -419,6 +434,19 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_power_of_two_shortcuts_change_no_bit() {
+        for d in [1u32, 2, 4, 64, 1 << 20] {
+            for x in [0.0, 0.3, 1.0, 7.77, 123_456.789] {
+                assert_eq!(divide(x, d).to_bits(), (x / f64::from(d)).to_bits());
+            }
+            for x in [0u32, 5, 63, 64, 0xdead_beef, u32::MAX] {
+                assert_eq!(modulo(x, d), x % d);
+            }
+        }
+        assert_eq!(divide(1.0, 3), 1.0 / 3.0);
     }
 
     #[test]
