@@ -7,6 +7,8 @@
 //! | `"path"`     | the rendering equation by Monte Carlo path tracing (NEE + MIS) | [`path`]; [`packet`] traces the scenes it covers eight samples at a time |
 
 pub mod packet;
+#[cfg(target_arch = "x86_64")]
+mod packet_avx512;
 pub mod path;
 pub mod phong;
 pub mod whitted;

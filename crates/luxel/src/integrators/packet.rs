@@ -48,27 +48,27 @@ pub const MAX_EMITTERS: usize = 8;
 /// The most primitives a scene may have to be traced in packets.
 pub const MAX_PRIMITIVES: usize = 64;
 /// No primitive.
-const NONE: u64 = u64::MAX;
+pub(super) const NONE: u64 = u64::MAX;
 
-type Lanes = [f64; LANES];
-type Mask = [bool; LANES];
+pub(super) type Lanes = [f64; LANES];
+pub(super) type Mask = [bool; LANES];
 /// A primitive index per lane (64-bit, as wide as the `f64` lanes they are
 /// selected with).
-type Ids = [u64; LANES];
+pub(super) type Ids = [u64; LANES];
 /// A vector per lane, as three coordinate arrays.
-type Vec3s = [Lanes; 3];
+pub(super) type Vec3s = [Lanes; 3];
 
 /// A planar primitive as the lane tests see it: the parallelogram or
 /// triangle `origin + a·edge_u + b·edge_v` with `a, b ≥ 0`, `a, b ≤ 1` and
 /// `a + b ≤ limit` (2 for a parallelogram, 1 for a triangle), tested as
 /// [`Quad::intersect`] tests (its normal and dual basis).
 #[derive(Clone, Copy, Debug)]
-struct Planar {
-    origin: Vec3,
-    normal: Vec3,
-    dual_u: Vec3,
-    dual_v: Vec3,
-    limit: f64,
+pub(super) struct Planar {
+    pub(super) origin: Vec3,
+    pub(super) normal: Vec3,
+    pub(super) dual_u: Vec3,
+    pub(super) dual_v: Vec3,
+    pub(super) limit: f64,
 }
 
 /// What shading needs of a primitive.
@@ -177,35 +177,25 @@ struct Packet {
 }
 
 impl Packet {
-    /// Paths `from .. from + lanes` (`lanes` ≤ [`LANES`]) of `paths`.
+    /// Paths `from .. from + lanes` (`lanes` ≤ [`LANES`]) of `paths`; the
+    /// lanes past them are copies of whatever follows, and dead. (Whole
+    /// lanes are copied: a copy of a varying length is a `memcpy` call.)
     #[inline(always)]
     fn load(paths: &Paths, from: usize, lanes: usize) -> Self {
-        let mut p = Packet {
-            o: [[0.0; LANES]; 3],
-            d: [[1.0; LANES]; 3],
-            beta: [[0.0; LANES]; 3],
-            radiance: [[0.0; LANES]; 3],
-            prev_point: [[0.0; LANES]; 3],
-            prev_pdf: [0.0; LANES],
-            exclude: [NONE; LANES],
-            key: [0; LANES],
-            sample: [0; LANES],
-            alive: [false; LANES],
-        };
-        let r = from..from + lanes;
-        for a in 0..3 {
-            p.o[a][..lanes].copy_from_slice(&paths.o[a][r.clone()]);
-            p.d[a][..lanes].copy_from_slice(&paths.d[a][r.clone()]);
-            p.beta[a][..lanes].copy_from_slice(&paths.beta[a][r.clone()]);
-            p.radiance[a][..lanes].copy_from_slice(&paths.radiance[a][r.clone()]);
-            p.prev_point[a][..lanes].copy_from_slice(&paths.prev_point[a][r.clone()]);
+        let lanes8 = |a: &[f64; WAVE]| -> Lanes { a[from..from + LANES].try_into().unwrap() };
+        let v = |a: &[[f64; WAVE]; 3]| -> Vec3s { [lanes8(&a[0]), lanes8(&a[1]), lanes8(&a[2])] };
+        Packet {
+            o: v(&paths.o),
+            d: v(&paths.d),
+            beta: v(&paths.beta),
+            radiance: v(&paths.radiance),
+            prev_point: v(&paths.prev_point),
+            prev_pdf: lanes8(&paths.prev_pdf),
+            exclude: paths.exclude[from..from + LANES].try_into().unwrap(),
+            key: paths.key[from..from + LANES].try_into().unwrap(),
+            sample: paths.sample[from..from + LANES].try_into().unwrap(),
+            alive: std::array::from_fn(|l| l < lanes),
         }
-        p.prev_pdf[..lanes].copy_from_slice(&paths.prev_pdf[r.clone()]);
-        p.exclude[..lanes].copy_from_slice(&paths.exclude[r.clone()]);
-        p.key[..lanes].copy_from_slice(&paths.key[r.clone()]);
-        p.sample[..lanes].copy_from_slice(&paths.sample[r]);
-        p.alive[..lanes].fill(true);
-        p
     }
 
     /// Writes all eight lanes back to paths `from .. from + 8`.
@@ -391,14 +381,14 @@ impl PacketScene {
             // SAFETY: the processor has the features `trace_avx2` is compiled for.
             return unsafe { self.trace_avx2(paths, n, sampler, rays) };
         }
-        self.trace_wave(paths, n, sampler, rays);
+        self.trace_wave::<false>(paths, n, sampler, rays);
     }
 
     /// [`Self::trace_wave`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn trace_avx2(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
-        self.trace_wave(paths, n, sampler, rays);
+        self.trace_wave::<false>(paths, n, sampler, rays);
     }
 
     /// [`Self::trace_wave`] compiled for AVX-512: eight `f64` lanes are
@@ -406,7 +396,7 @@ impl PacketScene {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
     fn trace_avx512(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
-        self.trace_wave(paths, n, sampler, rays);
+        self.trace_wave::<true>(paths, n, sampler, rays);
     }
 
     /// The bounce loop of [`super::path`] over a wavefront of paths: at each
@@ -416,7 +406,7 @@ impl PacketScene {
     /// their sample's slot. Every path at a depth has drawn the same
     /// dimensions, so one run of dimensions serves all.
     #[inline(always)]
-    fn trace_wave(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
+    fn trace_wave<const AVX512: bool>(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
         let mut count = n;
         let mut dim = 0u32;
         let mut u = [[0.0; LANES]; MAX_NUMBERS];
@@ -431,7 +421,7 @@ impl PacketScene {
                 let lanes = (count - from).min(LANES);
                 let mut packet = Packet::load(paths, from, lanes);
                 sampler.fill(dim, &packet.key, &mut u[..numbers]);
-                self.bounce(&mut packet, depth, &u, rays);
+                self.bounce::<AVX512>(&mut packet, depth, &u, rays);
                 // Survivors go back packed (never ahead of where they were read).
                 if still == from && lanes == LANES && packet.alive == [true; LANES] {
                     packet.store_all(paths, from);
@@ -459,7 +449,7 @@ impl PacketScene {
     /// One bounce of a packet at depth `depth`, with this depth's numbers `u`.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn bounce(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
+    fn bounce<const AVX512: bool>(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
         let get = |v: &Vec3s, l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
         let set = |v: &mut Vec3s, l: usize, x: Vec3| {
             v[0][l] = x.x;
@@ -470,7 +460,7 @@ impl PacketScene {
         let mut point = [[0.0; LANES]; 3];
         let mut n = [[0.0; LANES]; 3];
         let mut kd = [[0.0; LANES]; 3];
-        let (t, id) = self.nearest(&pk.o, &pk.d, &pk.exclude, &pk.alive);
+        let (t, id) = self.nearest::<AVX512>(&pk.o, &pk.d, &pk.exclude, &pk.alive);
         // Gather the surfaces hit; add what they emit toward the path.
         for l in 0..LANES {
             pk.alive[l] &= id[l] != NONE;
@@ -500,7 +490,7 @@ impl PacketScene {
             return;
         }
         for (k, e) in self.emitters.iter().enumerate() {
-            self.next_event(e, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
+            self.next_event::<AVX512>(e, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
         }
         // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
         // `Bsdf::sample`, though Lambert is the only lobe).
@@ -538,7 +528,14 @@ impl PacketScene {
     /// The distances are kept as fractions (the nearest compared by cross
     /// multiplication), so the loop over primitives divides nothing.
     #[inline(always)]
-    fn nearest(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> (Lanes, Ids) {
+    #[allow(unsafe_code)]
+    fn nearest<const AVX512: bool>(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> (Lanes, Ids) {
+        #[cfg(target_arch = "x86_64")]
+        if AVX512 {
+            // SAFETY: `AVX512` is set only inside `trace_avx512`, which runs
+            // where the processor has those features.
+            return unsafe { super::packet_avx512::nearest(&self.planar, o, d, exclude, alive) };
+        }
         let mut num: Lanes = std::array::from_fn(|l| if alive[l] { f64::INFINITY } else { -1.0 });
         let mut den = [1.0; LANES];
         let mut id = [NONE; LANES];
@@ -559,8 +556,8 @@ impl PacketScene {
     /// the uniform numbers `u`: adds `beta · f · Le · cos / pdf` with the
     /// power heuristic against BSDF sampling where the shadow ray is clear.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn next_event(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
+    #[allow(clippy::too_many_arguments, unsafe_code)]
+    fn next_event<const AVX512: bool>(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
         let mut wi = [[0.0; LANES]; 3];
         let mut dist = [0.0; LANES];
         let mut add = [[0.0; LANES]; 3];
@@ -599,7 +596,12 @@ impl PacketScene {
         rays.shadow += valid.iter().filter(|&&v| v).count() as u64;
         // A blocked lane's distance becomes −1, so nothing further blocks it
         // (and the flag stays in the `f64` lanes).
-        for &(k, ref p) in &self.occluders {
+        #[cfg(target_arch = "x86_64")]
+        if AVX512 {
+            // SAFETY: as in `nearest`.
+            unsafe { super::packet_avx512::occlude(&self.occluders, e.primitive, point, &wi, id, &mut dist) };
+        }
+        for &(k, ref p) in if AVX512 { &[][..] } else { &self.occluders[..] } {
             if k == e.primitive {
                 continue;
             }
