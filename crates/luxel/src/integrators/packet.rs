@@ -60,14 +60,15 @@ pub(super) type Vec3s = [Lanes; 3];
 
 /// A planar primitive as the lane tests see it: the parallelogram or
 /// triangle `origin + a·edge_u + b·edge_v` with `a, b ≥ 0`, `a, b ≤ 1` and
-/// `a + b ≤ limit` (2 for a parallelogram, 1 for a triangle), tested as
-/// [`Quad::intersect`] tests (its normal and dual basis).
+/// `a + b ≤ limit` (2 for a parallelogram, 1 for a triangle), tested with
+/// [`Quad::intersect`]'s normal and dual basis as planes `x·n = n·origin`.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Planar {
-    pub(super) origin: Vec3,
     pub(super) normal: Vec3,
     pub(super) dual_u: Vec3,
     pub(super) dual_v: Vec3,
+    /// `origin` · (`normal`, `dual_u`, `dual_v`).
+    pub(super) offsets: [f64; 3],
     pub(super) limit: f64,
 }
 
@@ -277,8 +278,9 @@ impl PacketScene {
                 if limit > 1.0 {
                     corners.push(origin + edge_u + edge_v);
                 }
-                let (normal, dual_u, dual_v) = Quad::new(origin, edge_u, edge_v).basis();
-                planar.push(Planar { origin, normal, dual_u, dual_v, limit });
+                let p = Planar::new(origin, edge_u, edge_v, limit);
+                let normal = p.normal;
+                planar.push(p);
                 let total = m.diffuse.max_element();
                 let kd = if total > 1.0 { m.diffuse / total } else { m.diffuse };
                 surfaces.push(Surface {
@@ -328,8 +330,7 @@ impl PacketScene {
             .iter()
             .enumerate()
             .filter(|(_, p)| {
-                let unit = p.normal.normalize();
-                let side = |c: &Vec3| unit.dot(*c - p.origin);
+                let side = |c: &Vec3| (p.normal.dot(*c) - p.offsets[0]) / p.normal.length();
                 let bounding = corners.iter().all(|c| side(c) >= -1e-9 * scale) || corners.iter().all(|c| side(c) <= 1e-9 * scale);
                 !bounding
             })
@@ -621,6 +622,12 @@ impl PacketScene {
 }
 
 impl Planar {
+    /// A primitive `origin + a·edge_u + b·edge_v` as [`Quad::new`] sets it up.
+    fn new(origin: Vec3, edge_u: Vec3, edge_v: Vec3, limit: f64) -> Self {
+        let (normal, dual_u, dual_v) = Quad::new(origin, edge_u, edge_v).basis();
+        Self { normal, dual_u, dual_v, offsets: [dot(normal, origin), dot(dual_u, origin), dot(dual_v, origin)], limit }
+    }
+
     /// Lane `l`'s ray against the primitive: the distance to its plane as a
     /// fraction `t_num / t_den` with `t_den ≥ 0`, and whether the ray meets
     /// the primitive at a positive distance. The point's coordinates
@@ -629,13 +636,20 @@ impl Planar {
     #[inline(always)]
     fn hit(&self, o: &Vec3s, d: &Vec3s, l: usize) -> (f64, f64, bool) {
         let (ro, rd) = (Vec3::new(o[0][l], o[1][l], o[2][l]), Vec3::new(d[0][l], d[1][l], d[2][l]));
-        let den = self.normal.dot(rd);
+        let den = dot(self.normal, rd);
         let sign = 1f64.copysign(den);
-        let (t_num, t_den) = ((self.origin - ro).dot(self.normal) * sign, den.abs());
+        let (t_num, t_den) = ((self.offsets[0] - dot(self.normal, ro)) * sign, den.abs());
         // (ro + t·rd − origin)·dual, times t_den.
-        let rel = ro - self.origin;
-        let a = rel.dot(self.dual_u) * t_den + t_num * rd.dot(self.dual_u);
-        let b = rel.dot(self.dual_v) * t_den + t_num * rd.dot(self.dual_v);
+        let a = (dot(self.dual_u, ro) - self.offsets[1]).mul_add(t_den, t_num * dot(self.dual_u, rd));
+        let b = (dot(self.dual_v, ro) - self.offsets[2]).mul_add(t_den, t_num * dot(self.dual_v, rd));
         (t_num, t_den, (t_num > 0.0) & (a >= 0.0) & (b >= 0.0) & (a <= t_den) & (b <= t_den) & (a + b <= self.limit * t_den))
     }
+}
+
+/// `a · b` by fused multiply-adds, `(a.x b.x + a.y b.y) + a.z b.z` rounded
+/// twice instead of four times: one instruction per term where the
+/// processor has FMA (the portable build computes the same in software).
+#[inline(always)]
+pub(super) fn dot(a: Vec3, b: Vec3) -> f64 {
+    a.z.mul_add(b.z, a.y.mul_add(b.y, a.x * b.x))
 }

@@ -5,7 +5,7 @@
 //! running nearest distance in memory and updates it by masked stores,
 //! which the next primitive's loads cannot take from the store buffer; each
 //! primitive then waits for the last. Here it stays in registers. The
-//! operations are those of `Planar::hit`, in its order and without fused
+//! operations are those of `Planar::hit`, in its order and with its fused
 //! multiply-adds, so both give the same bits (a test checks that).
 
 #![allow(unsafe_code)]
@@ -41,23 +41,19 @@ impl Rays {
 
     /// `Planar::hit` in lanes: `(t_num, t_den, inside)`.
     #[inline]
-    #[target_feature(enable = "avx512f,avx512dq")]
+    #[target_feature(enable = "avx512f,avx512dq,fma")]
     fn hit(&self, p: &Planar) -> (V, V, __mmask8) {
         let s = _mm512_set1_pd;
-        let dot = |a: [V; 3], b: [V; 3]| _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a[0], b[0]), _mm512_mul_pd(a[1], b[1])), _mm512_mul_pd(a[2], b[2]));
-        let n = [s(p.normal.x), s(p.normal.y), s(p.normal.z)];
-        let origin = [s(p.origin.x), s(p.origin.y), s(p.origin.z)];
-        let du = [s(p.dual_u.x), s(p.dual_u.y), s(p.dual_u.z)];
-        let dv = [s(p.dual_v.x), s(p.dual_v.y), s(p.dual_v.z)];
+        // `packet::dot`: (x x' fused with y y') fused with z z'.
+        let dot = |a: [f64; 3], b: &[V; 3]| _mm512_fmadd_pd(s(a[2]), b[2], _mm512_fmadd_pd(s(a[1]), b[1], _mm512_mul_pd(s(a[0]), b[0])));
+        let (n, du, dv) = (p.normal.to_array(), p.dual_u.to_array(), p.dual_v.to_array());
         let sign_bit = s(-0.0);
-        let den = dot(n, self.d);
-        let to = [_mm512_sub_pd(origin[0], self.o[0]), _mm512_sub_pd(origin[1], self.o[1]), _mm512_sub_pd(origin[2], self.o[2])];
+        let den = dot(n, &self.d);
         // × copysign(1, den) is a flip of the sign bit: the same bits.
-        let t_num = _mm512_xor_pd(dot(to, n), _mm512_and_pd(den, sign_bit));
+        let t_num = _mm512_xor_pd(_mm512_sub_pd(s(p.offsets[0]), dot(n, &self.o)), _mm512_and_pd(den, sign_bit));
         let t_den = _mm512_andnot_pd(sign_bit, den);
-        let rel = [_mm512_sub_pd(self.o[0], origin[0]), _mm512_sub_pd(self.o[1], origin[1]), _mm512_sub_pd(self.o[2], origin[2])];
-        let a = _mm512_add_pd(_mm512_mul_pd(dot(rel, du), t_den), _mm512_mul_pd(t_num, dot(self.d, du)));
-        let b = _mm512_add_pd(_mm512_mul_pd(dot(rel, dv), t_den), _mm512_mul_pd(t_num, dot(self.d, dv)));
+        let a = _mm512_fmadd_pd(_mm512_sub_pd(dot(du, &self.o), s(p.offsets[1])), t_den, _mm512_mul_pd(t_num, dot(du, &self.d)));
+        let b = _mm512_fmadd_pd(_mm512_sub_pd(dot(dv, &self.o), s(p.offsets[2])), t_den, _mm512_mul_pd(t_num, dot(dv, &self.d)));
         let zero = _mm512_setzero_pd();
         let mut inside = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(t_num, zero);
         inside = _mm512_mask_cmp_pd_mask::<_CMP_GE_OQ>(inside, a, zero);
@@ -72,7 +68,7 @@ impl Rays {
 /// `PacketScene::nearest`: the nearest primitive (not `exclude`) along each
 /// alive lane's ray, and its distance.
 #[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
+#[target_feature(enable = "avx512f,avx512dq,fma")]
 pub(super) fn nearest(planar: &[Planar], o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> (Lanes, Ids) {
     let rays = Rays::new(o, d);
     // SAFETY: `exclude` is eight `u64`s; an unaligned load.
@@ -102,7 +98,7 @@ pub(super) fn nearest(planar: &[Planar], o: &Vec3s, d: &Vec3s, exclude: &Ids, al
 /// `dist` becomes −1 where a primitive of `occluders` other than `skip` and
 /// the lane's own `id` lies on its segment (a ray parameter in (0, dist)).
 #[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
+#[target_feature(enable = "avx512f,avx512dq,fma")]
 pub(super) fn occlude(occluders: &[(u64, Planar)], skip: u64, o: &Vec3s, d: &Vec3s, id: &Ids, dist: &mut Lanes) {
     let rays = Rays::new(o, d);
     // SAFETY: `id` is eight `u64`s; an unaligned load.
