@@ -37,8 +37,8 @@ impl Ray {
 /// that draw an azimuth from a uniform number. Branch-free (the quadrant by
 /// rounding, then Taylor polynomials on [−π/4, π/4] to degree 15 and 16,
 /// whose truncation errors are below 10⁻¹⁷), so it vectorises inside the
-/// lane loops of [`crate::integrators::packet`]; within 2·10⁻¹⁶ of the
-/// exact values for `|u| < 2⁴⁰`.
+/// lane loops of [`crate::integrators::packet`]; within 10⁻¹⁵ of the
+/// exact values (for `|u|` below about 2⁴⁰).
 #[inline(always)]
 #[must_use]
 pub fn sin_cos_turns(u: f64) -> (f64, f64) {
@@ -117,11 +117,12 @@ mod tests {
         for i in -40_000..=40_000 {
             let u = f64::from(i) / 10_000.0 + 1e-5 * f64::from(i % 7);
             let (s, c) = super::sin_cos_turns(u);
-            let phi = u * std::f64::consts::TAU;
+            // The library's argument reduced exactly first (u − round(u) is
+            // exact here), so that 2π·r is rounded at |r| ≤ 1/2.
+            let phi = (u - u.round()) * std::f64::consts::TAU;
             worst = worst.max((s - phi.sin()).abs()).max((c - phi.cos()).abs());
         }
-        // The library's own argument 2πu is rounded; the turns are not.
-        assert!(worst < 2e-15, "{worst:e}");
+        assert!(worst < 1e-15, "{worst:e}");
         assert_eq!(super::sin_cos_turns(0.0), (0.0, 1.0));
         assert_eq!(super::sin_cos_turns(0.25), (1.0, 0.0));
         assert_eq!(super::sin_cos_turns(0.5).1, -1.0);

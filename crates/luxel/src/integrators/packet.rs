@@ -242,6 +242,9 @@ pub struct PacketScene {
     /// all but those whose plane has the whole scene on one side (the walls
     /// of a room), which no segment between two points of the scene crosses.
     occluders: Vec<(u64, Planar)>,
+    /// `planar` and `occluders` two by two in `f32`, for the AVX-512 build.
+    #[cfg(target_arch = "x86_64")]
+    pairs: [Vec<super::packet_avx512::PlanarPair>; 2],
     surfaces: Vec<Surface>,
     emitters: Vec<Emitter>,
     max_depth: u32,
@@ -326,7 +329,7 @@ impl PacketScene {
         // it: a segment that crosses the plane by less than that is grazing
         // it (the scalar integrator's ray offsets are 100 times larger).
         let scale = corners.iter().fold(1.0f64, |m, c| m.max(c.abs().max_element()));
-        let occluders = planar
+        let occluders: Vec<(u64, Planar)> = planar
             .iter()
             .enumerate()
             .filter(|(_, p)| {
@@ -336,7 +339,18 @@ impl PacketScene {
             })
             .map(|(k, p)| (k as u64, *p))
             .collect();
-        Some(Self { planar, occluders, surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
+        #[cfg(target_arch = "x86_64")]
+        let pairs = {
+            use super::packet_avx512::PlanarPair;
+            let all: Vec<(u64, Planar)> = planar.iter().enumerate().map(|(k, p)| (k as u64, *p)).collect();
+            [PlanarPair::pairs(&all), PlanarPair::pairs(&occluders)]
+        };
+        Some(Self {
+            #[cfg(target_arch = "x86_64")]
+            pairs,
+            planar,
+            occluders,
+            surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
     }
 
     /// Calls `sink` with the radiance of each of samples `samples` of pixel
@@ -461,13 +475,16 @@ impl PacketScene {
         let mut point = [[0.0; LANES]; 3];
         let mut n = [[0.0; LANES]; 3];
         let mut kd = [[0.0; LANES]; 3];
-        let (t, id) = self.nearest::<AVX512>(&pk.o, &pk.d, &pk.exclude, &pk.alive);
+        let id = self.nearest::<AVX512>(&pk.o, &pk.d, &pk.exclude, &pk.alive);
         // Gather the surfaces hit; add what they emit toward the path.
         for l in 0..LANES {
             pk.alive[l] &= id[l] != NONE;
             let s = &self.surfaces[if id[l] == NONE { 0 } else { id[l] as usize }];
             let (ray_o, ray_d) = (get(&pk.o, l), get(&pk.d, l));
-            let p = ray_o + t[l] * ray_d;
+            // The distance from the chosen surface's plane, in `f64`.
+            let plane = &self.planar[if id[l] == NONE { 0 } else { id[l] as usize }];
+            let t = (plane.offsets[0] - dot(plane.normal, ray_o)) / dot(plane.normal, ray_d);
+            let p = ray_o + t * ray_d;
             let wo = -ray_d;
             let cos_o = s.normal.dot(wo);
             if pk.alive[l] && s.emission != Color::ZERO && (s.two_sided_emission || cos_o > 0.0) {
@@ -530,12 +547,12 @@ impl PacketScene {
     /// multiplication), so the loop over primitives divides nothing.
     #[inline(always)]
     #[allow(unsafe_code)]
-    fn nearest<const AVX512: bool>(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> (Lanes, Ids) {
+    fn nearest<const AVX512: bool>(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> Ids {
         #[cfg(target_arch = "x86_64")]
         if AVX512 {
             // SAFETY: `AVX512` is set only inside `trace_avx512`, which runs
             // where the processor has those features.
-            return unsafe { super::packet_avx512::nearest(&self.planar, o, d, exclude, alive) };
+            return unsafe { super::packet_avx512::nearest(&self.pairs[0], o, d, exclude, alive) };
         }
         let mut num: Lanes = std::array::from_fn(|l| if alive[l] { f64::INFINITY } else { -1.0 });
         let mut den = [1.0; LANES];
@@ -550,7 +567,7 @@ impl PacketScene {
                 id[l] = if hit { k } else { id[l] };
             }
         }
-        (std::array::from_fn(|l| num[l] / den[l]), id)
+        id
     }
 
     /// Next-event estimation from each lane's vertex to emitter `e`, at
@@ -600,7 +617,7 @@ impl PacketScene {
         #[cfg(target_arch = "x86_64")]
         if AVX512 {
             // SAFETY: as in `nearest`.
-            unsafe { super::packet_avx512::occlude(&self.occluders, e.primitive, point, &wi, id, &mut dist) };
+            unsafe { super::packet_avx512::occlude(&self.pairs[1], e.primitive, point, &wi, id, &mut dist) };
         }
         for &(k, ref p) in if AVX512 { &[][..] } else { &self.occluders[..] } {
             if k == e.primitive {
