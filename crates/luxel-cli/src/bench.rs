@@ -86,6 +86,10 @@ enum BenchCommand {
         /// sample count: with --reference, the error at equal time.
         #[arg(long, value_parser = crate::render::parse_duration)]
         time: Option<std::time::Duration>,
+        /// Trace path packets with the portable build even where the
+        /// processor has AVX2 or AVX-512 (to compare speeds).
+        #[arg(long)]
+        portable: bool,
     },
 }
 
@@ -113,7 +117,8 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             luxel::simd::use_portable_code(*portable);
             raster(mesh, *res, (*frames, *runs), *threads)
         }
-        BenchCommand::Render { scene, overrides, reference, time } => {
+        BenchCommand::Render { scene, overrides, reference, time, portable } => {
+            luxel::simd::use_portable_code(*portable);
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
             let reference = match reference {
@@ -136,8 +141,14 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
                 outln!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {} threads", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, stats.threads);
             } else {
+                // How the path integrator traced: in packets (and which build) or one sample at a time.
+                let how = match scene.render.integrator {
+                    luxel::scene::IntegratorKind::Path if luxel::render::packets_for(&scene).is_some() => format!(", in packets ({})", luxel::integrators::packet::PacketScene::build()),
+                    luxel::scene::IntegratorKind::Path => ", one sample at a time".to_string(),
+                    _ => String::new(),
+                };
                 outln!(
-                    "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads",
+                    "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads{how}",
                     scene.source,
                     scene.render.width,
                     scene.render.height,

@@ -122,6 +122,23 @@ fn bench_render_measures_the_error_against_a_reference() {
 }
 
 #[test]
+fn bench_render_says_how_the_paths_were_traced() {
+    // The built-in scene has point lights: one sample at a time. The
+    // Cornell box is what the packets cover; --portable picks their portable build.
+    let (code, out, err) = output(luxel().args(["bench", "render", "--width", "16", "--height", "16", "--spp", "2", "--integrator", "path"]));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains(", one sample at a time"), "{out}");
+    let cornell = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
+    let small = ["--width", "16", "--height", "16", "--spp", "2"];
+    let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains(", in packets (") && !out.contains("(portable)") == luxel::simd::simd_in_use(), "{out}");
+    let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small).arg("--portable"));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains(", in packets (portable)"), "{out}");
+}
+
+#[test]
 fn bench_raster_covers_what_llvmpipe_covers() {
     let dir = temp_dir("models-raster");
     let (code, _, err) = output(luxel().current_dir(&dir).args(["bench", "mesh", "--uv-sphere", "16", "-o", "uv.ply"]));

@@ -353,6 +353,17 @@ impl PacketScene {
             surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
     }
 
+    /// Which build traces the packets here: `"AVX-512"`, `"AVX2"` or
+    /// `"portable"` (see [`crate::simd`]).
+    #[must_use]
+    pub fn build() -> &'static str {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::simd_in_use() {
+            return if avx512() { "AVX-512" } else { "AVX2" };
+        }
+        "portable"
+    }
+
     /// Calls `sink` with the radiance of each of samples `samples` of pixel
     /// (x, y), in order, sample `s` taken at film point `place(s)`. A sample
     /// that is NaN or infinite gives black and is counted as discarded.
@@ -389,7 +400,7 @@ impl PacketScene {
     fn trace(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::simd_in_use() {
-            if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512bw") {
+            if avx512() {
                 // SAFETY: the processor has the features `trace_avx512` is compiled for.
                 return unsafe { self.trace_avx512(paths, n, sampler, rays) };
             }
@@ -636,6 +647,12 @@ impl PacketScene {
             }
         }
     }
+}
+
+/// Whether the processor has the AVX-512 features `trace_avx512` is compiled for.
+#[cfg(target_arch = "x86_64")]
+fn avx512() -> bool {
+    is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512bw")
 }
 
 impl Planar {
