@@ -244,9 +244,13 @@ impl LaneSampler {
     }
 
     /// Dimensions `first ..` of the samples with keys `keys`, one array of
-    /// lanes per dimension, as many as `out` holds.
+    /// lanes per dimension, as many as `out` holds — but for those whose
+    /// bit is set in `unused` (bit `j` for dimension `first + j`), which
+    /// are left as they are where that saves computing a pair.
     #[inline(always)]
-    pub fn fill<const N: usize>(&self, first: u32, keys: &[u64; N], out: &mut [[f64; N]]) {
+    pub fn fill<const N: usize>(&self, first: u32, keys: &[u64; N], out: &mut [[f64; N]], unused: u64) {
+        let len = out.len() as u32;
+        let used = |dim: u32| (first..first + len).contains(&dim) && unused >> (dim - first) & 1 == 0;
         match self.kind {
             SamplerKind::Independent => {
                 // SplitMix64 adds its constant before each number: number k
@@ -261,6 +265,9 @@ impl LaneSampler {
             SamplerKind::Sobol => {
                 let end = first + out.len() as u32;
                 for pair in first / 2..end.div_ceil(2) {
+                    if !used(2 * pair) && !used(2 * pair + 1) {
+                        continue;
+                    }
                     let s = pair_seed(self.seed, pair);
                     let (mut a, mut b) = ([0.0; N], [0.0; N]);
                     for l in 0..N {
@@ -482,8 +489,15 @@ mod tests {
             for first in 0..13u32 {
                 for len in 1..=(13 - first) as usize {
                     let mut got = vec![[0.0; 4]; len];
-                    lanes.fill(first, &keys, &mut got);
+                    lanes.fill(first, &keys, &mut got, 0);
                     assert_eq!(got[..], want[first as usize..first as usize + len], "{kind:?} from {first}, {len}");
+                    // Unused dimensions may be skipped; the others are the same.
+                    let unused = 0b1011_0110u64;
+                    let mut some = vec![[7.0; 4]; len];
+                    lanes.fill(first, &keys, &mut some, unused);
+                    for (j, (a, b)) in some.iter().zip(&got).enumerate() {
+                        assert!(unused >> j & 1 == 1 || a == b, "{kind:?} from {first}, dimension {j}");
+                    }
                 }
             }
         }

@@ -249,6 +249,11 @@ pub struct PacketScene {
     emitters: Vec<Emitter>,
     max_depth: u32,
     rr_depth: u32,
+    /// The numbers of a bounce that are drawn but not used, as bits: each
+    /// light sample's third (for a mesh's triangle choice) and the BSDF's
+    /// lobe choice (Lambert is the only lobe). A pair of dimensions both
+    /// unused is not computed.
+    unused: u64,
 }
 
 impl PacketScene {
@@ -350,7 +355,13 @@ impl PacketScene {
             pairs,
             planar,
             occluders,
-            surfaces, emitters, max_depth: scene.render.max_depth, rr_depth: scene.render.rr_depth })
+            surfaces,
+            // Each emitter's third number, and the BSDF's first.
+            unused: (0..emitters.len()).fold(1 << (3 * emitters.len()), |m, k| m | 1 << (3 * k + 2)),
+            emitters,
+            max_depth: scene.render.max_depth,
+            rr_depth: scene.render.rr_depth,
+        })
     }
 
     /// Which build traces the packets here: `"AVX-512"`, `"AVX2"` or
@@ -378,7 +389,8 @@ impl PacketScene {
                 let s = first + i as u32;
                 let at = place(s);
                 let ray = scene.camera.ray(at.0, at.1, w, h);
-                paths.start(i, ray.origin, ray.dir.normalize(), sampler.key(scene.render.seed, x, y, s));
+                // (Camera rays are unit length.)
+                paths.start(i, ray.origin, ray.dir, sampler.key(scene.render.seed, x, y, s));
             }
             self.trace(&mut paths, n, &sampler, rays);
             for i in 0..n {
@@ -446,7 +458,7 @@ impl PacketScene {
             for from in (0..count).step_by(LANES) {
                 let lanes = (count - from).min(LANES);
                 let mut packet = Packet::load(paths, from, lanes);
-                sampler.fill(dim, &packet.key, &mut u[..numbers]);
+                sampler.fill(dim, &packet.key, &mut u[..numbers], self.unused);
                 self.bounce::<AVX512>(&mut packet, depth, &u, rays);
                 // Survivors go back packed (never ahead of where they were read).
                 if still == from && lanes == LANES && packet.alive == [true; LANES] {
