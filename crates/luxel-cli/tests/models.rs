@@ -132,7 +132,7 @@ fn bench_render_says_how_the_paths_were_traced() {
     let small = ["--width", "16", "--height", "16", "--spp", "2"];
     let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small));
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains(", in packets (") && !out.contains("(portable)") == luxel::simd::simd_in_use(), "{out}");
+    assert!(out.contains(", in packets (") && out.contains("(portable)") != luxel::simd::simd_in_use(), "{out}");
     let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small).arg("--portable"));
     assert_eq!(code, Some(0), "{err}");
     assert!(out.contains(", in packets (portable)"), "{out}");

@@ -21,10 +21,11 @@
 //! | reflection (`reflect(d, n)`) and refraction (Snell, total internal reflection), recursively | [`integrators::whitted`], [`math::refract`] |
 //! | the Fresnel equations | [`materials::fresnel`] |
 //! | textures: images and checkerboards | [`textures`] |
-//! | the rendering equation by path tracing (NEE, MIS, Russian roulette) | [`integrators::path`] |
+//! | the rendering equation by path tracing (NEE, MIS, Russian roulette) | [`integrators::path`]; eight samples at a time in SIMD lanes for scenes of flat Lambertian surfaces and area lights: [`integrators::packet`] |
 //! | BRDFs: Lambert, normalised Phong and Blinn-Phong, GGX, glTF metallic-roughness, mirror, dielectric | [`materials::bsdf`] and one module each |
 //! | area lights and environment maps | [`lights::AreaLight`], [`lights::EnvironmentMap`] |
-//! | low-discrepancy sampling (Owen-scrambled Sobol) | [`sampling::Sampler`] |
+//! | low-discrepancy sampling (Owen-scrambled Sobol) | [`sampling::Sampler`], in lanes [`sampling::LaneSampler`] |
+//! | the hot loops compiled for AVX2 / AVX-512 as well, chosen at run time | [`simd`] |
 //! | the lecture's GLSL shader, rasterised exactly as OpenGL does | [`raster::gl_exact`] |
 //! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |

@@ -113,7 +113,7 @@ pub fn pixel_samples(
     mut sink: impl FnMut(Color),
 ) {
     match packets {
-        Some(p) => p.pixel(scene, x, y, samples, place, rays, sink),
+        Some(p) => p.pixel(scene, (x, y), samples, place, rays, sink),
         None => {
             for s in samples {
                 sink(sample_radiance(scene, x, y, s, place(s), rays));

@@ -1,11 +1,20 @@
 //! The `path` integrator eight samples at a time: the same estimator as
 //! [`super::path`] (next-event estimation with MIS, Russian roulette,
-//! Mitsuba's `max_depth`), with eight paths of one pixel advanced together
-//! bounce by bounce as structure-of-arrays lanes, so that every stage is a
-//! loop over lanes the compiler vectorises (AVX2 where the processor has it,
-//! [`crate::simd`]): the ray–surface tests, the light samples, the shadow
-//! tests, the cosine-weighted BSDF samples and the sampler itself
-//! ([`LaneSampler`]).
+//! Mitsuba's `max_depth`), with the paths of a pixel's samples advanced
+//! together, bounce by bounce, as structure-of-arrays lanes.
+//!
+//! - A pixel's samples (up to 64) form a wavefront of path states. At each
+//!   depth the paths still alive, kept packed at its front, are taken eight
+//!   at a time into a packet, advanced one bounce, and written back packed;
+//!   so the lanes stay full as paths end.
+//! - Every stage is a loop over lanes the compiler vectorises ([`crate::simd`]:
+//!   AVX2, or AVX-512 where the processor has it): the ray–surface tests,
+//!   the light samples and their shadow tests, the cosine-weighted BSDF
+//!   samples, and the sampler ([`LaneSampler`]: every path at a depth has
+//!   drawn the same dimensions, so one run of dimensions serves them all).
+//! - The AVX-512 build chooses surfaces in `f32`, two primitives per register
+//!   (`packet_avx512`); every build takes the distance to the chosen
+//!   surface from its plane in `f64`.
 //!
 //! Render uses it for the scenes it covers, and [`super::path`] for all
 //! others ([`PacketScene::new`] decides):
@@ -15,15 +24,16 @@
 //!   list costs less than a traversal);
 //! - Lambertian materials (`diffuse` only: no `specular`, mirror, glass or
 //!   texture), emitting or not;
-//! - light from emitting quads and triangles only (no point, spot,
-//!   directional or environment lights, black background).
+//! - light from at most [`MAX_EMITTERS`] emitting quads and triangles (no
+//!   point, spot, directional or environment lights, black background).
 //!
-//! That is the Cornell box class of scene. Lane `l` of a packet is sample
-//! `first + l` with the numbers [`crate::sampling::Sampler`] would give it,
-//! so an image depends only on (seed, pixel, sample) as before, whatever the
-//! packets or threads. The results differ from [`super::path`]'s only in
-//! rounding: a ray leaving a surface ignores that (planar) surface instead
-//! of starting a small offset away from it.
+//! That is the Cornell box class of scene (`luxel bench render` says which
+//! way a scene was traced). Lane `l` of a packet is a sample with the
+//! numbers [`crate::sampling::Sampler`] would give it, so an image depends
+//! only on (seed, pixel, sample) as before, whatever the packets or
+//! threads. The results differ from [`super::path`]'s only in rounding: a
+//! ray leaving a surface ignores that (planar) surface instead of starting
+//! a small offset away from it.
 
 use super::RayCount;
 use crate::color::Color;
@@ -378,7 +388,7 @@ impl PacketScene {
     /// Calls `sink` with the radiance of each of samples `samples` of pixel
     /// (x, y), in order, sample `s` taken at film point `place(s)`. A sample
     /// that is NaN or infinite gives black and is counted as discarded.
-    pub fn pixel(&self, scene: &Scene, x: u32, y: u32, samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(crate::color::Color)) {
+    pub fn pixel(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(crate::color::Color)) {
         let (w, h) = (scene.render.width, scene.render.height);
         let sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y);
         let mut paths = Paths::default();

@@ -10,7 +10,7 @@
 //! | a scene's surfaces as triangles | [`tessellate`] |
 //! | shadows for directional and spot lights | [`shadow_map`] |
 //! | `--integrator raster`: flat, Gouraud and Phong shading of a scene | [`pipeline`] |
-//! | the hot loops compiled for AVX2 too, chosen at run time | [`simd`] |
+//! | the hot loops compiled for AVX2 too, chosen at run time | [`crate::simd`] |
 
 pub mod clip;
 pub mod gl_exact;
