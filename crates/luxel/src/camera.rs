@@ -200,7 +200,7 @@ impl Camera {
 
     /// The primary ray through film point `(x, y)` (pixels from the
     /// top-left) of a `width × height` image. The direction is unit length.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn ray(&self, x: f64, y: f64, width: u32, height: u32) -> Ray {
         let (w, h) = (f64::from(width), f64::from(height));
@@ -218,15 +218,18 @@ impl Camera {
                 let origin = self.position + (sx * half) * self.right + (sy * half) * self.true_up;
                 Ray::new(origin, self.forward)
             }
-            Projection::Matrices { .. } => {
-                // The pixel centre on the near and far planes.
-                let (nx, ny) = (2.0 * x / w - 1.0, sy);
-                let near = self.unproject * Vec4::new(nx, ny, -1.0, 1.0);
-                let far = self.unproject * Vec4::new(nx, ny, 1.0, 1.0);
-                let (a, b) = (near.truncate() / near.w, far.truncate() / far.w);
-                Ray::new(a, (b - a).normalize())
-            }
+            Projection::Matrices { .. } => self.matrices_ray(2.0 * x / w - 1.0, sy),
         }
+    }
+
+    /// A matrix camera's ray through normalised device coordinates (nx, ny).
+    #[inline(never)]
+    fn matrices_ray(&self, nx: f64, ny: f64) -> Ray {
+        // The pixel centre on the near and far planes.
+        let near = self.unproject * Vec4::new(nx, ny, -1.0, 1.0);
+        let far = self.unproject * Vec4::new(nx, ny, 1.0, 1.0);
+        let (a, b) = (near.truncate() / near.w, far.truncate() / far.w);
+        Ray::new(a, (b - a).normalize())
     }
 }
 

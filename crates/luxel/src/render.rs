@@ -9,7 +9,7 @@ use crate::color::Color;
 use crate::film::{Film, FilmAllocError};
 use crate::integrators::packet::PacketScene;
 use crate::integrators::{radiance, RayCount};
-use crate::sampling::{cmj, pixel_pattern, Sampler};
+use crate::sampling::{pixel_pattern, Cmj, Sampler};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, AtomicU32, Ordering};
@@ -74,14 +74,37 @@ impl std::error::Error for RenderError {}
 #[inline]
 #[must_use]
 pub fn sample_position(scene: &Scene, x: u32, y: u32, s: u32) -> (f64, f64) {
-    let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
-    let spp = scene.render.spp;
-    if spp <= 1 {
-        return (cx, cy);
+    PixelSamples::new(scene, x, y).position(s)
+}
+
+/// Where the samples of one pixel fall ([`sample_position`] with what the
+/// pixel's samples share worked out once).
+#[derive(Clone, Copy, Debug)]
+pub struct PixelSamples {
+    centre: (f64, f64),
+    /// The pattern and its pixel's number, unless there is one sample.
+    grid: Option<(Cmj, u32)>,
+    filter: crate::film::PixelFilter,
+}
+
+impl PixelSamples {
+    /// The samples of pixel (x, y).
+    #[must_use]
+    pub fn new(scene: &Scene, x: u32, y: u32) -> Self {
+        let spp = scene.render.spp;
+        let grid = (spp > 1).then(|| (Cmj::new(spp), pixel_pattern(scene.render.seed, x, y)));
+        Self { centre: (f64::from(x) + 0.5, f64::from(y) + 0.5), grid, filter: scene.render.filter }
     }
-    let (u, v) = cmj(s, spp, pixel_pattern(scene.render.seed, x, y));
-    let (dx, dy) = scene.render.filter.offset(u, v);
-    (cx + dx, cy + dy)
+
+    /// The film coordinates of sample `s`.
+    #[inline(always)]
+    #[must_use]
+    pub fn position(&self, s: u32) -> (f64, f64) {
+        let Some((cmj, pattern)) = self.grid else { return self.centre };
+        let (u, v) = cmj.sample(s, pattern);
+        let (dx, dy) = self.filter.offset(u, v);
+        (self.centre.0 + dx, self.centre.1 + dy)
+    }
 }
 
 /// The radiance of sample `s` of pixel (x, y), taken at film point `at`:
@@ -127,7 +150,8 @@ pub fn pixel_samples(
 pub fn render_pixel(scene: &Scene, packets: Option<&PacketScene>, x: u32, y: u32, rays: &mut RayCount) -> Color {
     let spp = scene.render.spp.max(1);
     let mut sum = Color::ZERO;
-    pixel_samples(scene, packets, (x, y), 0..spp, |s| sample_position(scene, x, y, s), rays, |c| sum += c);
+    let at = PixelSamples::new(scene, x, y);
+    pixel_samples(scene, packets, (x, y), 0..spp, |s| at.position(s), rays, |c| sum += c);
     sum / f64::from(spp)
 }
 

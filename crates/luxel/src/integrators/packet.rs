@@ -388,7 +388,40 @@ impl PacketScene {
     /// Calls `sink` with the radiance of each of samples `samples` of pixel
     /// (x, y), in order, sample `s` taken at film point `place(s)`. A sample
     /// that is NaN or infinite gives black and is counted as discarded.
-    pub fn pixel(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(crate::color::Color)) {
+    /// Runs the AVX2 or AVX-512 build where the processor has it.
+    #[allow(unsafe_code)]
+    pub fn pixel(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::simd_in_use() {
+            if avx512() {
+                // SAFETY: the processor has the features `pixel_avx512` is compiled for.
+                return unsafe { self.pixel_avx512(scene, xy, samples, place, rays, sink) };
+            }
+            // SAFETY: the processor has the features `pixel_avx2` is compiled for.
+            return unsafe { self.pixel_avx2(scene, xy, samples, place, rays, sink) };
+        }
+        self.pixel_lanes::<false>(scene, xy, samples, place, rays, sink);
+    }
+
+    /// [`Self::pixel_lanes`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn pixel_avx2(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
+        self.pixel_lanes::<false>(scene, xy, samples, place, rays, sink);
+    }
+
+    /// [`Self::pixel_lanes`] compiled for AVX-512: eight `f64` lanes are
+    /// one register, and there are 32 of them.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
+    fn pixel_avx512(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
+        self.pixel_lanes::<true>(scene, xy, samples, place, rays, sink);
+    }
+
+    /// [`Self::pixel`]: the samples' camera rays, then their paths as
+    /// wavefronts of up to 64.
+    #[inline(always)]
+    fn pixel_lanes<const AVX512: bool>(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(Color)) {
         let (w, h) = (scene.render.width, scene.render.height);
         let sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y);
         let mut paths = Paths::default();
@@ -402,7 +435,7 @@ impl PacketScene {
                 // (Camera rays are unit length.)
                 paths.start(i, ray.origin, ray.dir, sampler.key(scene.render.seed, x, y, s));
             }
-            self.trace(&mut paths, n, &sampler, rays);
+            self.trace_wave::<AVX512>(&mut paths, n, &sampler, rays);
             for i in 0..n {
                 let c = Vec3::from_array(paths.result[i]);
                 if c.is_finite() {
@@ -414,37 +447,6 @@ impl PacketScene {
             }
             first += n as u32;
         }
-    }
-
-    /// Traces the first `n` paths, by the AVX2 or AVX-512 build where the
-    /// processor has it.
-    #[allow(unsafe_code)]
-    fn trace(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::simd_in_use() {
-            if avx512() {
-                // SAFETY: the processor has the features `trace_avx512` is compiled for.
-                return unsafe { self.trace_avx512(paths, n, sampler, rays) };
-            }
-            // SAFETY: the processor has the features `trace_avx2` is compiled for.
-            return unsafe { self.trace_avx2(paths, n, sampler, rays) };
-        }
-        self.trace_wave::<false>(paths, n, sampler, rays);
-    }
-
-    /// [`Self::trace_wave`] compiled for AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn trace_avx2(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
-        self.trace_wave::<false>(paths, n, sampler, rays);
-    }
-
-    /// [`Self::trace_wave`] compiled for AVX-512: eight `f64` lanes are
-    /// one register, and there are 32 of them.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
-    fn trace_avx512(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
-        self.trace_wave::<true>(paths, n, sampler, rays);
     }
 
     /// The bounce loop of [`super::path`] over a wavefront of paths: at each
