@@ -86,8 +86,9 @@ enum BenchCommand {
         /// sample count: with --reference, the error at equal time.
         #[arg(long, value_parser = crate::render::parse_duration)]
         time: Option<std::time::Duration>,
-        /// Trace path packets with the portable build even where the
-        /// processor has AVX2 or AVX-512 (to compare speeds).
+        /// Run the portable build even where the processor has AVX2 or
+        /// AVX-512 (to compare speeds): paths are then traced one sample at
+        /// a time, as on processors without AVX2.
         #[arg(long)]
         portable: bool,
     },

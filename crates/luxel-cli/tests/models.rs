@@ -124,7 +124,7 @@ fn bench_render_measures_the_error_against_a_reference() {
 #[test]
 fn bench_render_says_how_the_paths_were_traced() {
     // The built-in scene has point lights: one sample at a time. The
-    // Cornell box is what the packets cover; --portable picks their portable build.
+    // Cornell box is what the packets cover, where the processor has AVX2.
     let (code, out, err) = output(luxel().args(["bench", "render", "--width", "16", "--height", "16", "--spp", "2", "--integrator", "path"]));
     assert_eq!(code, Some(0), "{err}");
     assert!(out.contains(", one sample at a time"), "{out}");
@@ -132,10 +132,11 @@ fn bench_render_says_how_the_paths_were_traced() {
     let small = ["--width", "16", "--height", "16", "--spp", "2"];
     let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small));
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains(", in packets (") && out.contains("(portable)") != luxel::simd::simd_in_use(), "{out}");
+    assert_eq!(out.contains(", in packets ("), luxel::simd::simd_in_use(), "{out}");
+    // The portable build of the packets is slower than one sample at a time.
     let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small).arg("--portable"));
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains(", in packets (portable)"), "{out}");
+    assert!(out.contains(", one sample at a time"), "{out}");
 }
 
 #[test]

@@ -116,11 +116,13 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
     radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
 }
 
-/// The packet form of `scene` when its integrator is `path` and the
-/// packets cover it ([`PacketScene::new`]), else `None`.
+/// The packet form of `scene` when its integrator is `path`, the packets
+/// cover it ([`PacketScene::new`]) and the processor has AVX2 (the portable
+/// build of the packets is slower than tracing one sample at a time), else
+/// `None`.
 #[must_use]
 pub fn packets_for(scene: &Scene) -> Option<PacketScene> {
-    (scene.render.integrator == crate::scene::IntegratorKind::Path).then(|| PacketScene::new(scene)).flatten()
+    (scene.render.integrator == crate::scene::IntegratorKind::Path && crate::simd::simd_in_use()).then(|| PacketScene::new(scene)).flatten()
 }
 
 /// Calls `sink` with the radiance of each of samples `samples` of pixel

@@ -6,10 +6,11 @@
 //! processor has it. Fused multiply-adds appear only where the code asks
 //! for them (`mul_add`, which the portable build computes in software with
 //! the same correctly rounded result), so both builds give the same images
-//! bit for bit. The packets have a third build, for AVX-512, which chooses
-//! the surface a ray meets in `f32` (`integrators::packet_avx512`): its
-//! images differ from the others' in the few samples whose rays pass within
-//! about 10⁻⁷ of an edge (relative to the scene's size).
+//! bit for bit. The path tracer's packets differ: their AVX2 and AVX-512
+//! builds fuse multiply-adds and the portable one does not, and the
+//! AVX-512 build chooses the surface a ray meets in `f32`
+//! (`integrators::packet_avx512`), so their images agree to rounding but
+//! for the few samples whose rays pass within about 10⁻⁷ of an edge.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -7,6 +7,7 @@
 mod common;
 
 use luxel::integrators::RayCount;
+use luxel::integrators::packet::PacketScene;
 use luxel::render::{packets_for, render_pixel};
 use luxel::scene::Scene;
 
@@ -23,9 +24,10 @@ fn cornell(width: u32, spp: u32) -> Scene {
     scene
 }
 
-/// Every pixel by the packets (`packets`) or one sample at a time.
+/// Every pixel by the packets (`packets`, in whichever build
+/// `luxel::simd` selects) or one sample at a time.
 fn image(scene: &Scene, packets: bool) -> (Vec<[f64; 3]>, RayCount) {
-    let p = if packets { packets_for(scene) } else { None };
+    let p = if packets { PacketScene::new(scene) } else { None };
     assert_eq!(p.is_some(), packets, "the packets must take this scene");
     let mut rays = RayCount::default();
     let mut px = Vec::new();
@@ -88,7 +90,9 @@ fn packets_trace_triangles_and_triangle_lights_as_the_path_integrator_does() {
 
 #[test]
 fn packets_take_only_the_scenes_they_cover() {
-    assert!(packets_for(&cornell(8, 1)).is_some());
+    // (`PacketScene::new`: `packets_for` also asks for AVX2, which another
+    // test here turns off for a moment.)
+    assert!(PacketScene::new(&cornell(8, 1)).is_some());
     let with = |extra: &str| {
         let mut s = common::scene(&(cornell_toml() + extra));
         s.render.width = 8;
@@ -102,11 +106,11 @@ fn packets_take_only_the_scenes_they_cover() {
         ("a mirror", "[materials.glass]\ndiffuse = 0\nspecular = 0\nreflectivity = 0.9\n[[objects]]\ntype = \"quad\"\norigin = [0, 0, 0]\nedge_u = [0.1, 0, 0]\nedge_v = [0, 0.1, 0]\nmaterial = \"glass\"\n"),
     ];
     for (what, extra) in not_covered {
-        assert!(packets_for(&with(extra)).is_none(), "with {what}");
+        assert!(PacketScene::new(&with(extra)).is_none(), "with {what}");
     }
     let mut lit = cornell(8, 1);
     lit.render.background = luxel::color::Color::splat(0.1);
-    assert!(packets_for(&lit).is_none(), "with an environment");
+    assert!(PacketScene::new(&lit).is_none(), "with an environment");
     let mut whitted = cornell(8, 1);
     whitted.render.integrator = luxel::scene::IntegratorKind::Whitted;
     assert!(packets_for(&whitted).is_none(), "under another integrator");
@@ -114,15 +118,19 @@ fn packets_take_only_the_scenes_they_cover() {
 
 #[test]
 fn the_portable_build_traces_what_the_simd_build_does() {
-    // The AVX-512 build chooses surfaces in `f32` (the distance is then
-    // taken in `f64`), so it may choose otherwise for a ray within about
-    // 1e-7 of an edge; elsewhere, and in the AVX2 build, the bits are the same.
+    // The builds differ in rounding: the portable one has no fused
+    // multiply-adds, and the AVX-512 one chooses surfaces in `f32` (the
+    // distance is then taken in `f64`), so it may choose otherwise for a
+    // ray within about 1e-7 of an edge. Elsewhere they agree to rounding.
     let scene = cornell(32, 8);
     let simd = image(&scene, true).0;
     luxel::simd::use_portable_code(true);
     let portable = image(&scene, true).0;
+    // Where the processor lacks AVX2, render traces one sample at a time.
+    assert!(packets_for(&scene).is_none());
     luxel::simd::use_portable_code(false);
-    let same = simd.iter().zip(&portable).filter(|(a, b)| a == b).count();
+    let close = |a: &[f64; 3], b: &[f64; 3]| (0..3).all(|c| (a[c] - b[c]).abs() <= 1e-9 * (1.0 + b[c].abs()));
+    let same = simd.iter().zip(&portable).filter(|(a, b)| close(a, b)).count();
     assert!(same * 100 >= simd.len() * 98, "{same} of {} pixels the same", simd.len());
     for c in 0..3 {
         let (a, b) = (simd.iter().map(|p| p[c]).sum::<f64>(), portable.iter().map(|p| p[c]).sum::<f64>());

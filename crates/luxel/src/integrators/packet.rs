@@ -48,6 +48,11 @@ use std::ops::Range;
 
 /// Paths per packet.
 pub const LANES: usize = 8;
+/// The builds of the lane code ([`crate::simd`]): plain SSE2, AVX2 with
+/// FMA, AVX-512 (which chooses surfaces in `f32`, `packet_avx512`).
+const PORTABLE: u8 = 0;
+const AVX2: u8 = 1;
+const AVX512: u8 = 2;
 /// The most paths in a wavefront (the samples of one pixel traced together).
 const WAVE: usize = 64;
 /// The most numbers a bounce draws: three per emitter, three for the BSDF
@@ -400,14 +405,14 @@ impl PacketScene {
             // SAFETY: the processor has the features `pixel_avx2` is compiled for.
             return unsafe { self.pixel_avx2(scene, xy, samples, place, rays, sink) };
         }
-        self.pixel_lanes::<false>(scene, xy, samples, place, rays, sink);
+        self.pixel_lanes::<PORTABLE>(scene, xy, samples, place, rays, sink);
     }
 
     /// [`Self::pixel_lanes`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn pixel_avx2(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
-        self.pixel_lanes::<false>(scene, xy, samples, place, rays, sink);
+        self.pixel_lanes::<AVX2>(scene, xy, samples, place, rays, sink);
     }
 
     /// [`Self::pixel_lanes`] compiled for AVX-512: eight `f64` lanes are
@@ -415,13 +420,13 @@ impl PacketScene {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
     fn pixel_avx512(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
-        self.pixel_lanes::<true>(scene, xy, samples, place, rays, sink);
+        self.pixel_lanes::<AVX512>(scene, xy, samples, place, rays, sink);
     }
 
     /// [`Self::pixel`]: the samples' camera rays, then their paths as
     /// wavefronts of up to 64.
     #[inline(always)]
-    fn pixel_lanes<const AVX512: bool>(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(Color)) {
+    fn pixel_lanes<const BUILD: u8>(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(Color)) {
         let (w, h) = (scene.render.width, scene.render.height);
         let sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y);
         let mut paths = Paths::default();
@@ -435,7 +440,7 @@ impl PacketScene {
                 // (Camera rays are unit length.)
                 paths.start(i, ray.origin, ray.dir, sampler.key(scene.render.seed, x, y, s));
             }
-            self.trace_wave::<AVX512>(&mut paths, n, &sampler, rays);
+            self.trace_wave::<BUILD>(&mut paths, n, &sampler, rays);
             for i in 0..n {
                 let c = Vec3::from_array(paths.result[i]);
                 if c.is_finite() {
@@ -456,7 +461,7 @@ impl PacketScene {
     /// their sample's slot. Every path at a depth has drawn the same
     /// dimensions, so one run of dimensions serves all.
     #[inline(always)]
-    fn trace_wave<const AVX512: bool>(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
+    fn trace_wave<const BUILD: u8>(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
         let mut count = n;
         let mut dim = 0u32;
         let mut u = [[0.0; LANES]; MAX_NUMBERS];
@@ -471,7 +476,7 @@ impl PacketScene {
                 let lanes = (count - from).min(LANES);
                 let mut packet = Packet::load(paths, from, lanes);
                 sampler.fill(dim, &packet.key, &mut u[..numbers], self.unused);
-                self.bounce::<AVX512>(&mut packet, depth, &u, rays);
+                self.bounce::<BUILD>(&mut packet, depth, &u, rays);
                 // Survivors go back packed (never ahead of where they were read).
                 if still == from && lanes == LANES && packet.alive == [true; LANES] {
                     packet.store_all(paths, from);
@@ -499,7 +504,7 @@ impl PacketScene {
     /// One bounce of a packet at depth `depth`, with this depth's numbers `u`.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn bounce<const AVX512: bool>(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
+    fn bounce<const BUILD: u8>(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
         let get = |v: &Vec3s, l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
         let set = |v: &mut Vec3s, l: usize, x: Vec3| {
             v[0][l] = x.x;
@@ -510,7 +515,7 @@ impl PacketScene {
         let mut point = [[0.0; LANES]; 3];
         let mut n = [[0.0; LANES]; 3];
         let mut kd = [[0.0; LANES]; 3];
-        let id = self.nearest::<AVX512>(&pk.o, &pk.d, &pk.exclude, &pk.alive);
+        let id = self.nearest::<BUILD>(&pk.o, &pk.d, &pk.exclude, &pk.alive);
         // Gather the surfaces hit; add what they emit toward the path.
         for l in 0..LANES {
             pk.alive[l] &= id[l] != NONE;
@@ -518,7 +523,7 @@ impl PacketScene {
             let (ray_o, ray_d) = (get(&pk.o, l), get(&pk.d, l));
             // The distance from the chosen surface's plane, in `f64`.
             let plane = &self.planar[if id[l] == NONE { 0 } else { id[l] as usize }];
-            let t = (plane.offsets[0] - dot(plane.normal, ray_o)) / dot(plane.normal, ray_d);
+            let t = (plane.offsets[0] - dot(plane.normal, ray_o, BUILD >= AVX2)) / dot(plane.normal, ray_d, BUILD >= AVX2);
             let p = ray_o + t * ray_d;
             let wo = -ray_d;
             let cos_o = s.normal.dot(wo);
@@ -543,7 +548,7 @@ impl PacketScene {
             return;
         }
         for (k, e) in self.emitters.iter().enumerate() {
-            self.next_event::<AVX512>(e, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
+            self.next_event::<BUILD>(e, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
         }
         // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
         // `Bsdf::sample`, though Lambert is the only lobe).
@@ -582,10 +587,10 @@ impl PacketScene {
     /// multiplication), so the loop over primitives divides nothing.
     #[inline(always)]
     #[allow(unsafe_code)]
-    fn nearest<const AVX512: bool>(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> Ids {
+    fn nearest<const BUILD: u8>(&self, o: &Vec3s, d: &Vec3s, exclude: &Ids, alive: &Mask) -> Ids {
         #[cfg(target_arch = "x86_64")]
-        if AVX512 {
-            // SAFETY: `AVX512` is set only inside `trace_avx512`, which runs
+        if BUILD == AVX512 {
+            // SAFETY: `BUILD` is `AVX512` only inside `pixel_avx512`, which runs
             // where the processor has those features.
             return unsafe { super::packet_avx512::nearest(&self.pairs[0], o, d, exclude, alive) };
         }
@@ -595,7 +600,7 @@ impl PacketScene {
         for (k, p) in self.planar.iter().enumerate() {
             let k = k as u64;
             for l in 0..LANES {
-                let (t_num, t_den, inside) = p.hit(o, d, l);
+                let (t_num, t_den, inside) = p.hit(o, d, l, BUILD >= AVX2);
                 let hit = inside & (t_num * den[l] < num[l] * t_den) & (exclude[l] != k);
                 num[l] = if hit { t_num } else { num[l] };
                 den[l] = if hit { t_den } else { den[l] };
@@ -610,7 +615,7 @@ impl PacketScene {
     /// power heuristic against BSDF sampling where the shadow ray is clear.
     #[inline(always)]
     #[allow(clippy::too_many_arguments, unsafe_code)]
-    fn next_event<const AVX512: bool>(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
+    fn next_event<const BUILD: u8>(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
         let mut wi = [[0.0; LANES]; 3];
         let mut dist = [0.0; LANES];
         let mut add = [[0.0; LANES]; 3];
@@ -650,16 +655,16 @@ impl PacketScene {
         // A blocked lane's distance becomes −1, so nothing further blocks it
         // (and the flag stays in the `f64` lanes).
         #[cfg(target_arch = "x86_64")]
-        if AVX512 {
+        if BUILD == AVX512 {
             // SAFETY: as in `nearest`.
             unsafe { super::packet_avx512::occlude(&self.pairs[1], e.primitive, point, &wi, id, &mut dist) };
         }
-        for &(k, ref p) in if AVX512 { &[][..] } else { &self.occluders[..] } {
+        for &(k, ref p) in if BUILD == AVX512 { &[][..] } else { &self.occluders[..] } {
             if k == e.primitive {
                 continue;
             }
             for l in 0..LANES {
-                let (t_num, t_den, inside) = p.hit(point, &wi, l);
+                let (t_num, t_den, inside) = p.hit(point, &wi, l, BUILD >= AVX2);
                 let blocked = inside & (t_num < dist[l] * t_den) & (id[l] != k);
                 dist[l] = if blocked { -1.0 } else { dist[l] };
             }
@@ -683,31 +688,38 @@ impl Planar {
     /// A primitive `origin + a·edge_u + b·edge_v` as [`Quad::new`] sets it up.
     fn new(origin: Vec3, edge_u: Vec3, edge_v: Vec3, limit: f64) -> Self {
         let (normal, dual_u, dual_v) = Quad::new(origin, edge_u, edge_v).basis();
-        Self { normal, dual_u, dual_v, offsets: [dot(normal, origin), dot(dual_u, origin), dot(dual_v, origin)], limit }
+        Self { normal, dual_u, dual_v, offsets: [dot(normal, origin, true), dot(dual_u, origin, true), dot(dual_v, origin, true)], limit }
     }
 
     /// Lane `l`'s ray against the primitive: the distance to its plane as a
     /// fraction `t_num / t_den` with `t_den ≥ 0`, and whether the ray meets
     /// the primitive at a positive distance. The point's coordinates
     /// `(a, b)` in the edge basis are tested scaled by `t_den`, so nothing
-    /// is divided.
+    /// is divided. `fused`: by fused multiply-adds (the builds that have them).
     #[inline(always)]
-    fn hit(&self, o: &Vec3s, d: &Vec3s, l: usize) -> (f64, f64, bool) {
+    fn hit(&self, o: &Vec3s, d: &Vec3s, l: usize, fused: bool) -> (f64, f64, bool) {
         let (ro, rd) = (Vec3::new(o[0][l], o[1][l], o[2][l]), Vec3::new(d[0][l], d[1][l], d[2][l]));
-        let den = dot(self.normal, rd);
+        let den = dot(self.normal, rd, fused);
         let sign = 1f64.copysign(den);
-        let (t_num, t_den) = ((self.offsets[0] - dot(self.normal, ro)) * sign, den.abs());
+        let (t_num, t_den) = ((self.offsets[0] - dot(self.normal, ro, fused)) * sign, den.abs());
         // (ro + t·rd − origin)·dual, times t_den.
-        let a = (dot(self.dual_u, ro) - self.offsets[1]).mul_add(t_den, t_num * dot(self.dual_u, rd));
-        let b = (dot(self.dual_v, ro) - self.offsets[2]).mul_add(t_den, t_num * dot(self.dual_v, rd));
+        let a = mul_add(dot(self.dual_u, ro, fused) - self.offsets[1], t_den, t_num * dot(self.dual_u, rd, fused), fused);
+        let b = mul_add(dot(self.dual_v, ro, fused) - self.offsets[2], t_den, t_num * dot(self.dual_v, rd, fused), fused);
         (t_num, t_den, (t_num > 0.0) & (a >= 0.0) & (b >= 0.0) & (a <= t_den) & (b <= t_den) & (a + b <= self.limit * t_den))
     }
 }
 
-/// `a · b` by fused multiply-adds, `(a.x b.x + a.y b.y) + a.z b.z` rounded
-/// twice instead of four times: one instruction per term where the
-/// processor has FMA (the portable build computes the same in software).
+/// `a · b`: with `fused`, `(a.x b.x + a.y b.y) + a.z b.z` by fused
+/// multiply-adds, rounded twice instead of four times (one instruction per
+/// term where the processor has FMA); else by plain products and sums.
 #[inline(always)]
-pub(super) fn dot(a: Vec3, b: Vec3) -> f64 {
-    a.z.mul_add(b.z, a.y.mul_add(b.y, a.x * b.x))
+pub(super) fn dot(a: Vec3, b: Vec3, fused: bool) -> f64 {
+    mul_add(a.z, b.z, mul_add(a.y, b.y, a.x * b.x, fused), fused)
+}
+
+/// `a·b + c`, fused (one rounding) or not. (The portable build has no FMA
+/// instruction; its software `mul_add` would be slower than all else.)
+#[inline(always)]
+fn mul_add(a: f64, b: f64, c: f64, fused: bool) -> f64 {
+    if fused { a.mul_add(b, c) } else { a * b + c }
 }
