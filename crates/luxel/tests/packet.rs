@@ -66,6 +66,10 @@ fn packets_trace_the_cornell_box_as_the_path_integrator_does() {
     // a full wavefront of 64 paths and one of 6.
     assert_agree(&cornell(40, 11));
     assert_agree(&cornell(12, 70));
+    // And with independent numbers instead of Sobol's.
+    let mut independent = cornell(24, 8);
+    independent.render.sampler = luxel::sampling::SamplerKind::Independent;
+    assert_agree(&independent);
 }
 
 #[test]
