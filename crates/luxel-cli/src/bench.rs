@@ -2,7 +2,7 @@
 //! samples per second of whole renders.
 
 use crate::overrides::Overrides;
-use crate::render::check_folder;
+use crate::render::{check_folder, threads};
 use crate::{load_scene, Failure};
 use clap::{Args, Subcommand};
 use luxel::bench;
@@ -140,7 +140,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 None => render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?,
             };
             if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
-                outln!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {} threads", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, stats.threads);
+                outln!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {}", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, threads(stats.threads));
             } else {
                 // How the path integrator traced: in packets (and which build) or one sample at a time.
                 let how = match scene.render.integrator {
@@ -149,7 +149,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                     _ => String::new(),
                 };
                 outln!(
-                    "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {} threads{how}",
+                    "{}: {}×{} at {} spp in {:.3} s: {:.3} M samples/s, {:.2} Mrays/s on {}{how}",
                     scene.source,
                     scene.render.width,
                     scene.render.height,
@@ -157,7 +157,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                     stats.seconds,
                     stats.samples as f64 / stats.seconds / 1e6,
                     stats.mrays_per_second(),
-                    stats.threads
+                    threads(stats.threads)
                 );
             }
             if let Some((path, image)) = reference {
@@ -199,7 +199,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
         let tris = scene.meshes().triangles.len().max(1);
         let bytes = scene.meshes().bytes() + scene.bvh().bytes();
         outln!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().node_count());
-        outln!("BVH build: {build:.3} s on {n} thread(s)");
+        outln!("BVH build: {build:.3} s on {}", crate::render::threads(n));
         outln!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, scene.bvh().bytes() as f64 / tris as f64);
         let primary = bench::primary_rays(&scene, 1920, 1080);
         let random = bench::incoherent_rays(&scene, incoherent, 1);
@@ -288,12 +288,12 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32)
     let fps = rates[rates.len() - 1];
     let median = if rates.len() % 2 == 1 { rates[rates.len() / 2] } else { 0.5 * (rates[rates.len() / 2 - 1] + rates[rates.len() / 2]) };
     outln!(
-        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {} thread(s){}; {covered} pixels covered{}",
+        "{}: {} triangles at {w}×{h}: {fps:.1} frames/s ({:.2} ms/frame, {:.1} M triangles/s) on {}{}; {covered} pixels covered{}",
         path.display(),
         indices.len(),
         1000.0 / fps,
         fps * indices.len() as f64 / 1e6,
-        pool.current_num_threads(),
+        crate::render::threads(pool.current_num_threads()),
         if luxel::simd::simd_in_use() { ", AVX2" } else { ", portable build" },
         if runs > 1 { format!("; the best of {runs} runs of {frames} frames (median {median:.1} frames/s)") } else { String::new() }
     );

@@ -126,7 +126,7 @@ fn report(scene: &Scene, stats: &RenderStats, target: &str) {
     if stats.rays.discarded > 0 {
         eprintln!("warning: {} samples were NaN or infinite and were left out", stats.rays.discarded);
     }
-    let threads = if stats.threads == 1 { "1 thread".to_string() } else { format!("{} threads", stats.threads) };
+    let threads = threads(stats.threads);
     if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
         // Rasterised: no rays, and one fragment pass whatever the spp.
         eprintln!("{}×{}, rasterised, {:.3} s ({threads}) → {target}", scene.render.width, scene.render.height, stats.seconds);
@@ -165,4 +165,9 @@ pub fn check_folder(path: &Path) -> Result<(), Failure> {
         return Err(Failure::Input(format!("error: {}: is a folder; give a file name", path.display())));
     }
     Ok(())
+}
+
+/// "1 thread" or "N threads", as every report words it.
+pub fn threads(n: usize) -> String {
+    if n == 1 { "1 thread".to_string() } else { format!("{n} threads") }
 }
