@@ -16,8 +16,9 @@
 //!   (`packet_avx512`); every build takes the distance to the chosen
 //!   surface from its plane in `f64`.
 //!
-//! Render uses it for the scenes it covers, and [`super::path`] for all
-//! others ([`PacketScene::new`] decides):
+//! Render uses it, where the processor has AVX2 ([`crate::render::packets_for`]),
+//! for the scenes it covers, and [`super::path`] for all others
+//! ([`PacketScene::new`] decides):
 //! - at most [`MAX_PRIMITIVES`] planar primitives — quads, triangles and
 //!   flat-shaded meshes, untransformed — tested all at once, each surface
 //!   against all eight rays (no hierarchy: below this size one pass over the
