@@ -155,6 +155,17 @@ fn path_images_do_not_depend_on_threads() {
 }
 
 #[test]
+fn packet_images_do_not_depend_on_threads() {
+    // The Cornell box is traced in packets (where the processor has AVX2):
+    // each pixel's wavefront is its own, whatever thread takes it.
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
+    let mut scene = luxel::scene::load(&path).unwrap();
+    (scene.render.width, scene.render.height, scene.render.spp) = (24, 24, 12);
+    assert_eq!(luxel::render::packets_for(&scene).is_some(), luxel::simd::simd_in_use());
+    assert_eq!(common::render_with(&scene, Some(1)).pixels(), common::render_with(&scene, Some(2)).pixels());
+}
+
+#[test]
 fn closed_room_of_emitting_walls_converges_to_le_over_one_minus_kd() {
     // Six inward-facing quads, Kd = 0.5, Le = 0.5: L = Le/(1 − Kd) truncated
     // at depth 8, 1 − 0.5⁸. Catches shadow rays that stop at the wrong place
