@@ -249,8 +249,8 @@ pub struct Progressive {
 /// traces the scene in packets: they cost what one does), then as many as
 /// the time left allows (at most doubling the count; in packets, the
 /// nearest multiple of eight, and none when that is zero), so the image is
-/// that of `spp` samples taken in order. The sample count is not known in advance, so samples
-/// are placed in the pixel by the Owen-scrambled Sobol sequence
+/// that of `spp` samples taken in order. The sample count is not known in
+/// advance, so samples are placed in the pixel by the Owen-scrambled Sobol sequence
 /// ([`crate::sampling::sobol_pair`]), stratified at every power of two.
 ///
 /// # Errors
@@ -270,18 +270,18 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
     let packets = packets_for(scene);
     // Eight samples of a pixel in packets cost what one does, so passes
     // take them eight at a time.
-    let first_pass = if packets.is_some() { crate::integrators::packet::LANES as u32 } else { 1 };
+    let batch = if packets.is_some() { crate::integrators::packet::LANES as u32 } else { 1 };
     while spp == 0 || start.elapsed() < budget {
-        // As many samples per pass as the time left allows (one at first, at
-        // most doubling): fewer passes, the same samples.
+        // As many samples per pass as the time left allows (one batch at
+        // first, then at most doubling): fewer passes, the same samples.
         let left = budget.saturating_sub(start.elapsed()).as_secs_f64();
         let per_sample = start.elapsed().as_secs_f64() / f64::from(spp.max(1));
         let k = if spp == 0 {
-            first_pass
+            batch
         } else {
             // In packets, the nearest multiple of eight (none: stop).
             let fit = ((left / per_sample.max(1e-9)).floor() as u32).min(spp);
-            if first_pass > 1 { (fit + first_pass / 2) / first_pass * first_pass } else { fit.max(1) }
+            if batch > 1 { (fit + batch / 2) / batch * batch } else { fit.max(1) }
         };
         if k == 0 {
             break;

@@ -264,25 +264,27 @@ fn pair_seed(seed: u32, pair: u32) -> u32 {
 #[derive(Clone, Copy, Debug)]
 pub struct LaneSampler {
     kind: SamplerKind,
+    /// The render's seed and the pixel (for independent numbers).
+    seed: u64,
+    pixel: (u32, u32),
     /// The pixel's Sobol seed.
-    seed: u32,
+    sobol_seed: u32,
 }
 
 impl LaneSampler {
     /// The sampler of pixel (x, y) under `seed`.
     #[must_use]
     pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32) -> Self {
-        Self { kind, seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y) }
+        Self { kind, seed, pixel: (x, y), sobol_seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y) }
     }
 
-    /// The key of sample `s` of pixel (x, y) under `seed` (the same pixel
-    /// and seed as [`LaneSampler::new`]): its reversed index for Sobol, its
+    /// The key of the pixel's sample `s`: its reversed index for Sobol, its
     /// generator's start for independent numbers.
     #[must_use]
-    pub fn key(&self, seed: u64, x: u32, y: u32, s: u32) -> u64 {
+    pub fn key(&self, s: u32) -> u64 {
         match self.kind {
             SamplerKind::Sobol => u64::from(s.reverse_bits()),
-            SamplerKind::Independent => Rng::for_sample(seed, x, y, s).0,
+            SamplerKind::Independent => Rng::for_sample(self.seed, self.pixel.0, self.pixel.1, s).0,
         }
     }
 
@@ -296,22 +298,22 @@ impl LaneSampler {
         let used = |dim: u32| (first..first + len).contains(&dim) && unused >> (dim - first) & 1 == 0;
         match self.kind {
             SamplerKind::Independent => {
-                // SplitMix64 adds its constant before each number: number k
-                // (from 0) of a generator that starts at z is mix64(z + (k+1)·γ).
+                // SplitMix64 advances by a constant γ: number k (from 0) of a
+                // generator that starts at z is the next of one at z + k·γ.
                 for (j, o) in out.iter_mut().enumerate() {
-                    let step = 0x9e37_79b9_7f4a_7c15u64.wrapping_mul(u64::from(first) + j as u64 + 1);
+                    let skip = 0x9e37_79b9_7f4a_7c15u64.wrapping_mul(u64::from(first) + j as u64);
                     for l in 0..N {
-                        o[l] = Rng(keys[l].wrapping_add(step).wrapping_sub(0x9e37_79b9_7f4a_7c15)).next_f64();
+                        o[l] = Rng(keys[l].wrapping_add(skip)).next_f64();
                     }
                 }
             }
             SamplerKind::Sobol => {
-                let end = first + out.len() as u32;
+                let end = first + len;
                 for pair in first / 2..end.div_ceil(2) {
                     if !used(2 * pair) && !used(2 * pair + 1) {
                         continue;
                     }
-                    let s = pair_seed(self.seed, pair);
+                    let s = pair_seed(self.sobol_seed, pair);
                     let (mut a, mut b) = ([0.0; N], [0.0; N]);
                     for l in 0..N {
                         let (x, y) = sobol_pair_bits(keys[l] as u32, s);
@@ -525,7 +527,7 @@ mod tests {
     fn lane_samplers_give_each_sample_its_own_numbers() {
         for kind in [SamplerKind::Sobol, SamplerKind::Independent] {
             let lanes = LaneSampler::new(kind, 42, 7, 9);
-            let keys: [u64; 4] = std::array::from_fn(|l| lanes.key(42, 7, 9, 3 + 5 * l as u32));
+            let keys: [u64; 4] = std::array::from_fn(|l| lanes.key(3 + 5 * l as u32));
             let mut scalar: Vec<Sampler> = (0..4).map(|l| Sampler::new(kind, 42, 7, 9, 3 + 5 * l)).collect();
             let want: Vec<[f64; 4]> = (0..13).map(|_| std::array::from_fn(|l| scalar[l].next_f64())).collect();
             // Every run of dimensions, from an even or an odd start.

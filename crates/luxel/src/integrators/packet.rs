@@ -74,6 +74,20 @@ pub(super) type Ids = [u64; LANES];
 /// A vector per lane, as three coordinate arrays.
 pub(super) type Vec3s = [Lanes; 3];
 
+/// Lane `l` of `v`.
+#[inline(always)]
+fn lane(v: &Vec3s, l: usize) -> Vec3 {
+    Vec3::new(v[0][l], v[1][l], v[2][l])
+}
+
+/// Sets lane `l` of `v` to `x`.
+#[inline(always)]
+fn set_lane(v: &mut Vec3s, l: usize, x: Vec3) {
+    for a in 0..3 {
+        v[a][l] = x[a];
+    }
+}
+
 /// A planar primitive as the lane tests see it: the parallelogram or
 /// triangle `origin + a·edge_u + b·edge_v` with `a, b ≥ 0`, `a, b ≤ 1` and
 /// `a + b ≤ limit` (2 for a parallelogram, 1 for a triangle), tested with
@@ -171,10 +185,10 @@ impl Paths {
         self.sample[i] = i as u8;
     }
 
-    /// Sample `sample`'s path has ended with lane `l` of `radiance`.
+    /// Sample `sample`'s path has ended with radiance `c`.
     #[inline(always)]
-    fn finish(&mut self, sample: u8, radiance: &Vec3s, l: usize) {
-        self.result[sample as usize] = [radiance[0][l], radiance[1][l], radiance[2][l]];
+    fn finish(&mut self, sample: u8, c: Vec3) {
+        self.result[sample as usize] = c.to_array();
     }
 }
 
@@ -439,7 +453,7 @@ impl PacketScene {
                 let at = place(s);
                 let ray = scene.camera.ray(at.0, at.1, w, h);
                 // (Camera rays are unit length.)
-                paths.start(i, ray.origin, ray.dir, sampler.key(scene.render.seed, x, y, s));
+                paths.start(i, ray.origin, ray.dir, sampler.key(s));
             }
             self.trace_wave::<BUILD>(&mut paths, n, &sampler, rays);
             for i in 0..n {
@@ -489,7 +503,7 @@ impl PacketScene {
                         packet.store(l, paths, still);
                         still += 1;
                     } else {
-                        paths.finish(packet.sample[l], &packet.radiance, l);
+                        paths.finish(packet.sample[l], lane(&packet.radiance, l));
                     }
                 }
             }
@@ -497,8 +511,8 @@ impl PacketScene {
             dim += numbers as u32;
         }
         for i in 0..count {
-            let radiance = std::array::from_fn(|a| [paths.radiance[a][i]; LANES]);
-            paths.finish(paths.sample[i], &radiance, 0);
+            let c = Vec3::new(paths.radiance[0][i], paths.radiance[1][i], paths.radiance[2][i]);
+            paths.finish(paths.sample[i], c);
         }
     }
 
@@ -506,12 +520,6 @@ impl PacketScene {
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
     fn bounce<const BUILD: u8>(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
-        let get = |v: &Vec3s, l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
-        let set = |v: &mut Vec3s, l: usize, x: Vec3| {
-            v[0][l] = x.x;
-            v[1][l] = x.y;
-            v[2][l] = x.z;
-        };
         // Per-lane values of the vertex.
         let mut point = [[0.0; LANES]; 3];
         let mut n = [[0.0; LANES]; 3];
@@ -520,10 +528,10 @@ impl PacketScene {
         // Gather the surfaces hit; add what they emit toward the path.
         for l in 0..LANES {
             pk.alive[l] &= id[l] != NONE;
-            let s = &self.surfaces[if id[l] == NONE { 0 } else { id[l] as usize }];
-            let (ray_o, ray_d) = (get(&pk.o, l), get(&pk.d, l));
+            let k = if id[l] == NONE { 0 } else { id[l] as usize };
+            let (s, plane) = (&self.surfaces[k], &self.planar[k]);
+            let (ray_o, ray_d) = (lane(&pk.o, l), lane(&pk.d, l));
             // The distance from the chosen surface's plane, in `f64`.
-            let plane = &self.planar[if id[l] == NONE { 0 } else { id[l] as usize }];
             let t = (plane.offsets[0] - dot(plane.normal, ray_o, BUILD >= AVX2)) / dot(plane.normal, ray_d, BUILD >= AVX2);
             let p = ray_o + t * ray_d;
             let wo = -ray_d;
@@ -532,18 +540,18 @@ impl PacketScene {
                 let w = if depth == 1 || s.emitter_area == 0.0 {
                     1.0
                 } else {
-                    let to = p - get(&pk.prev_point, l);
+                    let to = p - lane(&pk.prev_point, l);
                     let cos = s.normal.dot(-to.normalize()).abs();
                     let pdf = if cos == 0.0 { 0.0 } else { to.length_squared() / (cos * s.emitter_area) };
                     power_heuristic(pk.prev_pdf[l], pdf)
                 };
-                let sum = get(&pk.radiance, l) + get(&pk.beta, l) * s.emission * w;
-                set(&mut pk.radiance, l, sum);
+                let sum = lane(&pk.radiance, l) + lane(&pk.beta, l) * s.emission * w;
+                set_lane(&mut pk.radiance, l, sum);
             }
             pk.alive[l] &= !s.black & (depth < self.max_depth);
-            set(&mut point, l, p);
-            set(&mut n, l, if cos_o < 0.0 { -s.normal } else { s.normal });
-            set(&mut kd, l, s.kd);
+            set_lane(&mut point, l, p);
+            set_lane(&mut n, l, if cos_o < 0.0 { -s.normal } else { s.normal });
+            set_lane(&mut kd, l, s.kd);
         }
         if depth == self.max_depth {
             return;
@@ -556,25 +564,25 @@ impl PacketScene {
         let b0 = 3 * self.emitters.len();
         let (u1, u2) = (&u[b0 + 1], &u[b0 + 2]);
         for l in 0..LANES {
-            let nl = get(&n, l);
+            let nl = lane(&n, l);
             let wi = Frame::new(nl).to_world(cosine_hemisphere(u1[l], u2[l]));
             let cos = nl.dot(wi);
             let pdf = if cos > 0.0 { cos * FRAC_1_PI } else { 0.0 };
             // f cos / pdf = (kd / π) cos / (cos / π) = kd.
             pk.alive[l] &= pdf > 0.0;
-            let b = get(&pk.beta, l) * get(&kd, l);
-            set(&mut pk.beta, l, b);
-            set(&mut pk.d, l, wi);
+            let b = lane(&pk.beta, l) * lane(&kd, l);
+            set_lane(&mut pk.beta, l, b);
+            set_lane(&mut pk.d, l, wi);
             pk.prev_pdf[l] = pdf;
         }
         // Russian roulette: end dim paths, reweighting the survivors.
         if depth >= self.rr_depth {
             let u = &u[b0 + 3];
             for l in 0..LANES {
-                let b = get(&pk.beta, l);
+                let b = lane(&pk.beta, l);
                 let q = (1.0 - b.max_element()).max(0.05);
                 pk.alive[l] &= u[l] >= q;
-                set(&mut pk.beta, l, b / (1.0 - q));
+                set_lane(&mut pk.beta, l, b / (1.0 - q));
             }
         }
         pk.o = point;
@@ -611,19 +619,42 @@ impl PacketScene {
         id
     }
 
+    /// The shadow test: each lane's `dist` becomes −1 where a primitive that
+    /// can block (`occluders`), other than `skip` and the lane's own `id`,
+    /// lies on its segment `o + t·d`, `0 < t < dist` (so that nothing
+    /// further blocks it, and the flag stays in the `f64` lanes).
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    fn occlude<const BUILD: u8>(&self, skip: u64, o: &Vec3s, d: &Vec3s, id: &Ids, dist: &mut Lanes) {
+        #[cfg(target_arch = "x86_64")]
+        if BUILD == AVX512 {
+            // SAFETY: as in `nearest`.
+            return unsafe { super::packet_avx512::occlude(&self.pairs[1], skip, o, d, id, dist) };
+        }
+        for &(k, ref p) in &self.occluders {
+            if k == skip {
+                continue;
+            }
+            for l in 0..LANES {
+                let (t_num, t_den, inside) = p.hit(o, d, l, BUILD >= AVX2);
+                let blocked = inside & (t_num < dist[l] * t_den) & (id[l] != k);
+                dist[l] = if blocked { -1.0 } else { dist[l] };
+            }
+        }
+    }
+
     /// Next-event estimation from each lane's vertex to emitter `e`, at
     /// the uniform numbers `u`: adds `beta · f · Le · cos / pdf` with the
     /// power heuristic against BSDF sampling where the shadow ray is clear.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments, unsafe_code)]
+    #[allow(clippy::too_many_arguments)]
     fn next_event<const BUILD: u8>(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
-        let mut wi = [[0.0; LANES]; 3];
+        let mut to_light = [[0.0; LANES]; 3];
         let mut dist = [0.0; LANES];
         let mut add = [[0.0; LANES]; 3];
         let mut valid = [false; LANES];
         for l in 0..LANES {
-            let p = Vec3::new(point[0][l], point[1][l], point[2][l]);
-            let nl = Vec3::new(n[0][l], n[1][l], n[2][l]);
+            let (p, nl) = (lane(point, l), lane(n, l));
             let (a, b) = if e.triangle {
                 // Uniform on the triangle (as `AreaLight::sample` draws it).
                 let s = u[0][l].sqrt();
@@ -645,31 +676,12 @@ impl PacketScene {
             let d8 = (d2 * d2) * (d2 * d2);
             let weight = g * (d2 * d2) / (d8 + (g * FRAC_1_PI) * (g * FRAC_1_PI));
             valid[l] = alive[l] & (facing != 0.0) & (d2 > 0.0) & (c > 0.0) & (e.two_sided | (facing < 0.0));
-            let contribution = Vec3::new(kd[0][l], kd[1][l], kd[2][l]) * FRAC_1_PI * e.emission * weight * Vec3::new(beta[0][l], beta[1][l], beta[2][l]);
-            for a in 0..3 {
-                wi[a][l] = to[a];
-                add[a][l] = contribution[a];
-            }
+            set_lane(&mut to_light, l, to);
+            set_lane(&mut add, l, lane(kd, l) * FRAC_1_PI * e.emission * weight * lane(beta, l));
             dist[l] = if valid[l] { 1.0 } else { -1.0 };
         }
         rays.shadow += valid.iter().filter(|&&v| v).count() as u64;
-        // A blocked lane's distance becomes −1, so nothing further blocks it
-        // (and the flag stays in the `f64` lanes).
-        #[cfg(target_arch = "x86_64")]
-        if BUILD == AVX512 {
-            // SAFETY: as in `nearest`.
-            unsafe { super::packet_avx512::occlude(&self.pairs[1], e.primitive, point, &wi, id, &mut dist) };
-        }
-        for &(k, ref p) in if BUILD == AVX512 { &[][..] } else { &self.occluders[..] } {
-            if k == e.primitive {
-                continue;
-            }
-            for l in 0..LANES {
-                let (t_num, t_den, inside) = p.hit(point, &wi, l, BUILD >= AVX2);
-                let blocked = inside & (t_num < dist[l] * t_den) & (id[l] != k);
-                dist[l] = if blocked { -1.0 } else { dist[l] };
-            }
-        }
+        self.occlude::<BUILD>(e.primitive, point, &to_light, id, &mut dist);
         for l in 0..LANES {
             let clear = dist[l] > 0.0;
             for a in 0..3 {
@@ -679,7 +691,7 @@ impl PacketScene {
     }
 }
 
-/// Whether the processor has the AVX-512 features `trace_avx512` is compiled for.
+/// Whether the processor has the AVX-512 features `pixel_avx512` is compiled for.
 #[cfg(target_arch = "x86_64")]
 fn avx512() -> bool {
     is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") && is_x86_feature_detected!("avx512dq") && is_x86_feature_detected!("avx512bw")
@@ -699,7 +711,7 @@ impl Planar {
     /// is divided. `fused`: by fused multiply-adds (the builds that have them).
     #[inline(always)]
     fn hit(&self, o: &Vec3s, d: &Vec3s, l: usize, fused: bool) -> (f64, f64, bool) {
-        let (ro, rd) = (Vec3::new(o[0][l], o[1][l], o[2][l]), Vec3::new(d[0][l], d[1][l], d[2][l]));
+        let (ro, rd) = (lane(o, l), lane(d, l));
         let den = dot(self.normal, rd, fused);
         let sign = 1f64.copysign(den);
         let (t_num, t_den) = ((self.offsets[0] - dot(self.normal, ro, fused)) * sign, den.abs());
