@@ -74,8 +74,8 @@ fn packets_trace_the_cornell_box_as_the_path_integrator_does() {
 
 #[test]
 fn packets_trace_triangles_and_triangle_lights_as_the_path_integrator_does() {
-    // The ceiling light as two triangles, and a triangle and a flat-shaded
-    // two-triangle mesh in the room.
+    // The ceiling light as two triangles, and a triangle in the room
+    // (meshes: `packets_give_each_mesh_its_own_material`).
     let toml = cornell_toml().replacen(
         "[[objects]]\nname = \"light\"\ntype = \"quad\"\norigin = [-0.23, 0.99, -0.18]\nedge_u = [0.46, 0.0, 0.0]\nedge_v = [0.0, 0.0, 0.38]\nmaterial = \"light\"",
         "[[objects]]\ntype = \"triangle\"\na = [-0.23, 0.99, -0.18]\nb = [0.23, 0.99, -0.18]\nc = [0.23, 0.99, 0.2]\nmaterial = \"light\"\n\
@@ -89,6 +89,48 @@ fn packets_trace_triangles_and_triangle_lights_as_the_path_integrator_does() {
     scene.render.height = 32;
     scene.render.spp = 8;
     assert_eq!(scene.emitters.len(), 2);
+    assert_agree(&scene);
+}
+
+/// An OBJ of `n` vertical strips on the back wall, the `k`-th at
+/// x = −0.8 + 0.1·(2k + `phase`): two meshes with phases 0 and 1 interleave.
+fn strips_obj(n: usize, phase: usize) -> String {
+    let mut obj = String::new();
+    for k in 0..n {
+        let x0 = -0.8 + 0.1 * (2 * k + phase) as f64;
+        let x1 = x0 + 0.1;
+        for (x, y) in [(x0, -0.2), (x1, -0.2), (x1, 0.8), (x0, 0.8)] {
+            obj += &format!("v {x} {y} -0.99\n");
+        }
+        let b = 4 * k + 1;
+        obj += &format!("f {} {} {}\nf {} {} {}\n", b, b + 1, b + 2, b, b + 2, b + 3);
+    }
+    obj
+}
+
+#[test]
+fn packets_give_each_mesh_its_own_material() {
+    // Two flat meshes of interleaved strips, one red and one green: the
+    // scene keeps triangles in BVH leaf order, where the two meshes' mix,
+    // so each mesh's triangles must be found by owner.
+    let dir = std::env::temp_dir().join(format!("luxel-packet-meshes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("red.obj"), strips_obj(8, 0)).unwrap();
+    std::fs::write(dir.join("green.obj"), strips_obj(8, 1)).unwrap();
+    let toml = cornell_toml()
+        + "[[objects]]\ntype = \"mesh\"\nfile = \"red.obj\"\nmaterial = \"red\"\n\
+           [[objects]]\ntype = \"mesh\"\nfile = \"green.obj\"\nmaterial = \"green\"\n";
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, toml).unwrap();
+    let mut scene = luxel::scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+    scene.render.width = 40;
+    scene.render.height = 40;
+    scene.render.spp = 8;
+    assert_eq!(scene.meshes().triangles.len(), 32);
+    // Strips of both meshes do share BVH leaves (else the test proves nothing).
+    let owners: Vec<u32> = (0..32).map(|t| scene.meshes().owner(t)).collect();
+    assert!(owners.windows(2).any(|w| w[0] != w[1]) && owners[..16].iter().any(|&o| o != owners[0]), "{owners:?}");
     assert_agree(&scene);
 }
 

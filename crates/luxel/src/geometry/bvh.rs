@@ -24,6 +24,16 @@ use crate::math::Ray;
 /// The most primitives in a leaf.
 pub const MAX_LEAF: usize = 4;
 const BINS: usize = 16;
+/// The deepest the binary tree may grow. Past [`MEDIAN_DEPTH`] a node is
+/// split at its median, which halves it, so no tree is deeper than this
+/// whatever its primitives (`u32` ids, so at most 32 halvings), and a
+/// traversal stack of [`STACK`] entries can never overflow.
+pub const MAX_DEPTH: usize = MEDIAN_DEPTH + 32;
+/// The depth from which the build stops looking for SAH splits.
+const MEDIAN_DEPTH: usize = 48;
+/// Traversal stack entries: a 4-wide node defers at most three children,
+/// and a 4-wide node is never deeper than its binary node.
+const STACK: usize = 3 * MAX_DEPTH;
 /// Nodes larger than this build their children in parallel.
 const PARALLEL_THRESHOLD: usize = 16 * 1024;
 
@@ -105,6 +115,21 @@ struct BoxRay {
     negative: [bool; 3],
 }
 
+/// `t` as an `f32` no smaller than it, widened by the rounding of the slab
+/// distances, so a box that `t` reaches is never pruned.
+#[inline]
+fn reach(t: f64) -> f32 {
+    let f = t as f32;
+    (if f64::from(f) < t { f.next_up() } else { f }) * (1.0 + 2.0 * f32::EPSILON)
+}
+
+/// `t` as an `f32` no larger than it.
+#[inline]
+fn from(t: f64) -> f32 {
+    let f = t as f32;
+    if f64::from(f) > t { f.next_down() } else { f }
+}
+
 impl BoxRay {
     #[inline]
     fn new(ray: &Ray) -> Self {
@@ -178,7 +203,7 @@ impl Bvh {
         if items.is_empty() {
             return Self::default();
         }
-        let binary = build_node(&mut items);
+        let binary = build_node(&mut items, 0);
         let primitives = items.par_iter().map(|i| i.id).collect();
         let root = binary[0];
         Self { nodes: collapse(&binary), primitives, bounds: Aabb { min: root.min, max: root.max } }
@@ -194,6 +219,16 @@ impl Bvh {
     #[must_use]
     pub fn node_count(&self) -> usize {
         self.nodes.len()
+    }
+
+    /// The depth of the 4-wide tree (1 for a root alone; 0 when empty).
+    #[must_use]
+    pub fn depth(&self) -> usize {
+        fn below(nodes: &[Node4], i: usize) -> usize {
+            let n = &nodes[i];
+            1 + (0..4).filter(|&k| n.count[k] == 0).map(|k| below(nodes, n.child[k] as usize)).max().unwrap_or(0)
+        }
+        if self.nodes.is_empty() { 0 } else { below(&self.nodes, 0) }
     }
 
     /// The bounds of everything in the hierarchy.
@@ -218,17 +253,17 @@ impl Bvh {
             return None;
         }
         let br = BoxRay::new(ray);
-        let lo = t_min as f32;
-        if !br.enter_box(&self.bounds, lo, t_max as f32) {
+        let lo = from(t_min);
+        if !br.enter_box(&self.bounds, lo, reach(t_max)) {
             return None;
         }
         let mut found = None;
-        let mut stack = [(0u32, 0f32); 96];
+        let mut stack = [(0u32, 0f32); STACK];
         let mut sp = 0usize;
         let mut node = 0usize;
         loop {
             let n = &self.nodes[node];
-            let enter = br.enter4(n, lo, t_max as f32);
+            let enter = br.enter4(n, lo, reach(t_max));
             // Leaves are tested at once; interior children are visited nearest first.
             let mut next = [(0u32, f32::INFINITY); 4];
             let mut k_next = 0;
@@ -252,13 +287,13 @@ impl Bvh {
             let next = &mut next[..k_next];
             next.sort_unstable_by(|a, b| b.1.total_cmp(&a.1));
             let mut go = None;
+            let limit = reach(t_max);
             for &(c, t) in next.iter() {
-                if t <= t_max as f32 {
+                if t <= limit {
                     if let Some(prev) = go.replace(c) {
-                        if sp < stack.len() {
-                            stack[sp] = (prev, t);
-                            sp += 1;
-                        }
+                        // Cannot overflow: the build bounds the depth (MAX_DEPTH).
+                        stack[sp] = (prev, t);
+                        sp += 1;
                     }
                 }
             }
@@ -272,7 +307,7 @@ impl Bvh {
                 }
                 sp -= 1;
                 let (c, t) = stack[sp];
-                if t <= t_max as f32 {
+                if t <= reach(t_max) {
                     node = c as usize;
                     break;
                 }
@@ -287,11 +322,11 @@ impl Bvh {
             return None;
         }
         let br = BoxRay::new(ray);
-        let (lo, hi) = (t_min as f32, t_max as f32);
+        let (lo, hi) = (from(t_min), reach(t_max));
         if !br.enter_box(&self.bounds, lo, hi) {
             return None;
         }
-        let mut stack = [0u32; 96];
+        let mut stack = [0u32; STACK];
         let mut sp = 0usize;
         let mut node = 0usize;
         loop {
@@ -309,10 +344,8 @@ impl Bvh {
                         }
                     }
                 } else if let Some(prev) = go.replace(n.child[k]) {
-                    if sp < stack.len() {
-                        stack[sp] = prev;
-                        sp += 1;
-                    }
+                    stack[sp] = prev;
+                    sp += 1;
                 }
             }
             if let Some(c) = go {
@@ -373,11 +406,20 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
 /// Builds the subtree over `items` (reordered in place), nodes in
 /// depth-first order with offsets relative to the subtree's first node and
 /// primitive offsets relative to `items`' start.
-fn build_node(items: &mut [Item]) -> Vec<Node> {
+/// `depth` is the node's depth (the root's is 0).
+fn build_node(items: &mut [Item], depth: usize) -> Vec<Node> {
     let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(&i.bounds));
     let leaf = |items: &[Item]| Node { min: bounds.min, max: bounds.max, offset: 0, count: items.len() as u32 };
     if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(|i| i.alone)) {
         return vec![leaf(items)];
+    }
+    if depth >= MEDIAN_DEPTH {
+        // A degenerate spread (SAH peeling off a few primitives at a time):
+        // halve by the median centroid, so the depth stays below MAX_DEPTH.
+        let axis = widest_axis(items);
+        let mid = items.len() / 2;
+        items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+        return join(items, mid, &bounds, depth);
     }
     let Some(mid) = split(items) else {
         if items.len() <= 64 {
@@ -385,19 +427,26 @@ fn build_node(items: &mut [Item]) -> Vec<Node> {
         }
         // All centroids coincide: split in the middle of the list.
         let mid = items.len() / 2;
-        return join(items, mid, &bounds);
+        return join(items, mid, &bounds, depth);
     };
-    join(items, mid, &bounds)
+    join(items, mid, &bounds, depth)
+}
+
+/// The axis along which `items`' centroids spread most.
+fn widest_axis(items: &[Item]) -> usize {
+    let cb = items.iter().fold(Aabb::EMPTY, |b, i| b.with_point(i.centroid));
+    let extent = [cb.max[0] - cb.min[0], cb.max[1] - cb.min[1], cb.max[2] - cb.min[2]];
+    (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0)
 }
 
 /// Builds the two halves (in parallel when large) and joins them under a node.
-fn join(items: &mut [Item], mid: usize, bounds: &Aabb) -> Vec<Node> {
+fn join(items: &mut [Item], mid: usize, bounds: &Aabb, depth: usize) -> Vec<Node> {
     let len = items.len();
     let (left, right) = items.split_at_mut(mid);
     let (mut l, r) = if len > PARALLEL_THRESHOLD {
-        rayon::join(|| build_node(left), || build_node(right))
+        rayon::join(|| build_node(left, depth + 1), || build_node(right, depth + 1))
     } else {
-        (build_node(left), build_node(right))
+        (build_node(left, depth + 1), build_node(right, depth + 1))
     };
     let right_base = 1 + l.len() as u32;
     let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
@@ -569,6 +618,58 @@ mod tests {
             let got = bvh.closest(&ray, 0.0, f64::INFINITY, |id, t_max| hit(id, &ray, t_max)).unwrap_or(f64::INFINITY);
             assert_eq!(got, brute, "ray {i}");
             assert_eq!(bvh.any(&ray, 0.0, f64::INFINITY, |id| hit(id, &ray, f64::INFINITY).is_some()).is_some(), brute.is_finite());
+        }
+    }
+
+    /// Degenerate inputs: boxes on a grid whose coordinates grow 16.5-fold
+    /// from one to the next along each axis (each SAH split can only peel
+    /// off the farthest layer), thousands of boxes at one point, and a long
+    /// thin strip.
+    fn degenerate() -> Vec<(u32, Aabb)> {
+        let mut out = Vec::new();
+        let mut push = |c: [f32; 3], h: f32| out.push((out.len() as u32, Aabb { min: [c[0] - h, c[1] - h, c[2] - h], max: [c[0] + h, c[1] + h, c[2] + h] }));
+        let at = |i: u32| 16.5f32.powi(i as i32) * 1e-16;
+        for i in 0..28 {
+            for j in 0..28 {
+                for k in 0..28 {
+                    push([at(i), at(j), at(k)], 1e-3 * at(i.max(j).max(k)));
+                }
+            }
+        }
+        for _ in 0..5000 {
+            push([0.5, 0.25, 0.125], 1e-6);
+        }
+        for i in 0..20_000 {
+            push([2.0 + i as f32 * 1e-3, 3.0, 1.0], 1e-5);
+        }
+        out
+    }
+
+    #[test]
+    fn the_depth_is_bounded_and_deep_trees_lose_no_hits() {
+        let prims = degenerate();
+        let bvh = Bvh::build(prims.clone());
+        let depth = bvh.depth();
+        assert!(depth <= MAX_DEPTH, "4-wide depth {depth} > {MAX_DEPTH}");
+        // Rays from far out toward each box's centre: the closest hit is that box or one in front.
+        let hit = |id: u32, ray: &Ray, t_max: f64| {
+            let (lo, hi) = prims[id as usize].1.corners();
+            let inv = ray.dir.recip();
+            let (t0, t1) = ((lo - ray.origin) * inv, (hi - ray.origin) * inv);
+            let (a, b) = (t0.min(t1).max_element().max(0.0), t0.max(t1).min_element().min(t_max));
+            (a <= b).then_some(a)
+        };
+        for (n, &(id, b)) in prims.iter().enumerate().step_by(37) {
+            let c = Vec3::new(f64::from(b.min[0] + b.max[0]) / 2.0, f64::from(b.min[1] + b.max[1]) / 2.0, f64::from(b.min[2] + b.max[2]) / 2.0);
+            // From a point as far off as the box is from the origin.
+            let away = Vec3::new(1.0, 1.3 + n as f64 * 1e-3, 0.7);
+            let origin = c - away * (4.0 * c.abs().max_element() + 1e-12);
+            let ray = Ray::new(origin, away.normalize());
+            let found = bvh.any(&ray, 0.0, f64::INFINITY, |p| hit(p, &ray, f64::INFINITY).is_some());
+            assert!(found.is_some(), "box {id} missed by any-hit");
+            let got = bvh.closest(&ray, 0.0, f64::INFINITY, |p, t| hit(p, &ray, t));
+            let own = hit(id, &ray, f64::INFINITY);
+            assert!(got.is_some() && got <= own.or(got), "box {id}: closest {got:?}, its own hit {own:?}");
         }
     }
 }

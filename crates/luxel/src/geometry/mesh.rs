@@ -89,11 +89,9 @@ impl TriangleMesh {
     }
 }
 
-/// Where one mesh object's triangles lie in the scene's [`Meshes`].
+/// A mesh object in the scene's [`Meshes`]: its size and whether it has vertex normals (its triangles are those [`Meshes::owner`] gives it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MeshRange {
-    /// Index of the first triangle.
-    pub first: u32,
     /// Number of triangles.
     pub count: u32,
     /// Whether the mesh has vertex normals.
@@ -149,7 +147,7 @@ impl Meshes {
         self.positions.extend_from_slice(&mesh.positions);
         self.triangles.extend(mesh.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
         self.owners.push((first, object));
-        Ok(MeshRange { first, count: mesh.triangles.len() as u32, smooth: !mesh.normals.is_empty(), vertices: mesh.positions.len() as u32 })
+        Ok(MeshRange { count: mesh.triangles.len() as u32, smooth: !mesh.normals.is_empty(), vertices: mesh.positions.len() as u32 })
     }
 
     /// The object that owns triangle `t`.

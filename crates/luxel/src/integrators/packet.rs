@@ -295,11 +295,20 @@ impl PacketScene {
             return None;
         }
         let meshes = scene.meshes();
+        if meshes.triangles.len() > MAX_PRIMITIVES {
+            return None;
+        }
+        // Each mesh object's triangles, chosen by owner: the scene keeps
+        // triangles in BVH leaf order, where objects' triangles mix.
+        let mut triangles_of = vec![Vec::new(); scene.objects.len()];
+        for t in 0..meshes.triangles.len() as u32 {
+            triangles_of[meshes.owner(t) as usize].push(t);
+        }
         let mut planar = Vec::new();
         let mut surfaces = Vec::new();
         let mut corners = Vec::new();
         let mut first_primitive = Vec::with_capacity(scene.objects.len());
-        for object in &scene.objects {
+        for (index, object) in scene.objects.iter().enumerate() {
             first_primitive.push(planar.len() as u64);
             let m = &scene.materials[object.material];
             let lambertian = matches!(m.model, Model::Classic)
@@ -333,8 +342,8 @@ impl PacketScene {
             match &object.shape {
                 Shape::Quad(q) => add(q.origin, q.edge_u, q.edge_v, 2.0),
                 Shape::Triangle(t) => add(t.a, t.b - t.a, t.c - t.a, 1.0),
-                Shape::Mesh(range) if !range.smooth && range.count as usize <= MAX_PRIMITIVES => {
-                    for t in range.first..range.first + range.count {
+                Shape::Mesh(range) if !range.smooth => {
+                    for &t in &triangles_of[index] {
                         let [a, b, c] = meshes.corners(t);
                         add(a, b - a, c - a, 1.0);
                     }
