@@ -101,6 +101,73 @@ fn white_furnace_sphere_is_invisible() {
     }
 }
 
+/// A white furnace (uniform radiance 1 all round) with a sphere of
+/// `material` filling the view: what the path integrator sees of it, mean
+/// and brightest pixel.
+fn furnace(material: &str) -> (f64, f64) {
+    let scene = common::scene(&format!(
+        r#"
+        [render]
+        width = 12
+        height = 12
+        spp = 64
+        integrator = "path"
+        max_depth = 48
+        rr_depth = 48
+        background = 1
+        [camera]
+        position = [0, 0, 3]
+        fov = 30
+        [materials.m]
+        {material}
+        [[objects]]
+        type = "sphere"
+        radius = 1
+        material = "m"
+        "#
+    ));
+    let film = common::render_with(&scene, None);
+    let brightest = film.pixels().iter().flat_map(|p| p.iter()).fold(0f64, |m, &c| m.max(f64::from(c)));
+    (mean(&film), brightest)
+}
+
+#[test]
+fn every_combination_of_material_keys_reflects_at_most_what_it_receives() {
+    // Each material the keys allow, however they are combined: in a white
+    // furnace the sphere is invisible or darker, never brighter (to 1 %).
+    let combinations = [
+        ("Lambert", "diffuse = 1\nspecular = 0"),
+        ("Lambert over 1", "diffuse = 1.5\nspecular = 0"),
+        ("Phong kd + ks > 1", "diffuse = 0.8\nspecular = 0.7\nshininess = 16"),
+        ("Blinn-Phong kd + ks > 1", "diffuse = 0.9\nspecular = 0.9\nshininess = 40\nspecular_model = \"blinn-phong\""),
+        ("glass", "diffuse = 0\nspecular = 0\ntransmission = 1\nfresnel = true"),
+        ("glass with a Phong highlight (scenes/whitted.toml)", "diffuse = 0\nspecular = 0.9\nshininess = 300\ntransmission = 1\nior = 1.5\nfresnel = true"),
+        ("glass with diffuse", "diffuse = 0.6\nspecular = 0\ntransmission = 1\nfresnel = true"),
+        ("glass with a tint over 1", "diffuse = 0\nspecular = 0\ntransmission = 3\nfresnel = true"),
+        ("Fresnel coat over diffuse", "diffuse = 0.8\nspecular = 0\nfresnel = true"),
+        ("mirror", "diffuse = 0\nspecular = 0\nreflectivity = 1"),
+        ("mirror with diffuse and specular", "diffuse = 0.7\nspecular = 0.5\nreflectivity = 0.8"),
+        ("straight refraction", "diffuse = 0\nspecular = 0\ntransmission = 1"),
+        ("straight refraction with mirror and diffuse", "diffuse = 0.5\nspecular = 0\nreflectivity = 0.5\ntransmission = 1"),
+        ("mirror and glass at once", "diffuse = 0\nspecular = 0\nreflectivity = 1\ntransmission = 1\nfresnel = true"),
+        ("GGX with diffuse", "model = \"ggx\"\ndiffuse = 0.8\nspecular = 0.9\nroughness = 0.3"),
+        ("glTF white", "model = \"gltf\"\ndiffuse = 1\nmetallic = 0\nroughness = 0.5"),
+        ("glTF metal with mirror", "model = \"gltf\"\ndiffuse = 1\nmetallic = 1\nroughness = 0.2\nreflectivity = 0.6"),
+        ("glTF with glass", "model = \"gltf\"\ndiffuse = 0.8\nmetallic = 0\nroughness = 0.4\ntransmission = 1\nfresnel = true"),
+    ];
+    for (name, keys) in combinations {
+        let (m, brightest) = furnace(keys);
+        assert!(m <= 1.01, "{name}: the sphere is brighter than the furnace (mean {m})");
+        // One pixel of 64 samples is noisy (glTF's lobes at grazing angles most).
+        assert!(brightest <= 1.15, "{name}: a pixel at {brightest}");
+    }
+    // Lossless materials stay invisible, so the check above is not met by darkening everything.
+    for (name, keys) in [("Lambert", "diffuse = 1\nspecular = 0"), ("glass", "diffuse = 0\nspecular = 0\ntransmission = 1\nfresnel = true"), ("mirror", "diffuse = 0\nspecular = 0\nreflectivity = 1")] {
+        let (m, _) = furnace(keys);
+        assert!(m > 0.98, "{name}: mean {m}");
+    }
+}
+
 #[test]
 fn area_light_irradiance_matches_its_closed_form() {
     // A small square lamp of radiance Le straight above a diffuse floor:

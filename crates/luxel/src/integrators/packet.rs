@@ -40,6 +40,7 @@ use super::RayCount;
 use crate::color::Color;
 use crate::geometry::{Quad, Shape};
 use crate::lights::EmitterShape;
+use crate::materials::bsdf::Energy;
 use crate::materials::Model;
 use crate::math::Vec3;
 use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, LaneSampler};
@@ -316,7 +317,8 @@ impl PacketScene {
                 && m.specular_texture.is_none()
                 && m.diffuse_texture.is_none()
                 && !m.fresnel
-                && m.reflectivity == Color::ZERO;
+                && m.reflectivity == Color::ZERO
+                && m.transmission == Color::ZERO;
             if object.transform.is_some() || !lambertian {
                 return None;
             }
@@ -328,8 +330,7 @@ impl PacketScene {
                 let p = Planar::new(origin, edge_u, edge_v, limit);
                 let normal = p.normal;
                 planar.push(p);
-                let total = m.diffuse.max_element();
-                let kd = if total > 1.0 { m.diffuse / total } else { m.diffuse };
+                let kd = m.diffuse * Energy::of(m, m.diffuse, m.specular).scale();
                 surfaces.push(Surface {
                     normal: normal.normalize(),
                     kd,

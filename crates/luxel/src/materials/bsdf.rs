@@ -12,9 +12,18 @@
 //! | smooth dielectric | `transmission` with `fresnel = true` (`ior`) | δ: reflect with probability F, refract with 1 − F, tinted |
 //! | Fresnel mirror | `fresnel = true`, `transmission = 0` | δ(reflect), weight F |
 //!
-//! `ambient` is not used (the ambient light is an environment here). Where
-//! kd + ks + reflectivity would exceed 1 in a channel, the three are scaled
-//! down together so that the surface never reflects more than it receives.
+//! | straight refraction | `transmission` with `fresnel = false` (`ior`) | δ(refract) by Snell, weight `transmission` (total internal reflection: δ(reflect)) |
+//!
+//! `ambient` is not used (the ambient light is an environment here).
+//!
+//! **Energy.** Whatever keys a material combines, it reflects plus
+//! transmits at most what it receives: each lobe has a bound on what it
+//! can return at any angle ([`Energy`]: kd, ks, `reflectivity`, the
+//! straight `transmission`; 1 for a Fresnel surface and for the GGX and
+//! glTF lobes, whose reflection reaches 1 at grazing angles), and where the bounds
+//! add up to more than 1 in a channel, every lobe is scaled down by the
+//! same factor. So glass with a Phong `specular` on top is dimmed, never
+//! brightened.
 
 use super::{dielectric, ggx, gltf_pbr, lambert, mirror, normalized_blinn_phong, normalized_phong, Material, Model, SpecularModel};
 use crate::color::{luminance, Color};
@@ -78,8 +87,15 @@ pub struct Bsdf {
     kd: Color,
     glossy: Glossy,
     mirror: Color,
+    /// Whether the fourth lobe is a Fresnel surface (else straight refraction).
+    fresnel: bool,
     fresnel_mirror: bool,
+    /// The refraction tint (scaled by `scale`).
     transmission: Color,
+    /// The factor [`Energy`] scales every lobe by (1 when the bounds fit);
+    /// `kd`, `mirror` and `transmission` are stored scaled, the glossy
+    /// lobe and the Fresnel reflection are scaled when evaluated.
+    scale: f64,
     /// η of the far side over η of the near side (for refraction).
     eta: f64,
     /// Selection probabilities: diffuse, phong, mirror, dielectric.
@@ -92,15 +108,12 @@ impl Bsdf {
     /// path arrives from the outside when `entering`.
     #[must_use]
     pub fn new(m: &Material, kd: Color, ks: Color, n: Vec3, entering: bool) -> Self {
-        let (mut kd, mut ks) = (kd, ks);
-        let mut mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
-        let glossy_energy = if matches!(m.model, Model::Classic) { ks } else { Color::ZERO };
-        let total = (kd + glossy_energy + mirror).max_element();
-        if total > 1.0 {
-            kd /= total;
-            ks /= total;
-            mirror /= total;
-        }
+        // Every lobe is built as the keys say, then scaled by `scale` as a
+        // whole (a GGX lobe's Fresnel reaches 1 at grazing whatever F0 is,
+        // so scaling F0 would not do). The selection weights keep their ratios.
+        let scale = Energy::of(m, kd, ks).scale();
+        let mut kd = kd;
+        let mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
         let (glossy, w_diffuse, w_glossy) = match m.model {
             Model::Classic => {
                 let g = match m.specular_model {
@@ -117,14 +130,15 @@ impl Bsdf {
                 (Glossy::Gltf { base, metallic, alpha: (roughness * roughness).max(1e-4) }, luminance(base) * (1.0 - metallic), luminance(f0).max(0.04))
             }
         };
-        let transmission = if m.fresnel { m.transmission } else { Color::ZERO };
+        // A Fresnel surface's reflection and refraction, or the straight refraction.
+        let transmission = m.transmission.clamp(Color::ZERO, Color::ONE);
         let fresnel_mirror = m.fresnel && m.transmission == Color::ZERO;
-        let dielectric = if m.fresnel { 1.0 } else { 0.0 };
-        let w = [w_diffuse, w_glossy, luminance(mirror), dielectric];
+        let w_last = if m.fresnel { 1.0 } else { luminance(transmission) };
+        let w = [w_diffuse, w_glossy, luminance(mirror), w_last];
         let sum: f64 = w.iter().sum();
         let p = if sum > 0.0 { w.map(|x| x / sum) } else { [0.0; 4] };
         let eta = if entering { m.ior } else { 1.0 / m.ior };
-        Self { frame: Frame::new(n), kd, glossy, mirror, fresnel_mirror, transmission, eta, p }
+        Self { frame: Frame::new(n), kd: kd * scale, glossy, mirror: mirror * scale, fresnel: m.fresnel, fresnel_mirror, transmission: transmission * scale, scale, eta, p }
     }
 
     /// Whether any lobe is smooth (so light sampling can help).
@@ -147,7 +161,7 @@ impl Bsdf {
         if co <= 0.0 || ci <= 0.0 {
             return Color::ZERO;
         }
-        let glossy = if self.p[1] > 0.0 { self.glossy.eval(n, wo, wi) } else { Color::ZERO };
+        let glossy = if self.p[1] > 0.0 { self.glossy.eval(n, wo, wi) * self.scale } else { Color::ZERO };
         lambert::eval(self.kd, co, ci) + glossy
     }
 
@@ -180,16 +194,72 @@ impl Bsdf {
             Some(BsdfSample { wi, weight: w / pm, pdf: pm, delta: true })
         } else if self.p[3] > 0.0 {
             let p = self.p[3];
+            if !self.fresnel {
+                let (wi, w) = dielectric::straight(self.transmission, self.eta, n, wo);
+                return Some(BsdfSample { wi, weight: w / p, pdf: p, delta: true });
+            }
             if self.fresnel_mirror {
                 let (wi, f) = dielectric::coat(self.eta, n, wo);
-                return Some(BsdfSample { wi, weight: Color::splat(f) / p, pdf: p, delta: true });
+                return Some(BsdfSample { wi, weight: Color::splat(f * self.scale) / p, pdf: p, delta: true });
             }
             // Choose reflection with probability F (the u1 dimension), else refraction.
             let (wi, w, branch) = dielectric::sample(self.transmission, self.eta, n, wo, u1);
+            let w = if branch_reflects(wi, n) { w * self.scale } else { w };
             Some(BsdfSample { wi, weight: w / p, pdf: p * branch, delta: true })
         } else {
             None
         }
+    }
+}
+
+/// Whether a sampled direction left on the normal's side (a reflection).
+#[inline]
+fn branch_reflects(wi: Vec3, n: Vec3) -> bool {
+    wi.dot(n) > 0.0
+}
+
+/// The most each of a material's lobes can return, per channel, at any
+/// angle: the bounds whose sum [`Bsdf::new`] keeps at or below 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Energy {
+    /// Lambert's `kd` (0 for glTF, whose lobes are in `glossy`).
+    pub diffuse: Color,
+    /// The glossy lobe: `ks` (classic); 1 for GGX and glTF, whose Fresnel
+    /// term reaches 1 at grazing angles.
+    pub glossy: Color,
+    /// The mirror's `reflectivity` (without `fresnel`).
+    pub mirror: Color,
+    /// The refraction or Fresnel surface: `transmission` (without
+    /// `fresnel`); 1 with `fresnel`.
+    pub transmission: Color,
+}
+
+impl Energy {
+    /// The bounds of `m` with colours `kd`, `ks` (textures applied).
+    #[must_use]
+    pub fn of(m: &Material, kd: Color, ks: Color) -> Self {
+        let (diffuse, glossy) = match m.model {
+            Model::Classic => (kd, ks),
+            // Schlick's Fresnel reaches 1 at grazing angles whatever F0 is.
+            Model::Ggx { .. } => (kd, Color::ONE),
+            Model::Gltf { .. } => (Color::ZERO, Color::ONE),
+        };
+        let mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
+        let transmission = if m.fresnel { Color::ONE } else { m.transmission.clamp(Color::ZERO, Color::ONE) };
+        Self { diffuse, glossy, mirror, transmission }
+    }
+
+    /// The largest channel of the bounds' sum.
+    #[must_use]
+    pub fn total(&self) -> f64 {
+        (self.diffuse + self.glossy + self.mirror + self.transmission).max_element()
+    }
+
+    /// The factor every lobe is scaled by: `1 / total` where the total exceeds 1.
+    #[must_use]
+    pub fn scale(&self) -> f64 {
+        let t = self.total();
+        if t > 1.0 { 1.0 / t } else { 1.0 }
     }
 }
 

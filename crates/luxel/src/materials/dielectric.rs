@@ -28,3 +28,15 @@ pub fn sample(tint: Color, eta: f64, n: Vec3, wo: Vec3, u: f64) -> (Vec3, Color,
 pub fn coat(eta: f64, n: Vec3, wo: Vec3) -> (Vec3, f64) {
     (reflect(-wo, n), fresnel::dielectric(n.dot(wo).clamp(0.0, 1.0), 1.0, eta))
 }
+
+/// Straight refraction (a `transmission` without `fresnel`, as the whitted
+/// integrator's `kt`): the refracted direction with weight `tint / η²`, or
+/// on total internal reflection the mirror direction with weight `tint`.
+#[inline]
+#[must_use]
+pub fn straight(tint: Color, eta: f64, n: Vec3, wo: Vec3) -> (Vec3, Color) {
+    match refract(-wo, n, 1.0 / eta) {
+        Some(t) => (t, tint / (eta * eta)),
+        None => (reflect(-wo, n), tint),
+    }
+}
