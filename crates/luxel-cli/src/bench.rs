@@ -110,7 +110,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             check_folder(output)?;
             let bytes = import::ply::to_binary(&mesh);
             write_atomically(output, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string())).map_err(|e| Failure::Run(e.to_string()))?;
-            eprintln!("{}: {} triangles, {} vertices → {}", mesh.name, mesh.triangles.len(), mesh.positions.len(), output.display());
+            errln!("{}: {} triangles, {} vertices → {}", mesh.name, mesh.triangles.len(), mesh.positions.len(), output.display());
             Ok(())
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),

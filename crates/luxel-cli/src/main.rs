@@ -12,6 +12,15 @@ macro_rules! out {
     };
 }
 
+/// `eprintln!` that never panics: a message that cannot be written to
+/// standard error (`2>/dev/full`) is dropped, and the exit status stays
+/// the one the work deserves.
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::write_stderr(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 /// `println!` likewise.
 macro_rules! outln {
     ($($arg:tt)*) => {
@@ -19,6 +28,7 @@ macro_rules! outln {
     };
 }
 
+mod advice;
 mod bench;
 mod explain;
 mod info;
@@ -65,6 +75,13 @@ pub enum Failure {
     Run(String),
 }
 
+/// What [`errln!`] does.
+fn write_stderr(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut stderr = std::io::stderr().lock();
+    let _ = stderr.write_fmt(args).and_then(|()| stderr.flush());
+}
+
 /// What [`out!`] and [`outln!`] do.
 fn write_stdout(args: std::fmt::Arguments<'_>) {
     use std::io::Write;
@@ -73,7 +90,7 @@ fn write_stdout(args: std::fmt::Arguments<'_>) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }
-        eprintln!("error: cannot write to standard output: {e}");
+        errln!("error: cannot write to standard output: {e}");
         std::process::exit(1);
     }
 }
@@ -92,11 +109,11 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(message)) => {
-            eprintln!("{message}");
+            errln!("{message}");
             ExitCode::from(2)
         }
         Err(Failure::Run(message)) => {
-            eprintln!("error: {message}");
+            errln!("error: {message}");
             ExitCode::from(1)
         }
     }
@@ -109,7 +126,7 @@ fn load_scene(path: Option<&std::path::Path>) -> Result<luxel::scene::Scene, Fai
         Some(p) => {
             let scene = luxel::scene::load(p).map_err(|e| Failure::Input(e.to_string()))?;
             for w in &scene.warnings {
-                eprintln!("warning: {w}");
+                errln!("warning: {w}");
             }
             Ok(scene)
         }

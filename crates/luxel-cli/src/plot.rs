@@ -73,6 +73,6 @@ pub fn run(args: &PlotArgs) -> Result<(), Failure> {
         }
     };
     canvas.save(output).map_err(|e| Failure::Run(e.to_string()))?;
-    eprintln!("{}×{} plot → {}", canvas.width(), canvas.height(), output.display());
+    errln!("{}×{} plot → {}", canvas.width(), canvas.height(), output.display());
     Ok(())
 }

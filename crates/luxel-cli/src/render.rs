@@ -69,15 +69,19 @@ enum ComponentsFormat {
 }
 
 pub fn run(args: &RenderArgs) -> Result<(), Failure> {
+    // Every output is checked before any work, so a render never ends in
+    // an output that cannot be written.
     check_output_path(&args.output)?;
     if let Some(dir) = &args.components {
-        if dir.exists() && !dir.is_dir() {
-            return Err(Failure::Input(format!("error: --components {}: not a folder", dir.display())));
+        check_components_folder(dir)?;
+        if args.time.is_some() {
+            return Err(Failure::Input("error: --components takes the scene's sample count (--spp); it cannot be combined with --time".into()));
         }
     }
     args.overrides.check()?;
     let mut scene = load_scene(args.scene.as_deref())?;
     args.overrides.apply(&mut scene)?;
+    crate::advice::warn(&scene, &args.overrides);
     let output = OutputOptions {
         exposure: scene.render.exposure,
         tonemap: scene.render.tonemap,
@@ -94,45 +98,72 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     if let Some(budget) = args.time {
         let p = luxel::render::render_for(&scene, &options, budget).map_err(|e| Failure::Run(e.to_string()))?;
         bar.finish_and_clear();
+        crate::advice::exposure(&p.film, &args.output, scene.render.exposure);
         write_image(&p.film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
         scene.render.spp = p.spp;
         report(&scene, &p.stats, &args.output.display().to_string());
-        eprintln!("reached {} spp in {:.2} s; estimated remaining noise {:.2} % (mean per-pixel standard error / mean luminance)", p.spp, p.stats.seconds, 100.0 * p.noise);
+        errln!("reached {} spp in {:.2} s; estimated remaining noise {:.2} % (mean per-pixel standard error / mean luminance)", p.spp, p.stats.seconds, 100.0 * p.noise);
         return Ok(());
     }
-    let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
+    let Some(dir) = &args.components else {
+        let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
+        bar.finish_and_clear();
+        crate::advice::exposure(&film, &args.output, scene.render.exposure);
+        write_image(&film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
+        report(&scene, &stats, &args.output.display().to_string());
+        return Ok(());
+    };
+    // One pass gives the picture and its parts.
+    let (components, stats) = render_components(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
     bar.finish_and_clear();
+    let raster = scene.render.integrator == luxel::scene::IntegratorKind::Raster;
+    let film = if raster {
+        errln!("note: --components with the raster integrator: the parts are the phong integrator's, ray traced at the same samples; they add up to {}/picture, not to the rasterised {}", dir.display(), args.output.display());
+        render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?.0
+    } else {
+        components.picture.clone()
+    };
+    crate::advice::exposure(&film, &args.output, scene.render.exposure);
     write_image(&film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
     report(&scene, &stats, &args.output.display().to_string());
-
-    if let Some(dir) = &args.components {
-        let bar = progress_bar(u64::from(scene.render.height), "components");
-        let progress = |done: u32, _total: u32| bar.set_position(u64::from(done));
-        let options = RenderOptions { threads: args.overrides.threads, progress: Some(&progress) };
-        let (components, stats) = render_components(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
-        bar.finish_and_clear();
-        let ext = match args.components_format {
-            ComponentsFormat::Exr => "exr",
-            ComponentsFormat::Png => "png",
-        };
-        let paths = components.write(&scene, dir, ext, &output).map_err(|e| Failure::Run(e.to_string()))?;
-        report(&scene, &stats, &format!("{} component images in {}", paths.len(), dir.display()));
-    }
+    let ext = match args.components_format {
+        ComponentsFormat::Exr => "exr",
+        ComponentsFormat::Png => "png",
+    };
+    let paths = components.write(dir, ext, &output).map_err(|e| Failure::Run(e.to_string()))?;
+    errln!("{} component images in {} (the {} integrator's parts; each set — by term, by source — adds up to picture.{ext})", paths.len(), dir.display(), scene.render.integrator.name());
     Ok(())
+}
+
+/// The components' folder must be a folder that exists or can be made, and be writable.
+fn check_components_folder(dir: &Path) -> Result<(), Failure> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Failure::Input(format!("error: --components {}: not a folder", dir.display())));
+    }
+    let existed = dir.exists();
+    let fail = |e: std::io::Error| Failure::Input(format!("error: --components {}: cannot write there ({e})", dir.display()));
+    std::fs::create_dir_all(dir).map_err(fail)?;
+    let probe = dir.join(format!(".luxel-write-check-{}", std::process::id()));
+    let written = std::fs::write(&probe, b"").map_err(fail);
+    let _ = std::fs::remove_file(&probe);
+    if written.is_err() && !existed {
+        let _ = std::fs::remove_dir(dir);
+    }
+    written
 }
 
 /// The last line: resolution, samples, seconds, rays per second.
 fn report(scene: &Scene, stats: &RenderStats, target: &str) {
     if stats.rays.discarded > 0 {
-        eprintln!("warning: {} samples were NaN or infinite and were left out", stats.rays.discarded);
+        errln!("warning: {} samples were NaN or infinite and were left out", stats.rays.discarded);
     }
     let threads = threads(stats.threads);
     if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
         // Rasterised: no rays, and one fragment pass whatever the spp.
-        eprintln!("{}×{}, rasterised, {:.3} s ({threads}) → {target}", scene.render.width, scene.render.height, stats.seconds);
+        errln!("{}×{}, rasterised, {:.3} s ({threads}) → {target}", scene.render.width, scene.render.height, stats.seconds);
         return;
     }
-    eprintln!(
+    errln!(
         "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {threads}) → {target}",
         scene.render.width,
         scene.render.height,
@@ -164,7 +195,16 @@ pub fn check_folder(path: &Path) -> Result<(), Failure> {
     if path.is_dir() {
         return Err(Failure::Input(format!("error: {}: is a folder; give a file name", path.display())));
     }
-    Ok(())
+    // Writable: a probe file made and removed at once (the output itself is
+    // written only once the render has succeeded).
+    let probe = dir.join(format!(".luxel-write-check-{}", std::process::id()));
+    match std::fs::write(&probe, b"") {
+        Ok(()) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(Failure::Input(format!("error: {}: cannot write in {} ({e})", path.display(), dir.display()))),
+    }
 }
 
 /// "1 thread" or "N threads", as every report words it.

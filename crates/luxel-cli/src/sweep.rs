@@ -54,6 +54,6 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let (w, h, rgb) = contact_sheet(&list, columns, &options, |n| bar.set_position(n as u64)).map_err(|e| Failure::Run(e.to_string()))?;
     bar.finish_and_clear();
     write_png_rgb8(&args.output, w, h, &rgb).map_err(|e| Failure::Run(e.to_string()))?;
-    eprintln!("{} renders, {:.3} s → {} ({w}×{h})", list.len(), start.elapsed().as_secs_f64(), args.output.display());
+    errln!("{} renders, {:.3} s → {} ({w}×{h})", list.len(), start.elapsed().as_secs_f64(), args.output.display());
     Ok(())
 }

@@ -36,7 +36,7 @@ fn explain_json_total_equals_the_spp1_render() {
         assert!(text.contains(want), "explain lacks {want:?}:\n{text}");
     }
     let (_, text, _) = output(luxel().args(["explain", "--pixel", "0,0"]).args(size));
-    assert!(text.contains("the ray escapes: the pixel shows the background"), "{text}");
+    assert!(text.contains("the ray escapes: it sees the background"), "{text}");
     // A pixel outside the image is bad input.
     let (code, _, err) = output(luxel().args(["explain", "--pixel", "64,0"]).args(size));
     assert_eq!(code, Some(2));
@@ -52,7 +52,7 @@ fn components_are_written_as_linear_exr() {
     assert_eq!(code, Some(0), "{err}");
     let mut names: Vec<String> = std::fs::read_dir(dir.join("parts")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     names.sort();
-    assert_eq!(names, ["albedo.exr", "ambient.exr", "background.exr", "depth.exr", "diffuse.exr", "emission.exr", "light-1-sun.exr", "light-2-bulb.exr", "light-3-spot.exr", "normal.exr", "specular.exr"]);
+    assert_eq!(names, ["albedo.exr", "ambient.exr", "background.exr", "depth.exr", "diffuse.exr", "emission.exr", "light-1-sun.exr", "light-2-bulb.exr", "light-3-spot.exr", "normal.exr", "picture.exr", "specular.exr"]);
     let picture = read_exr(&dir.join("p.exr"));
     let parts: Vec<Vec<[f32; 3]>> = ["emission", "ambient", "diffuse", "specular", "background"].iter().map(|n| read_exr(&dir.join("parts").join(format!("{n}.exr")))).collect();
     for (i, px) in picture.iter().enumerate() {

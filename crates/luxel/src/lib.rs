@@ -31,6 +31,7 @@
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
 //! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |
 //! | OBJ/MTL, PLY and glTF (with KHR_lights_punctual) import | [`scene::import`] |
+//! | warnings for what a black or odd image hides (an unlit scene, an empty one, dimmed materials, exposure) | [`advice`] |
 //! | ray-throughput benchmarks | [`bench`](mod@bench) |
 //! | pinhole and orthographic cameras | [`camera`] |
 //! | linear RGB, sRGB, `#rrggbb` | [`color`] |
@@ -70,6 +71,7 @@
 // index loops over fixed 3- and 4-lane arrays read as the maths does.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+pub mod advice;
 pub mod bench;
 pub mod camera;
 pub mod color;

@@ -1,75 +1,213 @@
-//! Component images: the picture taken apart into the terms that add up to
-//! it, plus the surface's normal, depth and albedo.
+//! Component images: the picture the scene's integrator renders, taken
+//! apart into parts that add up to it, plus the first surface's normal,
+//! depth and albedo — all from the same samples, in one pass.
 //!
-//! | image | holds | where a ray escapes |
+//! Each integrator's parts are what it really computes. Two sets of them
+//! each add up to the picture (to float rounding): the parts **by term**
+//! and the parts **by source**.
+//!
+//! | integrator | by term | by source |
 //! |---|---|---|
-//! | `ambient` | `ka·Ia` | 0 |
-//! | `diffuse` | `Σ kd·I·max(0, n·l)` | 0 |
-//! | `specular` | `Σ ks·I·max(0, v·r)^α` | 0 |
-//! | `background` | the background colour | `[render] background` |
-//! | `emission` | the material's own light | 0 |
-//! | `light-N-NAME` | light N's diffuse + specular | 0 |
-//! | `normal` | the shading normal `n` (world space, components in [−1, 1]) | 0 |
-//! | `depth` | distance along the camera's viewing axis, metres (all channels) | 0 |
-//! | `albedo` | the diffuse colour `kd` | 0 |
+//! | `phong`, `raster` | `emission`, `ambient` (`ka·Ia`), `diffuse` (`Σ kd·I·max(0, n·l)`), `specular` (`Σ ks·I·max(0, v·r)^α`), `background` | `emission`, `ambient`, `background`, `light-N-NAME` (light N's diffuse + specular) |
+//! | `whitted` | the same local terms (with whitted's shadows), and `reflection-refraction`: the light of the reflected and refracted rays | the same, by light |
+//! | `path` | `emission` and `background` seen directly; `direct-diffuse`, `direct-specular` (light reaching the first surface straight from a source, split by the first surface's Lambert lobe and its glossy and delta lobes); `indirect-diffuse`, `indirect-specular` (everything that bounced more) | `light-N-NAME` (point, spot, directional lights, environment maps), `emitter-N-NAME` (object N's emission: area lights), `environment` (`background` plus the ambient lights) |
 //!
-//! Every image is the average over the pixel's samples, so
-//! `emission + ambient + diffuse + specular + background` equals the
-//! picture, and so does `emission + ambient + background + Σ light-N`.
+//! The rasteriser's parts are the `phong` integrator's (the ray-traced
+//! local model at the same samples): `picture` is then the `phong` picture,
+//! not the rasterised one, and the command line says so.
+//!
+//! Besides: `normal` (the first surface's shading normal, world space, in
+//! [−1, 1]), `depth` (distance along the camera's viewing axis, metres, all
+//! channels) and `albedo` (`kd` there); 0 where the ray escapes. Every
+//! image is the mean over the pixel's samples.
 
 use crate::color::Color;
 use crate::film::{write_image, Film, OutputError, OutputOptions};
-use crate::geometry::Hit;
-use crate::integrators::phong::{ambient_term, shade, ShadingPoint, Shadows};
-use crate::integrators::RayCount;
+use crate::integrators::path::{self, Source, Tally};
+use crate::integrators::phong::{ambient_term, first_hit, shade, FirstHit, ShadingPoint, Shadows};
+use crate::integrators::{whitted, RayCount};
 use crate::lights::LightKind;
 use crate::render::{for_each_row, sample_position, RenderError, RenderOptions, RenderStats};
-use crate::scene::Scene;
+use crate::sampling::Sampler;
+use crate::scene::{IntegratorKind, Scene};
 use std::path::{Path, PathBuf};
+
+/// Which sums an image belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sums {
+    /// One of the parts by term.
+    pub by_term: bool,
+    /// One of the parts by source.
+    pub by_source: bool,
+}
+
+const TERM: Sums = Sums { by_term: true, by_source: false };
+const SOURCE: Sums = Sums { by_term: false, by_source: true };
+const BOTH: Sums = Sums { by_term: true, by_source: true };
+const NEITHER: Sums = Sums { by_term: false, by_source: false };
+
+/// One component image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Component {
+    /// Its file stem (`diffuse`, `light-2-key`, …).
+    pub name: String,
+    /// Which sums it belongs to.
+    pub sums: Sums,
+    /// The image.
+    pub film: Film,
+}
 
 /// The component images of one render.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Components {
-    /// `ka·Ia`.
-    pub ambient: Film,
-    /// All lights' diffuse terms.
-    pub diffuse: Film,
-    /// All lights' specular terms.
-    pub specular: Film,
-    /// The background where rays escape.
-    pub background: Film,
-    /// The materials' own light.
-    pub emission: Film,
-    /// One image per light (diffuse + specular), indexed like `Scene::lights`;
-    /// ambient lights' images are black (their share is in `ambient`).
-    pub lights: Vec<Film>,
-    /// Shading normal.
-    pub normal: Film,
-    /// Camera-space depth, metres.
-    pub depth: Film,
-    /// Diffuse colour `kd`.
-    pub albedo: Film,
+    /// The integrator whose parts these are.
+    pub integrator: IntegratorKind,
+    /// The picture the parts add up to (the `phong` picture for `raster`).
+    pub picture: Film,
+    /// The parts, then `normal`, `depth` and `albedo`.
+    pub images: Vec<Component>,
 }
 
-/// Channel offsets (in colours of 3 floats) of one pixel's record.
-const AMBIENT: usize = 0;
-const DIFFUSE: usize = 1;
-const SPECULAR: usize = 2;
-const BACKGROUND: usize = 3;
-const NORMAL: usize = 4;
-const DEPTH: usize = 5;
-const ALBEDO: usize = 6;
-const EMISSION: usize = 7;
-const LIGHTS: usize = 8;
+impl Components {
+    /// The image named `name`.
+    #[must_use]
+    pub fn get(&self, name: &str) -> Option<&Film> {
+        self.images.iter().find(|c| c.name == name).map(|c| &c.film)
+    }
 
-/// Renders the scene's component images (the `phong` integrator's terms).
+    /// The sum of the images in one set (`by_term` or else `by_source`) at pixel `i`.
+    #[must_use]
+    pub fn sum_at(&self, i: usize, by_term: bool) -> Color {
+        self.images
+            .iter()
+            .filter(|c| if by_term { c.sums.by_term } else { c.sums.by_source })
+            .map(|c| {
+                let p = c.film.pixels()[i];
+                Color::new(p[0].into(), p[1].into(), p[2].into())
+            })
+            .sum()
+    }
+
+    /// Writes `picture` and every component as `DIR/<name>.<extension>`
+    /// (`exr` keeps the linear values; `png` applies `options`, with depth
+    /// scaled so its farthest point is white) and returns the paths.
+    ///
+    /// # Errors
+    /// [`OutputError`] for the first file that cannot be written.
+    pub fn write(&self, dir: &Path, extension: &str, options: &OutputOptions) -> Result<Vec<PathBuf>, OutputError> {
+        std::fs::create_dir_all(dir).map_err(|e| OutputError::Io(dir.into(), e.to_string()))?;
+        let mut paths = Vec::new();
+        let picture = Component { name: "picture".into(), sums: NEITHER, film: self.picture.clone() };
+        for c in std::iter::once(&picture).chain(&self.images) {
+            let path = dir.join(format!("{}.{extension}", c.name));
+            if c.name == "depth" && extension == "png" {
+                write_image(&normalised(&c.film), &path, &OutputOptions { exposure: 0.0, tonemap: crate::film::Tonemap::Clamp, ..*options })?;
+            } else {
+                write_image(&c.film, &path, options)?;
+            }
+            paths.push(path);
+        }
+        Ok(paths)
+    }
+}
+
+/// `film` divided by its largest finite value (a preview of depth).
+fn normalised(film: &Film) -> Film {
+    let top = film.pixels().iter().flat_map(|p| p.iter()).copied().filter(|v| v.is_finite()).fold(0f32, f32::max);
+    let mut out = film.clone();
+    if top > 0.0 {
+        for p in out.pixels_mut() {
+            for v in p.iter_mut() {
+                *v /= top;
+            }
+        }
+    }
+    out
+}
+
+/// The images an integrator gives, in order: `(name, sums)`.
+fn layout(scene: &Scene) -> Vec<(String, Sums)> {
+    let mut out: Vec<(String, Sums)> = Vec::new();
+    let mut push = |name: String, sums: Sums| out.push((name, sums));
+    if scene.render.integrator == IntegratorKind::Path {
+        for name in ["emission", "background", "direct-diffuse", "direct-specular", "indirect-diffuse", "indirect-specular"] {
+            push(name.into(), TERM);
+        }
+        for (i, light) in scene.lights.iter().enumerate() {
+            if !matches!(light.kind, LightKind::Ambient(_)) {
+                push(format!("light-{i}-{}", file_safe(&light.name, light.kind_name())), SOURCE);
+            }
+        }
+        for (i, o) in scene.objects.iter().enumerate() {
+            if scene.materials[o.material].emission != Color::ZERO {
+                push(emitter_name(scene, i), SOURCE);
+            }
+        }
+        push("environment".into(), SOURCE);
+    } else {
+        for name in ["emission", "ambient", "background"] {
+            push(name.into(), BOTH);
+        }
+        push("diffuse".into(), TERM);
+        push("specular".into(), TERM);
+        if scene.render.integrator == IntegratorKind::Whitted {
+            push("reflection-refraction".into(), BOTH);
+        }
+        for (i, light) in scene.lights.iter().enumerate() {
+            if !matches!(light.kind, LightKind::Ambient(_)) {
+                push(format!("light-{i}-{}", file_safe(&light.name, light.kind_name())), SOURCE);
+            }
+        }
+    }
+    out.push(("normal".into(), NEITHER));
+    out.push(("depth".into(), NEITHER));
+    out.push(("albedo".into(), NEITHER));
+    out
+}
+
+/// Where each part of one sample goes in a pixel's record of colours.
+struct Slots {
+    /// `[emission, ambient, background, diffuse, specular, reflection-refraction]`
+    /// for the local model; `[emission, background, direct-diffuse,
+    /// direct-specular, indirect-diffuse, indirect-specular]` for `path`.
+    terms: usize,
+    /// Each light's slot, by index in `Scene::lights` (ambient lights: none).
+    light: Vec<Option<usize>>,
+    /// Each object's emitter slot (`path`).
+    emitter: Vec<Option<usize>>,
+    /// The uniform environment's slot (`path`).
+    environment: usize,
+    normal: usize,
+    depth: usize,
+    albedo: usize,
+    /// The picture's slot (last).
+    picture: usize,
+}
+
+impl Slots {
+    fn new(scene: &Scene, names: &[(String, Sums)]) -> Self {
+        let at = |name: &str| names.iter().position(|(n, _)| n == name).unwrap_or(usize::MAX);
+        let light = scene
+            .lights
+            .iter()
+            .enumerate()
+            .map(|(i, l)| names.iter().position(|(n, _)| *n == format!("light-{i}-{}", file_safe(&l.name, l.kind_name()))))
+            .collect();
+        let emitter = (0..scene.objects.len()).map(|i| names.iter().position(|(n, _)| *n == emitter_name(scene, i))).collect();
+        Self { terms: 0, light, emitter, environment: at("environment"), normal: at("normal"), depth: at("depth"), albedo: at("albedo"), picture: names.len() }
+    }
+}
+
+/// Renders the scene's component images and its picture, in one pass.
 ///
 /// # Errors
 /// [`RenderError`] when memory or threads cannot be had.
 pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Components, RenderStats), RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
-    let slots = LIGHTS + scene.lights.len();
-    let per_row = w as usize * slots;
+    let names = layout(scene);
+    let slots = Slots::new(scene, &names);
+    let per_pixel = names.len() + 1;
+    let per_row = w as usize * per_pixel;
     let total = per_row * h as usize;
     let mut buffer: Vec<[f32; 3]> = Vec::new();
     buffer
@@ -77,13 +215,23 @@ pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(
         .map_err(|_| RenderError::Film(crate::film::FilmAllocError { bytes: total as u64 * 12 }))?;
     buffer.resize(total, [0.0; 3]);
     let stats = for_each_row(scene, &mut buffer, per_row, options, |y, row, rays| {
-        let mut acc = vec![Color::ZERO; slots];
-        for (x, out) in row.chunks_exact_mut(slots).enumerate() {
+        let mut acc = vec![Color::ZERO; per_pixel];
+        let mut sample = vec![Color::ZERO; per_pixel];
+        for (x, out) in row.chunks_exact_mut(per_pixel).enumerate() {
             acc.fill(Color::ZERO);
             let spp = scene.render.spp.max(1);
             for s in 0..spp {
                 let (fx, fy) = sample_position(scene, x as u32, y, s);
-                accumulate(scene, fx, fy, &mut acc, rays);
+                sample.fill(Color::ZERO);
+                accumulate(scene, (x as u32, y, s), (fx, fy), &slots, &mut sample, rays);
+                // A NaN or infinite path is left out of every image, as the render leaves it out.
+                if sample[slots.picture].is_finite() {
+                    for (a, c) in acc.iter_mut().zip(&sample) {
+                        *a += *c;
+                    }
+                } else {
+                    rays.discarded += 1;
+                }
             }
             for (o, a) in out.iter_mut().zip(&acc) {
                 let m = *a / f64::from(spp);
@@ -91,97 +239,130 @@ pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(
             }
         }
     })?;
-    let mut films: Vec<Film> = Vec::with_capacity(slots);
-    for slot in 0..slots {
+    let mut films = Vec::with_capacity(per_pixel);
+    for slot in 0..per_pixel {
         let mut film = Film::new(w, h).map_err(RenderError::Film)?;
-        for (px, record) in film.pixels_mut().iter_mut().zip(buffer.chunks_exact(slots)) {
+        for (px, record) in film.pixels_mut().iter_mut().zip(buffer.chunks_exact(per_pixel)) {
             *px = record[slot];
         }
         films.push(film);
     }
-    let lights = films.split_off(LIGHTS);
-    let mut it = films.into_iter();
-    let mut next = || it.next().expect("one film per slot");
-    let components = Components {
-        ambient: next(),
-        diffuse: next(),
-        specular: next(),
-        background: next(),
-        normal: next(),
-        depth: next(),
-        albedo: next(),
-        emission: next(),
-        lights,
-    };
-    Ok((components, stats))
+    let picture = films.pop().expect("the picture's slot");
+    let images = names.into_iter().zip(films).map(|((name, sums), film)| Component { name, sums, film }).collect();
+    Ok((Components { integrator: scene.render.integrator, picture, images }, stats))
 }
 
-/// Adds one camera sample's terms to the pixel's record.
-fn accumulate(scene: &Scene, fx: f64, fy: f64, acc: &mut [Color], rays: &mut RayCount) {
+/// Adds one camera sample's parts to `acc` (slots as [`Slots`] says).
+fn accumulate(scene: &Scene, (x, y, s): (u32, u32, u32), (fx, fy): (f64, f64), slots: &Slots, acc: &mut [Color], rays: &mut RayCount) {
     let ray = scene.camera.ray(fx, fy, scene.render.width, scene.render.height);
-    rays.primary += 1;
-    let Some(hit): Option<Hit> = scene.intersect(&ray, 0.0, f64::INFINITY) else {
-        acc[BACKGROUND] += scene.render.background;
+    if scene.render.integrator == IntegratorKind::Path {
+        let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
+        let mut tally = PathParts { slots, acc };
+        path::trace(scene, &ray, rays, &mut sampler, &mut tally);
+        // The first surface's normal, depth and albedo.
+        if let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) {
+            let material = &scene.materials[scene.objects[hit.object].material];
+            let point = ShadingPoint::new(hit, &ray, material, scene);
+            surface(scene, &point, material.colors_at(&scene.textures, hit.uv, hit.point).kd, slots, acc);
+        }
         return;
+    }
+    let (point, material) = match first_hit(scene, &ray, &mut RayCount::default()) {
+        FirstHit::Surface(point, material) => (point, material),
+        FirstHit::Escaped(c) => {
+            rays.primary += 1;
+            acc[slots.terms + 2] += c;
+            acc[slots.picture] += c;
+            return;
+        }
     };
-    let material = &scene.materials[scene.objects[hit.object].material];
-    let point = ShadingPoint::new(hit, &ray, material, scene);
-    acc[AMBIENT] += ambient_term(scene, point.colors.ka);
-    acc[EMISSION] += material.emission;
+    let shadows = if scene.render.integrator == IntegratorKind::Whitted && scene.render.transmissive_shadows { Shadows::Transmissive } else { Shadows::Opaque };
+    let whitted = scene.render.integrator == IntegratorKind::Whitted;
     let (mut diffuse, mut specular) = (Color::ZERO, Color::ZERO);
-    shade(scene, &point, material, Shadows::Opaque, rays, |term| {
+    let mut local_rays = RayCount::default();
+    let local = shade(scene, &point, material, shadows, &mut local_rays, |term| {
         diffuse += term.diffuse;
         specular += term.specular;
-        acc[LIGHTS + term.light] += term.diffuse + term.specular;
+        if let Some(slot) = slots.light[term.light] {
+            acc[slot] += term.diffuse + term.specular;
+        }
     });
-    acc[DIFFUSE] += diffuse;
-    acc[SPECULAR] += specular;
-    acc[NORMAL] += point.n;
-    acc[DEPTH] += Color::splat((hit.point - scene.camera.position).dot(scene.camera.forward()));
-    acc[ALBEDO] += point.colors.kd;
+    // The picture, and the rays, as the integrator itself traces them.
+    let picture = if whitted {
+        whitted::radiance(scene, &ray, rays)
+    } else {
+        rays.primary += 1;
+        rays.add(local_rays);
+        local
+    };
+    let t = slots.terms;
+    acc[t] += material.emission;
+    acc[t + 1] += ambient_term(scene, point.colors.ka);
+    acc[t + 3] += diffuse;
+    acc[t + 4] += specular;
+    if whitted {
+        acc[t + 5] += picture - local;
+    }
+    acc[slots.picture] += picture;
+    surface(scene, &point, point.colors.kd, slots, acc);
 }
 
-impl Components {
-    /// `(file stem, image)` for every component, in a stable order.
-    #[must_use]
-    pub fn named(&self, scene: &Scene) -> Vec<(String, &Film)> {
-        let mut out = vec![
-            ("ambient".to_string(), &self.ambient),
-            ("diffuse".to_string(), &self.diffuse),
-            ("specular".to_string(), &self.specular),
-            ("background".to_string(), &self.background),
-            ("emission".to_string(), &self.emission),
-        ];
-        for (i, (light, film)) in scene.lights.iter().zip(&self.lights).enumerate() {
-            if !matches!(light.kind, LightKind::Ambient(_)) {
-                out.push((format!("light-{i}-{}", file_safe(&light.name)), film));
+/// The first surface's normal, depth and albedo.
+fn surface(scene: &Scene, point: &ShadingPoint, kd: Color, slots: &Slots, acc: &mut [Color]) {
+    acc[slots.normal] += point.n;
+    acc[slots.depth] += Color::splat((point.hit.point - scene.camera.position).dot(scene.camera.forward()));
+    acc[slots.albedo] += kd;
+}
+
+/// The path integrator's shares, by term and by source.
+struct PathParts<'a> {
+    slots: &'a Slots,
+    acc: &'a mut [Color],
+}
+
+impl Tally for PathParts<'_> {
+    fn add(&mut self, c: Color, source: Source, bounce: u32, diffuse: Color) {
+        let t = self.slots.terms;
+        match bounce {
+            0 => match source {
+                Source::Emitter(_) => self.acc[t] += c,
+                Source::Light(_) | Source::Environment => self.acc[t + 1] += c,
+            },
+            _ => {
+                let k = if bounce == 1 { t + 2 } else { t + 4 };
+                self.acc[k] += c * diffuse;
+                self.acc[k + 1] += c * (Color::ONE - diffuse);
             }
         }
-        out.push(("normal".to_string(), &self.normal));
-        out.push(("depth".to_string(), &self.depth));
-        out.push(("albedo".to_string(), &self.albedo));
-        out
-    }
-
-    /// Writes every component as `DIR/<name>.<extension>` (`exr` keeps the
-    /// linear values; `png` applies `options`) and returns the paths.
-    ///
-    /// # Errors
-    /// [`OutputError`] for the first file that cannot be written.
-    pub fn write(&self, scene: &Scene, dir: &Path, extension: &str, options: &OutputOptions) -> Result<Vec<PathBuf>, OutputError> {
-        std::fs::create_dir_all(dir).map_err(|e| OutputError::Io(dir.into(), e.to_string()))?;
-        let mut paths = Vec::new();
-        for (name, film) in self.named(scene) {
-            let path = dir.join(format!("{name}.{extension}"));
-            write_image(film, &path, options)?;
-            paths.push(path);
+        let slot = match source {
+            Source::Light(i) => self.slots.light[i],
+            Source::Emitter(o) => self.slots.emitter[o],
+            Source::Environment => Some(self.slots.environment),
+        };
+        // Every source has its slot: the layout lists each light and emitting object.
+        if let Some(s) = slot {
+            self.acc[s] += c;
         }
-        Ok(paths)
+        self.acc[self.slots.picture] += c;
     }
 }
 
-/// A light name made safe for a file name: ASCII letters, digits, `-`, `_`.
-fn file_safe(name: &str) -> String {
-    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
-    s.trim_matches('_').to_string()
+/// The file stem of object `i`'s emission.
+fn emitter_name(scene: &Scene, i: usize) -> String {
+    format!("emitter-{i}-{}", file_safe(&scene.objects[i].name, "object"))
+}
+
+/// A light or object name made safe for a file name: ASCII letters, digits
+/// and `-`, each other run of characters one `_`; `fallback` when nothing is left.
+fn file_safe(name: &str, fallback: &str) -> String {
+    let mut s = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() || c == '-' {
+            s.push(c);
+        } else if !s.ends_with('_') {
+            s.push('_');
+        }
+    }
+    let s = s.trim_matches('_');
+    if s.is_empty() { fallback.to_string() } else { s.to_string() }
 }

@@ -4,7 +4,7 @@
 //! sample a render with `spp = 1` takes — so its sum is that render's pixel.
 
 use crate::color::Color;
-use crate::integrators::phong::{ambient_term, shade, LightTerm, ShadingPoint, Shadows};
+use crate::integrators::phong::{ambient_term, first_hit, shade, FirstHit, LightTerm, ShadingPoint, Shadows};
 use crate::integrators::RayCount;
 use crate::lights::LightKind;
 use crate::materials::SpecularModel;
@@ -53,11 +53,11 @@ pub struct Surface {
 pub fn explain(scene: &Scene, x: u32, y: u32) -> Explanation {
     assert!(x < scene.render.width && y < scene.render.height, "pixel outside the image");
     let ray = scene.camera.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, scene.render.width, scene.render.height);
-    let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) else {
-        return Explanation { pixel: (x, y), ray, surface: None, total: scene.render.background };
+    let (point, material) = match first_hit(scene, &ray, &mut RayCount::default()) {
+        FirstHit::Surface(point, material) => (point, material),
+        FirstHit::Escaped(total) => return Explanation { pixel: (x, y), ray, surface: None, total },
     };
-    let material = &scene.materials[scene.objects[hit.object].material];
-    let point = ShadingPoint::new(hit, &ray, material, scene);
+    let hit = point.hit;
     let mut lights = Vec::new();
     let total = shade(scene, &point, material, Shadows::Opaque, &mut RayCount::default(), |term| lights.push(*term));
     let surface = Surface {
@@ -92,7 +92,10 @@ impl Explanation {
         let (x, y) = self.pixel;
         let _ = writeln!(s, "pixel ({x}, {y}) of {}×{}: the ray through its centre starts at {} along {}", scene.render.width, scene.render.height, v3(self.ray.origin), v3(self.ray.dir));
         let Some(surf) = &self.surface else {
-            let _ = writeln!(s, "the ray escapes: the pixel shows the background {}", v3(self.total));
+            let _ = writeln!(s, "the ray escapes: it sees the background and the environment maps, {}", v3(self.total));
+            for note in self.notes(scene) {
+                let _ = writeln!(s, "({note})");
+            }
             return s;
         };
         let object = &scene.objects[surf.object];
@@ -152,17 +155,62 @@ impl Explanation {
         let ambient_lights = scene.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).count();
         let _ = writeln!(s, "\n({ambient_lights} ambient light(s) make up Ia; they cast no shadow)");
         let _ = writeln!(s, "sum = {}ambient + Σ (diffuse + specular) = {}", if m.emission == crate::color::Color::ZERO { "" } else { "emission + " }, v3(self.total));
-        if scene.render.integrator != crate::scene::IntegratorKind::Phong {
-            let _ = writeln!(s, "(these are the local Phong terms; the scene's {} integrator adds mirror and glass light on top)", scene.render.integrator.name());
-        }
         if m.diffuse_texture.is_some() || m.specular_texture.is_some() || m.ambient_texture.is_some() {
             let c = &surf.point.colors;
             let _ = writeln!(s, "(textured: here ka = {}, kd = {}, ks = {}, at uv = ({:.4}, {:.4}))", v3(c.ka), v3(c.kd), v3(c.ks), surf.point.hit.uv[0], surf.point.hit.uv[1]);
         }
-        if scene.render.spp > 1 {
-            let _ = writeln!(s, "(this is the pixel's value at spp = 1; the scene renders it with {} samples spread over the pixel)", scene.render.spp);
+        for note in self.notes(scene) {
+            let _ = writeln!(s, "({note})");
         }
         s
+    }
+
+    /// What the sum above is, for the scene's integrator and samples: each
+    /// a sentence that is true of this pixel.
+    #[must_use]
+    pub fn notes(&self, scene: &Scene) -> Vec<String> {
+        use crate::raster::pipeline::Shading;
+        use crate::scene::IntegratorKind;
+        let mut notes = Vec::new();
+        let material = self.surface.as_ref().map(|s| &scene.materials[scene.objects[s.object].material]);
+        let integrator = scene.render.integrator;
+        match integrator {
+            IntegratorKind::Phong => {}
+            IntegratorKind::Whitted => match material {
+                Some(m) if m.is_specular() => notes.push(
+                    "the whitted integrator adds to these local terms the light of the reflected and refracted rays it traces from this surface (reflectivity, transmission, fresnel), and its shadow rays pass through transmissive surfaces: its pixel is not this sum".to_string(),
+                ),
+                Some(_) if scene.render.transmissive_shadows && scene.materials.iter().any(|m| m.transmission != crate::color::Color::ZERO) => notes.push(
+                    "the whitted integrator computes these local terms here, but its shadow rays pass through transmissive surfaces, tinted, where these count any surface as blocking".to_string(),
+                ),
+                _ => notes.push("the whitted integrator computes exactly these terms here: this surface neither reflects nor refracts".to_string()),
+            },
+            IntegratorKind::Raster => {
+                let r = &scene.render.raster;
+                let how = match r.shading {
+                    Shading::Phong => "evaluates these terms per fragment at the pixel's centre, on the tessellated surface (spheres and planes as triangles), so its pixel is close to but not exactly this sum",
+                    Shading::Gouraud => "evaluates these terms at the triangles' corners and interpolates the colours (Gouraud shading): its pixel differs from this sum",
+                    Shading::Flat => "evaluates these terms once per triangle, at its centroid with the face normal (flat shading): its pixel differs from this sum",
+                };
+                notes.push(format!("the raster integrator {how}"));
+                notes.push(if r.shadow_maps {
+                    "the rasteriser's shadows come from shadow maps, where these come from shadow rays".to_string()
+                } else {
+                    "the rasteriser draws no shadows (shadow_maps = false), where these terms come with shadow rays".to_string()
+                });
+            }
+            IntegratorKind::Path => notes.push(
+                "these are the lecture's local Phong terms; the path integrator solves the rendering equation instead (normalised BRDFs, area lights, indirect light), so its pixel is not this sum — `luxel render --components` gives the path tracer's own parts".to_string(),
+            ),
+        }
+        if scene.render.spp > 1 || integrator == IntegratorKind::Path {
+            notes.push(format!(
+                "this follows the one ray through the pixel's centre; the render averages {} sample(s) spread over the pixel{}",
+                scene.render.spp,
+                if integrator == IntegratorKind::Path { ", each a random path" } else { "" }
+            ));
+        }
+        notes
     }
 
     /// The explanation as one JSON document.
@@ -174,6 +222,8 @@ impl Explanation {
             "ray": { "origin": j3(self.ray.origin), "direction": j3(self.ray.dir) },
             "total": j3(self.total),
         });
+        doc["integrator"] = json!(scene.render.integrator.name());
+        doc["notes"] = json!(self.notes(scene));
         let Some(surf) = &self.surface else {
             doc["background"] = json!(true);
             return doc;

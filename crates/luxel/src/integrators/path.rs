@@ -30,12 +30,49 @@ use std::f64::consts::FRAC_1_PI;
 /// The radiance arriving along a camera `ray`.
 #[must_use]
 pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut Sampler) -> Color {
-    let l = trace(scene, ray, rays, rng);
+    let mut l = Color::ZERO;
+    trace(scene, ray, rays, rng, &mut l);
     if l.is_finite() {
         l
     } else {
         rays.discarded += 1;
         Color::ZERO
+    }
+}
+
+/// Where a share of a path's radiance was emitted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// `Scene::lights[i]` (a point, spot, directional light or environment map).
+    Light(usize),
+    /// The emitting object `Scene::objects[i]` (an area light).
+    Emitter(usize),
+    /// The uniform environment: `background` plus the ambient lights.
+    Environment,
+}
+
+/// Whoever adds up the radiance of a path, share by share: the render
+/// (a plain sum) or the component images (by term and by source). The
+/// shares of one path add up to exactly what [`radiance`] returns for it.
+pub trait Tally {
+    /// Whether `add` uses its `source`, `bounce` and `diffuse` (the plain
+    /// sum does not, and the shares are then not worked out).
+    const PARTS: bool = true;
+
+    /// Adds `c`, emitted by `source`, gathered `bounce` surfaces after the
+    /// camera (0: seen along the camera ray; 1: direct light at the first
+    /// surface; 2 and more: indirect light). `diffuse` is, per channel, the
+    /// share of it that the first surface's Lambert lobe reflected (the rest
+    /// its glossy and delta lobes; 0 at bounce 0).
+    fn add(&mut self, c: Color, source: Source, bounce: u32, diffuse: Color);
+}
+
+impl Tally for Color {
+    const PARTS: bool = false;
+
+    #[inline(always)]
+    fn add(&mut self, c: Color, _: Source, _: u32, _: Color) {
+        *self += c;
     }
 }
 
@@ -47,24 +84,27 @@ struct Previous {
     delta: bool,
 }
 
-fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler) -> Color {
+/// Traces the path of a camera ray, handing each share of its radiance to `tally`.
+pub fn trace<T: Tally>(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T) {
     let env = scene.environment();
-    let mut l = Color::ZERO;
     let mut beta = Color::ONE;
     let mut ray = *camera_ray;
     let mut prev = Previous { point: ray.origin, normal: Vec3::ZERO, pdf: 0.0, delta: true };
+    // The first surface's Lambert share of the path's throughput.
+    let mut split = Color::ZERO;
     for depth in 1..=scene.render.max_depth {
         rays.primary += 1;
+        let bounce = depth - 1;
         let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) else {
             let d = ray.dir.normalize();
             if env != Color::ZERO {
                 let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, env_pdf(prev.normal, d)) };
-                l += beta * env * w;
+                tally.add(beta * env * w, Source::Environment, bounce, split);
             }
-            for light in &scene.lights {
+            for (i, light) in scene.lights.iter().enumerate() {
                 if let LightKind::Environment(map) = &light.kind {
                     let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, map.pdf(d)) };
-                    l += beta * light.strength() * map.radiance(d) * w;
+                    tally.add(beta * light.strength() * map.radiance(d) * w, Source::Light(i), bounce, split);
                 }
             }
             break;
@@ -77,7 +117,7 @@ fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler
                 (false, Some(e)) => power_heuristic(prev.pdf, e.pdf(prev.point, hit.point, hit.normal)),
                 _ => 1.0,
             };
-            l += beta * material.emission * w;
+            tally.add(beta * material.emission * w, Source::Emitter(hit.object), bounce, split);
         }
         if depth == scene.render.max_depth {
             break;
@@ -88,12 +128,17 @@ fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler
         if bsdf.is_black() {
             break;
         }
+        let first = depth == 1;
         if bsdf.has_smooth() {
-            l += beta * direct(scene, &bsdf, &hit, n, wo, env, rays, rng);
+            let vertex = Vertex { bsdf: &bsdf, hit: &hit, n, wo, beta, bounce: depth, split: if first { None } else { Some(split) } };
+            direct(scene, &vertex, env, rays, rng, tally);
         }
         let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { break };
         if s.weight == Color::ZERO {
             break;
+        }
+        if first && <T as Tally>::PARTS {
+            split = if s.delta { Color::ZERO } else { bsdf.diffuse_share(wo, s.wi) };
         }
         beta *= s.weight;
         // Russian roulette: end dim paths, reweighting the survivors.
@@ -108,7 +153,35 @@ fn trace(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler
         prev = Previous { point: hit.point, normal: n, pdf: s.pdf, delta: s.delta };
         ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi);
     }
-    l
+}
+
+/// A path's surface vertex, as next-event estimation needs it.
+struct Vertex<'a> {
+    bsdf: &'a Bsdf,
+    hit: &'a Hit,
+    /// The shading normal, on the side of `wo`.
+    n: Vec3,
+    wo: Vec3,
+    /// The path's throughput up to here.
+    beta: Color,
+    /// Surfaces from the camera (1: the first).
+    bounce: u32,
+    /// The first surface's Lambert share of `beta`; `None` at the first
+    /// surface itself, where each light's share is this BSDF's own.
+    split: Option<Color>,
+}
+
+impl Vertex<'_> {
+    /// Hands `f · x` (f the BSDF toward `wi`) to the tally.
+    #[inline]
+    fn add<T: Tally>(&self, tally: &mut T, f: Color, x: Color, wi: Vec3, source: Source) {
+        let split = match self.split {
+            Some(split) => split,
+            None if T::PARTS => self.bsdf.diffuse_share(self.wo, wi),
+            None => Color::ZERO,
+        };
+        tally.add(self.beta * f * x, source, self.bounce, split);
+    }
 }
 
 /// The density of environment sampling (cosine around `n`) in direction `d`.
@@ -117,21 +190,20 @@ fn env_pdf(n: Vec3, d: Vec3) -> f64 {
 }
 
 /// Next-event estimation: light arriving directly from every light.
-#[allow(clippy::too_many_arguments)]
-fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, rays: &mut RayCount, rng: &mut Sampler) -> Color {
+fn direct(scene: &Scene, v: &Vertex<'_>, env: Color, rays: &mut RayCount, rng: &mut Sampler, tally: &mut impl Tally) {
+    let (bsdf, hit, n, wo) = (v.bsdf, v.hit, v.n, v.wo);
     let p = hit.point;
-    let mut l = Color::ZERO;
     let visible = |wi: Vec3, dist: f64, rays: &mut RayCount| {
         rays.shadow += 1;
         scene.occluder(p, hit.normal, wi, dist).is_none()
     };
-    for light in &scene.lights {
+    for (i, light) in scene.lights.iter().enumerate() {
         if let LightKind::Environment(map) = &light.kind {
             let (wi, pdf) = map.sample(rng.next_f64(), rng.next_f64(), rng.next_f64(), rng.next_f64());
             let cos = n.dot(wi);
             let f = bsdf.eval(wo, wi);
             if pdf > 0.0 && cos > 0.0 && f != Color::ZERO && visible(wi, f64::INFINITY, rays) {
-                l += f * light.strength() * map.radiance(wi) * (cos / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi));
+                v.add(tally, f, light.strength() * map.radiance(wi) * (cos / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Light(i));
             }
             continue;
         }
@@ -145,7 +217,7 @@ fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, 
         }
         let f = bsdf.eval(wo, inc.l);
         if f != Color::ZERO && (!light.shadows || visible(inc.l, inc.distance, rays)) {
-            l += f * inc.intensity * cos;
+            v.add(tally, f, inc.intensity * cos, inc.l, Source::Light(i));
         }
     }
     if env != Color::ZERO {
@@ -153,7 +225,7 @@ fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, 
         let pdf = env_pdf(n, wi);
         let f = bsdf.eval(wo, wi);
         if pdf > 0.0 && f != Color::ZERO && visible(wi, f64::INFINITY, rays) {
-            l += f * env * (n.dot(wi) / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi));
+            v.add(tally, f, env * (n.dot(wi) / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Environment);
         }
     }
     for e in &scene.emitters {
@@ -169,8 +241,7 @@ fn direct(scene: &Scene, bsdf: &Bsdf, hit: &Hit, n: Vec3, wo: Vec3, env: Color, 
         }
         let f = bsdf.eval(wo, wi);
         if f != Color::ZERO && visible(wi, dist, rays) {
-            l += f * m.emission * (cos / s.pdf) * power_heuristic(s.pdf, bsdf.pdf(wo, wi));
+            v.add(tally, f, m.emission * (cos / s.pdf) * power_heuristic(s.pdf, bsdf.pdf(wo, wi)), wi, Source::Emitter(e.object));
         }
     }
-    l
 }

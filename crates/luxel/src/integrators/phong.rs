@@ -88,13 +88,33 @@ pub enum Shadows<'a> {
 #[inline]
 #[must_use]
 pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
+    match first_hit(scene, ray, rays) {
+        FirstHit::Escaped(c) => c,
+        FirstHit::Surface(point, material) => shade(scene, &point, material, Shadows::Opaque, rays, |_| {}),
+    }
+}
+
+/// What a ray meets first, as the `phong` integrator sees it and the tools
+/// that take its picture apart (explain, components) see it too.
+#[derive(Clone, Copy, Debug)]
+pub enum FirstHit<'s> {
+    /// The nearest surface: its shading frame and material.
+    Surface(ShadingPoint, &'s Material),
+    /// Nothing: the radiance where the ray escapes ([`Scene::escaped`]:
+    /// the background and the environment maps).
+    Escaped(Color),
+}
+
+/// The first thing `ray` meets (counted as one primary ray).
+#[inline]
+#[must_use]
+pub fn first_hit<'s>(scene: &'s Scene, ray: &Ray, rays: &mut RayCount) -> FirstHit<'s> {
     rays.primary += 1;
     match scene.intersect(ray, 0.0, f64::INFINITY) {
-        None => scene.escaped(ray.dir),
+        None => FirstHit::Escaped(scene.escaped(ray.dir)),
         Some(hit) => {
             let material = &scene.materials[scene.objects[hit.object].material];
-            let point = ShadingPoint::new(hit, ray, material, scene);
-            shade(scene, &point, material, Shadows::Opaque, rays, |_| {})
+            FirstHit::Surface(ShadingPoint::new(hit, ray, material, scene), material)
         }
     }
 }

@@ -154,15 +154,33 @@ impl Bsdf {
     }
 
     /// The smooth lobes' value `f(wo, wi)` (delta lobes give 0).
+    #[inline]
     #[must_use]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
+        let (diffuse, glossy) = self.eval_parts(wo, wi);
+        diffuse + glossy
+    }
+
+    /// [`Bsdf::eval`] as its Lambert and glossy parts.
+    #[inline]
+    #[must_use]
+    pub fn eval_parts(&self, wo: Vec3, wi: Vec3) -> (Color, Color) {
         let n = self.frame.n;
         let (co, ci) = (n.dot(wo), n.dot(wi));
         if co <= 0.0 || ci <= 0.0 {
-            return Color::ZERO;
+            return (Color::ZERO, Color::ZERO);
         }
         let glossy = if self.p[1] > 0.0 { self.glossy.eval(n, wo, wi) * self.scale } else { Color::ZERO };
-        lambert::eval(self.kd, co, ci) + glossy
+        (lambert::eval(self.kd, co, ci), glossy)
+    }
+
+    /// The Lambert lobe's share of `f(wo, wi)`, per channel (0 where `f` is 0).
+    #[inline]
+    #[must_use]
+    pub fn diffuse_share(&self, wo: Vec3, wi: Vec3) -> Color {
+        let (d, g) = self.eval_parts(wo, wi);
+        let f = d + g;
+        Color::new(share(d.x, f.x), share(d.y, f.y), share(d.z, f.z))
     }
 
     /// The density with which [`Bsdf::sample`] picks `wi` by a smooth lobe.
@@ -210,6 +228,11 @@ impl Bsdf {
             None
         }
     }
+}
+
+#[inline]
+fn share(part: f64, whole: f64) -> f64 {
+    if whole > 0.0 { part / whole } else { 0.0 }
 }
 
 /// Whether a sampled direction left on the normal's side (a reflection).
