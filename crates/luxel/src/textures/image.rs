@@ -42,19 +42,35 @@ impl ImageTexture {
     /// # Errors
     /// What went wrong, as a sentence.
     pub fn load(path: &Path, srgb: bool, wrap: Wrap) -> Result<Self, String> {
+        let bytes = std::fs::read(path).map_err(|e| format!("cannot read the image: {e}"))?;
         let is_exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-        if is_exr {
-            let img = exr::prelude::read_first_rgba_layer_from_file(
-                path,
-                |res, _| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
+        if is_exr { Self::decode_exr(&bytes, wrap) } else { Self::decode(&bytes, srgb, wrap) }
+    }
+
+    /// Decodes OpenEXR bytes (the first RGBA layer, linear). An image
+    /// larger than [`MAX_TEXELS`] is refused before its pixels are allocated.
+    ///
+    /// # Errors
+    /// What went wrong, as a sentence.
+    pub fn decode_exr(bytes: &[u8], wrap: Wrap) -> Result<Self, String> {
+        use exr::prelude::*;
+        let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false).map_err(|e| format!("cannot read the EXR image: {e}"))?;
+        for h in &meta.headers {
+            check_size(h.layer_size.width() as u64, h.layer_size.height() as u64)?;
+        }
+        let img = read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .rgba_channels(
+                |res, _: &RgbaChannels| (res.width(), vec![[0f32; 3]; res.width() * res.height()]),
                 |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y() * *w + pos.x()] = [r, g, b],
             )
+            .first_valid_layer()
+            .all_attributes()
+            .from_buffered(std::io::Cursor::new(bytes))
             .map_err(|e| format!("cannot read the EXR image: {e}"))?;
-            let size = img.layer_data.size;
-            return Ok(Self::new(size.width() as u32, size.height() as u32, img.layer_data.channel_data.pixels.1, wrap));
-        }
-        let bytes = std::fs::read(path).map_err(|e| format!("cannot read the image: {e}"))?;
-        Self::decode(&bytes, srgb, wrap)
+        let size = img.layer_data.size;
+        Ok(Self::new(size.width() as u32, size.height() as u32, img.layer_data.channel_data.pixels.1, wrap))
     }
 
     /// The texels, top row first.
@@ -63,12 +79,14 @@ impl ImageTexture {
         &self.texels
     }
 
-    /// Decodes PNG or JPEG bytes.
+    /// Decodes PNG, JPEG or Radiance HDR bytes (the `image` crate's own
+    /// limits bound the decoding; [`MAX_TEXELS`] the texels).
     ///
     /// # Errors
     /// What went wrong, as a sentence.
     pub fn decode(bytes: &[u8], srgb: bool, wrap: Wrap) -> Result<Self, String> {
         let img = image::load_from_memory(bytes).map_err(|e| format!("cannot decode the image: {e}"))?;
+        check_size(u64::from(img.width()), u64::from(img.height()))?;
         let rgb = img.to_rgb32f();
         let (w, h) = rgb.dimensions();
         let texels = rgb
@@ -133,4 +151,15 @@ mod tests {
         let c = ImageTexture { wrap: Wrap::Clamp, ..t };
         assert_eq!(c.eval([-3.0, 0.75]), Color::new(1.0, 0.0, 0.0));
     }
+}
+
+/// The most texels an image may have (8192 × 8192): a file that claims
+/// more is refused before its texels are allocated.
+pub const MAX_TEXELS: u64 = 1 << 26;
+
+fn check_size(w: u64, h: u64) -> Result<(), String> {
+    if w * h > MAX_TEXELS {
+        return Err(format!("the image is {w}×{h} texels; Luxel reads images of at most {MAX_TEXELS} texels (8192×8192)"));
+    }
+    Ok(())
 }

@@ -45,10 +45,18 @@ pub const LUMENS_PER_WATT: f64 = 683.0;
 /// # Errors
 /// [`ImportError`] naming the file and the problem.
 pub fn load(path: &Path) -> Result<Model, ImportError> {
-    let bytes = super::read(path)?;
+    parse(&super::read(path)?, path)
+}
+
+/// Reads glTF or GLB bytes; `path` names them in errors, and external
+/// buffers and images are found beside it.
+///
+/// # Errors
+/// [`ImportError`] naming the file and the problem.
+pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
     let fail = |m: String| ImportError::new(path, m);
-    check_glb_header(&bytes).map_err(&fail)?;
-    let doc = gltf::Gltf::from_slice(&bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    check_glb_header(bytes).map_err(&fail)?;
+    let doc = gltf::Gltf::from_slice(bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let buffers = load_buffers(&doc, path)?;
     let mut model = Model::default();
     for m in doc.materials() {
@@ -315,7 +323,8 @@ impl Walk<'_> {
                 _ => return None,
             })
         };
-        let mut out = Vec::with_capacity(a.count());
+        // Bounded by the buffer's size, whatever `count` the file claims.
+        let mut out = Vec::with_capacity(a.count().min(data.len()));
         for e in 0..a.count() {
             let mut v = [0f32; N];
             for (k, x) in v.iter_mut().enumerate() {

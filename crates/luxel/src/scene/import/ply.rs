@@ -282,6 +282,9 @@ impl Source<'_> {
     }
 }
 
+/// The most elements reserved up front from a header's count.
+const PREALLOCATE: usize = 1 << 20;
+
 fn read_vertices(el: &Element, src: &mut Source<'_>, mesh: &mut TriangleMesh, path: &Path) -> Result<(), ImportError> {
     let index = |names: &[&str]| el.properties.iter().position(|p| matches!(p, Property::Scalar(n, _) if names.contains(&n.as_str())));
     let (Some(x), Some(y), Some(z)) = (index(&["x"]), index(&["y"]), index(&["z"])) else {
@@ -290,7 +293,9 @@ fn read_vertices(el: &Element, src: &mut Source<'_>, mesh: &mut TriangleMesh, pa
     let normal = (index(&["nx"]), index(&["ny"]), index(&["nz"]));
     let uv = (index(&["u", "s", "texture_u", "texture_s"]), index(&["v", "t", "texture_v", "texture_t"]));
     let mut values = vec![0.0f64; el.properties.len()];
-    mesh.positions.reserve(el.count);
+    // The header's count is a claim, not a promise: reserve no more than
+    // the file could hold, and grow as the data really comes.
+    mesh.positions.reserve(el.count.min(PREALLOCATE));
     for _ in 0..el.count {
         for (k, p) in el.properties.iter().enumerate() {
             match p {
@@ -317,7 +322,7 @@ fn read_faces(el: &Element, src: &mut Source<'_>, mesh: &mut TriangleMesh, path:
     let Some(list) = el.properties.iter().position(|p| matches!(p, Property::List(n, _, _) if n == "vertex_indices" || n == "vertex_index")) else {
         return Err(ImportError::new(path, "the `face` element needs a list property `vertex_indices`"));
     };
-    mesh.triangles.reserve(el.count);
+    mesh.triangles.reserve(el.count.min(PREALLOCATE));
     let mut corners: Vec<u32> = Vec::new();
     for f in 0..el.count {
         for (k, p) in el.properties.iter().enumerate() {
