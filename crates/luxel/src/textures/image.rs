@@ -140,6 +140,26 @@ mod tests {
     use super::*;
 
     #[test]
+    fn an_exr_that_claims_a_huge_image_is_refused_before_allocation() {
+        // A real 1×1 EXR whose data window is then made 100000 × 100000.
+        let dir = std::env::temp_dir().join(format!("luxel-exr-claim-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("one.exr");
+        let film = crate::film::Film::new(1, 1).unwrap();
+        crate::film::write_image(&film, &path, &crate::film::OutputOptions::default()).unwrap();
+        let mut bytes = std::fs::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert!(ImageTexture::decode_exr(&bytes, Wrap::Clamp).is_ok());
+        for name in [&b"dataWindow\0box2i\0"[..], &b"displayWindow\0box2i\0"[..]] {
+            let at = bytes.windows(name.len()).position(|w| w == name).expect("a box2i attribute") + name.len() + 4;
+            bytes[at + 8..at + 12].copy_from_slice(&99_999i32.to_le_bytes());
+            bytes[at + 12..at + 16].copy_from_slice(&99_999i32.to_le_bytes());
+        }
+        let e = ImageTexture::decode_exr(&bytes, Wrap::Clamp).err().expect("refused");
+        assert!(e.contains("100000×100000 texels"), "{e}");
+    }
+
+    #[test]
     fn texel_centres_are_exact_and_wrapping_works() {
         let t = ImageTexture::new(2, 2, vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 1.0]], Wrap::Repeat);
         // Top-left texel is at u = 0.25, v = 0.75.

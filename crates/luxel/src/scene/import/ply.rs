@@ -390,6 +390,17 @@ mod tests {
     const ASCII: &str = "ply\nformat ascii 1.0\ncomment x\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nproperty float u\nproperty float v\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0 0 1 0 0\n1 0 0 0 0 1 1 0\n1 1 0 0 0 1 1 1\n0 1 0 0 0 1 0 1\n4 0 1 2 3\n";
 
     #[test]
+    fn a_header_that_claims_billions_of_elements_allocates_nothing_of_that_size() {
+        // 2³² − 1 vertices and faces declared over a few bytes of data: the
+        // loader must fail on the missing data, not abort on the allocation.
+        for format in ["ascii", "binary_little_endian"] {
+            let src = format!("ply\nformat {format} 1.0\nelement vertex 4294967295\nproperty float x\nproperty float y\nproperty float z\nelement face 4294967295\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n");
+            let e = parse(src.as_bytes(), Path::new("huge.ply")).unwrap_err();
+            assert!(e.to_string().contains("huge.ply"), "{e}");
+        }
+    }
+
+    #[test]
     fn ascii_quad_with_normals_and_uvs() {
         let m = parse(ASCII.as_bytes(), Path::new("q.ply")).unwrap();
         let mesh = &m.parts[0].mesh;
