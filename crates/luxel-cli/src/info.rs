@@ -49,6 +49,13 @@ pub fn describe(scene: &Scene) -> String {
             "  {}: ambient {}, diffuse {}, specular {}, shininess {}, specular_model {}, two_sided {}, emission {}",
             m.name, v(m.ambient), v(m.diffuse), v(m.specular), m.shininess, m.specular_model.name(), m.two_sided, v(m.emission)
         );
+        if let luxel::materials::Model::Gltf { metallic, roughness } = m.model {
+            let _ = writeln!(s, "    model gltf (metallic {metallic}, roughness {roughness}): phong, whitted and raster use kd = {} ((1 − metallic) × base), ks = {}, ka = {}", v(m.diffuse * (1.0 - metallic)), v(m.specular), v(m.ambient));
+        }
+        let energy = luxel::materials::bsdf::Energy::of(m, m.diffuse, m.specular);
+        if energy.total() > 1.0 + 1e-9 {
+            let _ = writeln!(s, "    path: its lobes add up to {:.3} in the brightest channel, so each is scaled by {:.3}", energy.total(), energy.scale());
+        }
         if m.is_specular() {
             let _ = writeln!(
                 s,

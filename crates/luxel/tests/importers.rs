@@ -149,3 +149,19 @@ fn gltf_lights_map_units_position_and_cone() {
     let d = load("testdata/gltf/lights/atteneder/Directional/LightsDirectional.gltf").unwrap();
     assert!(d.lights.iter().all(|l| matches!(l.kind, LightKind::Directional(_))) && !d.lights.is_empty());
 }
+
+#[test]
+fn emissive_textures_are_not_flattened_into_white() {
+    // DamagedHelmet's and the lamp's emissiveFactor multiplies an
+    // emissiveTexture that is mostly black: without the texture the whole
+    // surface would glow white. Luxel leaves that emission out and says so.
+    for rel in ["testdata/gltf/khronos/DamagedHelmet/glTF-Binary/DamagedHelmet.glb", "testdata/gltf/khronos/LightsPunctualLamp/glTF/LightsPunctualLamp.gltf"] {
+        let m = load(rel).unwrap();
+        assert!(m.warnings.iter().any(|w| w.contains("emissiveTexture")), "{rel}: {:?}", m.warnings);
+        for w in m.warnings.iter().filter(|w| w.contains("emissiveTexture")) {
+            let name = w.split('"').nth(1).expect("the material's name");
+            let mat = m.materials.iter().find(|mat| mat.name == name).expect("the material warned of");
+            assert_eq!(mat.emission, luxel::color::Color::ZERO, "{rel}: {name} still glows");
+        }
+    }
+}

@@ -9,7 +9,7 @@
 //! | `baseColorFactor` | `diffuse` (the classic integrators use × (1 − `metallicFactor`); `ambient` is that product) |
 //! | F0 = 0.04 (KHR_materials_specular: 0.04 × `specularColorFactor` × `specularFactor`) mixed toward `baseColorFactor` by `metallicFactor` | `specular` |
 //! | `roughnessFactor` r | `shininess` α = 2/r⁴ − 2, clamped to [1, 10000] (the Phong lobe as wide as GGX with α = r²) |
-//! | `emissiveFactor` × KHR_materials_emissive_strength | `emission` |
+//! | `emissiveFactor` × KHR_materials_emissive_strength | `emission` (left out, with a warning, where an `emissiveTexture` would multiply it: textures are not read for emission) |
 //! | the whole model | `model = "gltf"` with `metallic`, `roughness`: the `path` integrator renders glTF's BRDF (Appendix B) |
 //! | `doubleSided` | `two_sided` |
 //! | `baseColorTexture` (TEXCOORD_0) | `diffuse_texture` and `ambient_texture` (sRGB; sampler wrap: clamp or repeat) |
@@ -71,6 +71,17 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
                 Ok(_) => model.warnings.push(format!("{}: material \"{}\": baseColorTexture uses TEXCOORD_{}; only TEXCOORD_0 is read", path.display(), mat.name, info.tex_coord())),
                 Err(e) => model.warnings.push(format!("{}: material \"{}\": {e}; the base colour texture is left out", path.display(), mat.name)),
             }
+        }
+        if m.emissive_texture().is_some() && mat.emission != Color::ZERO {
+            // The texture multiplies emissiveFactor; without it the whole
+            // surface would glow at the factor (often white): leave both out.
+            model.warnings.push(format!(
+                "{}: material \"{}\": emissiveTexture is not read, so its emission (emissiveFactor {:?} × the texture) is left out",
+                path.display(),
+                mat.name,
+                m.emissive_factor()
+            ));
+            mat.emission = Color::ZERO;
         }
         model.materials.push(mat);
     }
