@@ -198,3 +198,46 @@ fn raster_images_do_not_depend_on_threads() {
     let three = common::render_with(&scene, Some(3));
     assert!(one.pixels() == two.pixels() && two.pixels() == three.pixels());
 }
+
+#[test]
+fn gouraud_and_flat_shading_show_a_spot_light_s_pool_on_the_ground_plane() {
+    // A spot light's pool on an infinite plane: two 10 km triangles would
+    // light it only at their far corners, so Gouraud showed no pool at all.
+    let toml = r#"
+        [render]
+        width = 64
+        height = 48
+        integrator = "raster"
+        [camera]
+        position = [0, 3, 6]
+        look_at = [0, 0, 0]
+        fov = 45
+        [materials.m]
+        ambient = 0
+        diffuse = 0.8
+        specular = 0
+        [[objects]]
+        type = "plane"
+        material = "m"
+        [[lights]]
+        type = "spot"
+        position = [0, 2, 0]
+        direction = [0, -1, 0]
+        intensity = 10
+        inner_angle = 20
+        outer_angle = 28
+    "#;
+    let scene = common::scene(toml);
+    let centre = |f: &Film| {
+        // The brightest pixel and the mean of the image.
+        let px = f.pixels();
+        (px.iter().map(|p| p[1]).fold(0f32, f32::max), px.iter().map(|p| p[1]).sum::<f32>() / px.len() as f32)
+    };
+    let (phong_max, phong_mean) = centre(&draw(&scene, IntegratorKind::Raster, |s| s.render.raster.shading = Shading::Phong));
+    assert!(phong_max > 0.5, "{phong_max}");
+    for mode in [Shading::Gouraud, Shading::Flat] {
+        let (max, mean) = centre(&draw(&scene, IntegratorKind::Raster, |s| s.render.raster.shading = mode));
+        assert!(max > 0.7 * phong_max, "{mode:?}: brightest {max} against Phong's {phong_max}");
+        assert!((mean - phong_mean).abs() < 0.25 * phong_mean, "{mode:?}: mean {mean} against Phong's {phong_mean}");
+    }
+}

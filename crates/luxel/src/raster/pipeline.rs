@@ -151,7 +151,7 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
 /// The frame as RGBA (alpha = coverage), top row first.
 fn draw(scene: &Scene) -> Vec<[f32; 4]> {
     let settings = scene.render.raster;
-    let tris = tessellate(scene, settings.sphere_stacks);
+    let tris = tessellate(scene, settings.sphere_stacks, settings.shading != Shading::Phong);
     if settings.glsl_exact {
         return draw_glsl_exact(scene, &tris);
     }

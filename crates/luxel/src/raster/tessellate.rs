@@ -5,7 +5,7 @@
 //! | mesh | its own (world space, as loaded) |
 //! | triangle, quad, box | 1, 2 and 12 |
 //! | sphere | a UV sphere: `[render] sphere_stacks` stacks (default 64) × twice as many slices, vertex normals radial |
-//! | plane | a square of side 2 × the camera's `far`, centred below the camera, clipped to the view like any triangle |
+//! | plane | a square of side 4 × the camera's `far`, centred below the camera, clipped to the view like any triangle: two triangles, or for flat and Gouraud shading a grid of cells growing geometrically from an eighth of the camera's height near its foot |
 //!
 //! Each triangle keeps its object, its plane (so a fragment's position is
 //! the exact crossing of its camera ray with that plane, as a ray caster
@@ -75,9 +75,60 @@ impl SceneTriangles {
     }
 }
 
+/// Where a fine plane's grid centres, in the plane's object space, and the
+/// camera's distance from there: the view axis's crossing with the plane
+/// when it meets it within half the square, else the camera's `foot`.
+fn grid_centre(scene: &Scene, xf: &Option<Transform>, point: Vec3, normal: Vec3, local_eye: Vec3, foot: Vec3, r: f64) -> (Vec3, f64) {
+    let forward = scene.camera.forward();
+    let d = xf.as_ref().map_or(forward, |t| t.world_from_object.inverse().transform_vector3(forward));
+    let along = d.dot(normal);
+    if along.abs() > 1e-9 {
+        let t = (point - local_eye).dot(normal) / along;
+        let hit = local_eye + t * d;
+        if t > 0.0 && (hit - foot).length() < 0.5 * r {
+            return (hit, (hit - local_eye).length());
+        }
+    }
+    (foot, (local_eye - foot).length())
+}
+
+/// Grid lines of a fine plane, in units of its half side `r`, symmetric
+/// about its centre: the innermost cells 1/32 of the camera's `distance`
+/// from there, the [`PLANE_CELLS`] of each side growing geometrically to
+/// the edge.
+fn plane_nodes(distance: f64, r: f64) -> Vec<f64> {
+    let m = PLANE_CELLS;
+    let first = (distance / 32.0).clamp(1e-3, r / m as f64);
+    // The ratio q with first · (q^m − 1)/(q − 1) = r, by bisection.
+    let reach = |q: f64| first * (q.powi(m as i32) - 1.0) / (q - 1.0);
+    let (mut lo, mut hi) = (1.0 + 1e-9, 2.0);
+    while reach(hi) < r {
+        hi *= 2.0;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if reach(mid) < r { lo = mid } else { hi = mid }
+    }
+    let q = 0.5 * (lo + hi);
+    let side: Vec<f64> = (1..=m).map(|k| (first * (q.powi(k as i32) - 1.0) / (q - 1.0)).min(r) / r).collect();
+    let mut nodes: Vec<f64> = side.iter().rev().map(|x| -x).collect();
+    nodes.push(0.0);
+    nodes.extend(&side);
+    *nodes.first_mut().expect("nodes") = -1.0;
+    *nodes.last_mut().expect("nodes") = 1.0;
+    nodes
+}
+
+/// Cells from a fine plane's centre to each edge.
+const PLANE_CELLS: usize = 64;
+
 /// Triangulates every object of `scene` (spheres with `stacks` stacks).
+/// With `fine_planes`, infinite planes become a grid whose cells grow
+/// geometrically away from the camera's foot (for flat and Gouraud shading,
+/// which light a plane only at its corners or faces: two triangles would
+/// lose every point or spot light's pool); without, two triangles.
 #[must_use]
-pub fn tessellate(scene: &Scene, stacks: u32) -> SceneTriangles {
+pub fn tessellate(scene: &Scene, stacks: u32, fine_planes: bool) -> SceneTriangles {
     let mut out = SceneTriangles::default();
     let place = |xf: &Option<Transform>, p: Vec3| xf.as_ref().map_or(p, |t| t.point_to_world(p));
     let turn = |xf: &Option<Transform>, n: Vec3| xf.as_ref().map_or(n, |t| t.normal_to_world(n)).normalize_or_zero();
@@ -109,15 +160,24 @@ pub fn tessellate(scene: &Scene, stacks: u32) -> SceneTriangles {
                 let local_eye = xf.as_ref().map_or(eye, |t| t.world_from_object.inverse().transform_point3(eye));
                 let foot = local_eye - (local_eye - p.point).dot(p.normal) * p.normal;
                 let r = scene.camera.far.max(1.0) * 2.0;
+                let plane_uv = xf.is_none().then_some((p.point, ua, ub));
+                // A fine grid centres where the view axis meets the plane
+                // (what the camera looks at), else at the camera's foot.
+                let (centre, distance) = if fine_planes { grid_centre(scene, xf, p.point, p.normal, local_eye, foot, r) } else { (foot, 1.0) };
                 let corner = |a: f64, b: f64| {
-                    let q = foot + a * r * u + b * r * v;
+                    let q = centre + a * r * u + b * r * v;
                     let rel = q - p.point;
                     (place(xf, q), n, [rel.dot(ua), rel.dot(ub)])
                 };
-                let plane_uv = xf.is_none().then_some((p.point, ua, ub));
-                let (c00, c10, c11, c01) = (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
-                out.push_triangle([c00, c10, c11], id, false, plane_uv);
-                out.push_triangle([c00, c11, c01], id, false, plane_uv);
+                let nodes = if fine_planes { plane_nodes(distance, r) } else { vec![-1.0, 1.0] };
+                for j in 0..nodes.len() - 1 {
+                    for i in 0..nodes.len() - 1 {
+                        let (a0, a1, b0, b1) = (nodes[i], nodes[i + 1], nodes[j], nodes[j + 1]);
+                        let (c00, c10, c11, c01) = (corner(a0, b0), corner(a1, b0), corner(a1, b1), corner(a0, b1));
+                        out.push_triangle([c00, c10, c11], id, false, plane_uv);
+                        out.push_triangle([c00, c11, c01], id, false, plane_uv);
+                    }
+                }
             }
             Shape::Quad(q) => {
                 let n = turn(xf, q.edge_u.cross(q.edge_v));
