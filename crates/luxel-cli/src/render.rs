@@ -164,13 +164,13 @@ fn report(scene: &Scene, stats: &RenderStats, target: &str) {
         return;
     }
     errln!(
-        "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} primary + {} shadow rays, {threads}) → {target}",
+        "{}×{}, {} spp, {:.3} s, {:.2} Mrays/s ({} camera and bounce + {} shadow rays, {threads}) → {target}",
         scene.render.width,
         scene.render.height,
         scene.render.spp,
         stats.seconds,
         stats.mrays_per_second(),
-        stats.rays.primary,
+        stats.rays.camera_and_bounce,
         stats.rays.shadow,
     );
 }

@@ -62,7 +62,7 @@
 //! scene.render.spp = 1;
 //! let (film, stats) = render::render(&scene, &RenderOptions::default()).unwrap();
 //! assert_eq!(film.width(), 32);
-//! assert!(stats.rays.primary == 32 * 18);
+//! assert!(stats.rays.camera_and_bounce == 32 * 18);
 //! ```
 
 #![deny(unsafe_code)]

@@ -201,7 +201,7 @@ pub fn for_each_row<T: Send>(
         buffer.par_chunks_mut(row_len).enumerate().for_each(|(y, row)| {
             let mut rays = RayCount::default();
             work(y as u32, row, &mut rays);
-            primary.fetch_add(rays.primary, Ordering::Relaxed);
+            primary.fetch_add(rays.camera_and_bounce, Ordering::Relaxed);
             shadow.fetch_add(rays.shadow, Ordering::Relaxed);
             discarded.fetch_add(rays.discarded, Ordering::Relaxed);
             let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -213,7 +213,7 @@ pub fn for_each_row<T: Send>(
     Ok(RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: u64::from(w) * u64::from(h) * u64::from(scene.render.spp.max(1)),
-        rays: RayCount { primary: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
+        rays: RayCount { camera_and_bounce: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
         threads: pool.current_num_threads(),
     })
 }

@@ -212,7 +212,7 @@ fn depth_limit_terminates_between_facing_mirrors() {
         ));
         let (film, stats) = luxel::render::render(&scene, &luxel::render::RenderOptions::default()).unwrap();
         // Every path bounces until the limit: `depth` rays per pixel.
-        assert_eq!(stats.rays.primary, 36 * u64::from(depth));
+        assert_eq!(stats.rays.camera_and_bounce, 36 * u64::from(depth));
         // Each bounce adds the mirror's ambient 0.1, weighted 0.9 per reflection.
         let want: f64 = (0..depth).map(|k| 0.1 * 0.9f64.powi(k as i32)).sum();
         assert!((film.pixel(3, 3).x - want).abs() < 1e-6, "depth {depth}: {} vs {want}", film.pixel(3, 3).x);

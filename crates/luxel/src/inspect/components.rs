@@ -270,7 +270,7 @@ fn accumulate(scene: &Scene, (x, y, s): (u32, u32, u32), (fx, fy): (f64, f64), s
     let (point, material) = match first_hit(scene, &ray, &mut RayCount::default()) {
         FirstHit::Surface(point, material) => (point, material),
         FirstHit::Escaped(c) => {
-            rays.primary += 1;
+            rays.camera_and_bounce += 1;
             acc[slots.terms + 2] += c;
             acc[slots.picture] += c;
             return;
@@ -291,7 +291,7 @@ fn accumulate(scene: &Scene, (x, y, s): (u32, u32, u32), (fx, fy): (f64, f64), s
     let picture = if whitted {
         whitted::radiance(scene, &ray, rays)
     } else {
-        rays.primary += 1;
+        rays.camera_and_bounce += 1;
         rays.add(local_rays);
         local
     };

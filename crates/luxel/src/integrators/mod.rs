@@ -20,8 +20,9 @@ use crate::scene::{IntegratorKind, Scene};
 /// Counters an integrator keeps while it works.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RayCount {
-    /// Camera rays traced.
-    pub primary: u64,
+    /// Rays traced from the camera and on from each surface (reflected,
+    /// refracted and path-bounce rays).
+    pub camera_and_bounce: u64,
     /// Shadow rays traced.
     pub shadow: u64,
     /// Samples dropped because they were NaN or infinite.
@@ -32,12 +33,12 @@ impl RayCount {
     /// All rays.
     #[must_use]
     pub fn total(&self) -> u64 {
-        self.primary + self.shadow
+        self.camera_and_bounce + self.shadow
     }
 
     /// Adds another count to this one.
     pub fn add(&mut self, other: RayCount) {
-        self.primary += other.primary;
+        self.camera_and_bounce += other.camera_and_bounce;
         self.shadow += other.shadow;
         self.discarded += other.discarded;
     }

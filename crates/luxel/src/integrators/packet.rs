@@ -494,7 +494,7 @@ impl PacketScene {
             if count == 0 {
                 break;
             }
-            rays.primary += count as u64;
+            rays.camera_and_bounce += count as u64;
             let numbers = if depth == self.max_depth { 0 } else { 3 * self.emitters.len() + 3 + usize::from(depth >= self.rr_depth) };
             let mut still = 0;
             for from in (0..count).step_by(LANES) {

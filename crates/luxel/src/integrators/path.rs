@@ -93,7 +93,7 @@ pub fn trace<T: Tally>(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng
     // The first surface's Lambert share of the path's throughput.
     let mut split = Color::ZERO;
     for depth in 1..=scene.render.max_depth {
-        rays.primary += 1;
+        rays.camera_and_bounce += 1;
         let bounce = depth - 1;
         let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) else {
             let d = ray.dir.normalize();

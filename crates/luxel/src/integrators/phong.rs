@@ -105,11 +105,11 @@ pub enum FirstHit<'s> {
     Escaped(Color),
 }
 
-/// The first thing `ray` meets (counted as one primary ray).
+/// The first thing `ray` meets (counted as one camera ray).
 #[inline]
 #[must_use]
 pub fn first_hit<'s>(scene: &'s Scene, ray: &Ray, rays: &mut RayCount) -> FirstHit<'s> {
-    rays.primary += 1;
+    rays.camera_and_bounce += 1;
     match scene.intersect(ray, 0.0, f64::INFINITY) {
         None => FirstHit::Escaped(scene.escaped(ray.dir)),
         Some(hit) => {

@@ -62,7 +62,7 @@ pub fn split(material: &crate::materials::Material, cos_i: f64, eta_i: f64, eta_
 }
 
 fn trace(scene: &Scene, ray: &Ray, depth: u32, inside: Option<Color>, rays: &mut RayCount) -> Color {
-    rays.primary += 1;
+    rays.camera_and_bounce += 1;
     let Some(hit) = scene.intersect(ray, 0.0, f64::INFINITY) else {
         return scene.escaped(ray.dir);
     };
