@@ -143,6 +143,7 @@ fn bad_options() {
         vec!["render", "--integrator", "magic", "-o", "x.png"],
         vec!["render", "--time", "soon", "-o", "x.png"],
         vec!["render", "--time", "-3s", "-o", "x.png"],
+        vec!["render", "--time", "0s", "-o", "x.png"],
         vec!["frobnicate"],
     ] {
         let out = luxel().current_dir(&dir).args(&args).output().unwrap();
@@ -230,4 +231,14 @@ fn camera_matrices_clip_planes_and_raster_keys() {
     refuse("sphere-stacks", "test.toml", &render("sphere_stacks = 1"), &["`sphere_stacks` of [render] must be between 2 and 4096, got 1"]);
     refuse("glsl-exact", "test.toml", &render("glsl_exact = 1"), &["`glsl_exact` of [render] must be true or false"]);
     refuse("shadow-maps", "test.toml", &render("shadow_maps = \"yes\""), &["`shadow_maps` of [render] must be true or false"]);
+    // A whole number too large for an integer is said to be too large, not a float.
+    refuse("huge-width", "test.toml", &GOOD.replacen("width = 8", "width = 99999999999999999999", 1), &["must be between", "1e20"]);
+}
+
+#[test]
+fn a_zero_time_is_said_to_be_no_time() {
+    let out = luxel().args(["render", "--time", "0s", "-o", "x.png"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("no time to render for") && err.contains("more than 0"), "{err}");
 }

@@ -74,8 +74,9 @@ impl fmt::Display for SceneError {
             if let (Some((line, col)), Some((text, width))) = (d.position, &d.snippet) {
                 let gutter = line.to_string().len();
                 let pad = " ".repeat(gutter);
+                let (text, col, width) = window(text, col, *width);
                 let lead: String = text.chars().take(col - 1).map(|c| if c == '\t' { '\t' } else { ' ' }).collect();
-                write!(f, "\n{pad} |\n{line} | {text}\n{pad} | {lead}{}", "^".repeat(*width))?;
+                write!(f, "\n{pad} |\n{line} | {text}\n{pad} | {lead}{}", "^".repeat(width))?;
             }
             if let Some(help) = &d.help {
                 write!(f, "\n  help: {help}")?;
@@ -87,9 +88,51 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
+/// The most characters of a source line an error shows.
+const SNIPPET: usize = 100;
+
+/// At most [`SNIPPET`] characters of `text` around column `col` (1-based)
+/// and the marked `width`, cut ends shown as `…`; with the column and width
+/// in the cut text.
+fn window(text: &str, col: usize, width: usize) -> (String, usize, usize) {
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() <= SNIPPET {
+        return (text.to_string(), col, width);
+    }
+    let width = width.min(SNIPPET - 20);
+    let start = (col - 1).saturating_sub(20).min(chars.len().saturating_sub(SNIPPET));
+    let end = (start + SNIPPET).min(chars.len());
+    let mut out: String = chars[start..end].iter().collect();
+    let mut col = col - start;
+    if start > 0 {
+        out.insert(0, '…');
+        col += 1;
+    }
+    if end < chars.len() {
+        out.push('…');
+    }
+    (out, col, width)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_line_is_shown_only_around_the_error() {
+        let src = format!("a = \"{}\"\nwidth = 1", "x".repeat(10_000));
+        let e = SceneError { file: "f.toml".into(), diagnostics: vec![Diagnostic::at(&src, 4..10_006, "bad".into(), None)] };
+        let text = e.to_string();
+        assert!(text.len() < 600, "{} characters: {text}", text.len());
+        assert!(text.contains('…') && text.contains("^^^"), "{text}");
+        let tail = format!("b = 1\nc = {}z", "y".repeat(5000));
+        let e = SceneError { file: "f.toml".into(), diagnostics: vec![Diagnostic::at(&tail, tail.len() - 1..tail.len(), "here".into(), None)] };
+        let text = e.to_string();
+        // The mark still points at the `z`.
+        let lines: Vec<&str> = text.lines().collect();
+        let (code, mark) = (lines[2], lines[3]);
+        assert_eq!(code.chars().nth(mark.chars().position(|c| c == '^').unwrap()), Some('z'), "{text}");
+    }
 
     #[test]
     fn positions_are_one_based_characters() {

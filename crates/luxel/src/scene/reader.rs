@@ -285,6 +285,11 @@ impl Reader<'_> {
                 self.err(&node.span, format!("`{key}` of {} must be between {min} and {max}, got {i}", f.what), None);
                 None
             }
+            // A whole number too large for an integer reaches here as a float.
+            Value::Float(x) if x.fract() == 0.0 && !(min as f64..=max as f64).contains(&x) => {
+                self.err(&node.span, format!("`{key}` of {} must be between {min} and {max}, got {x:e}", f.what), None);
+                None
+            }
             Value::Float(x) => {
                 self.err(
                     &node.span,

@@ -94,6 +94,8 @@ fn node(v: toml::Spanned<DeValue<'_>>) -> Node {
             let digits = i.as_str().replace('_', "");
             match i64::from_str_radix(&digits, i.radix()) {
                 Ok(n) => Value::Int(n),
+                // Beyond i64: kept as the number it is (readers then say it is too large).
+                Err(_) if i.radix() == 10 => Value::Float(digits.parse().unwrap_or(f64::NAN)),
                 Err(_) => Value::Float(if digits.starts_with('-') { f64::NEG_INFINITY } else { f64::INFINITY }),
             }
         }
@@ -132,7 +134,7 @@ mod tests {
         assert!(matches!(t[1].node.value, Value::Float(f) if f.is_nan()));
         assert_eq!(t[2].node.value, Value::Float(f64::NEG_INFINITY));
         assert_eq!(t[3].node.value, Value::Int(16));
-        assert_eq!(t[4].node.value, Value::Float(f64::INFINITY));
+        assert_eq!(t[4].node.value, Value::Float(1e20));
     }
 
     #[test]
