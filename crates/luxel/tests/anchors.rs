@@ -105,14 +105,16 @@ fn range_window_matches_the_fixture() {
 }
 
 #[test]
-fn falloff_curves_closed_form() {
+fn falloff_curves_give_the_published_values() {
+    // Values worked out by hand: 1/d², and OpenGL's 1/(kc + kl·d + kq·d²)
+    // with learnopengl.com's (1, 0.09, 0.032) row for a 50-unit light.
     let f = |curve| DistanceFalloff { curve, range: None };
-    for d in [0.5, 1.0, 2.0, 7.5] {
-        assert!((f(FalloffCurve::InverseSquare).factor(d) - 1.0 / (d * d)).abs() < 1e-15);
+    let gl = f(FalloffCurve::Polynomial { constant: 1.0, linear: 0.09, quadratic: 0.032 });
+    for (d, inverse_square, opengl) in [(0.5, 4.0, 0.949_667_6), (2.0, 0.25, 0.764_526_0), (7.5, 0.017_777_78, 0.287_769_8)] {
+        assert!((f(FalloffCurve::InverseSquare).factor(d) - inverse_square).abs() < 1e-7, "1/d² at {d}");
+        assert!((gl.factor(d) - opengl).abs() < 1e-7, "OpenGL at {d}: {}", gl.factor(d));
         assert_eq!(f(FalloffCurve::None).factor(d), 1.0);
-        // OpenGL: 1 / (kc + kl d + kq d²); the default (1, 0, 0) is no falloff.
-        let gl = f(FalloffCurve::Polynomial { constant: 1.0, linear: 0.09, quadratic: 0.032 });
-        assert!((gl.factor(d) - 1.0 / (1.0 + 0.09 * d + 0.032 * d * d)).abs() < 1e-15);
+        // OpenGL's default (1, 0, 0) is no falloff.
         assert_eq!(f(FalloffCurve::Polynomial { constant: 1.0, linear: 0.0, quadratic: 0.0 }).factor(d), 1.0);
     }
 }

@@ -164,17 +164,28 @@ fn beyond_the_critical_angle_light_reflects_totally() {
 }
 
 #[test]
-fn with_fresnel_reflected_plus_transmitted_is_one() {
+fn fresnel_reflectance_matches_published_values() {
+    // Unpolarised reflectance, (Rs + Rp)/2, from the Fresnel equations as
+    // tabulated for air–glass (n = 1.5) and air–water (n = 1.333) (Hecht,
+    // Optics, §4.6; computed independently of Luxel to six places).
     let m = glass(true);
-    for k in 0..=90 {
-        let cos_i = f64::from(k) / 90.0;
-        for (a, b) in [(1.0, 1.5), (1.5, 1.0), (1.0, 1.33), (1.33, 1.5)] {
-            let w = split(&m, cos_i, a, b);
-            assert!((w.kr + w.kt - Color::ONE).abs().max_element() < 1e-12, "cos {cos_i}, {a} → {b}: {w:?}");
-        }
+    let cases = [
+        (1.0, 1.5, 0.0, 0.040000),
+        (1.0, 1.5, 45.0, 0.050240),
+        (1.0, 1.5, 60.0, 0.089187),
+        (1.0, 1.5, 56.3099, 0.073964), // Brewster's angle: Rp = 0, R = Rs/2
+        (1.0, 1.5, 80.0, 0.387704),
+        (1.5, 1.0, 30.0, 0.055190),
+        (1.5, 1.0, 41.0, 0.379751),
+        (1.5, 1.0, 42.0, 1.0), // past the critical angle, 41.81°
+        (1.0, 1.333, 0.0, 0.020373),
+    ];
+    for (a, b, deg, want) in cases {
+        let w = split(&m, f64::to_radians(deg).cos(), a, b);
+        assert!((w.kr.x - want).abs() < 2e-6, "{a} → {b} at {deg}°: kr {} against {want}", w.kr.x);
+        // A clear glass passes what it does not reflect.
+        assert!((w.kt.x - (1.0 - want)).abs() < 2e-6, "{a} → {b} at {deg}°: kt {}", w.kt.x);
     }
-    // At normal incidence on glass, 4 % reflects.
-    assert!((split(&m, 1.0, 1.0, 1.5).kr.x - 0.04).abs() < 1e-12);
 }
 
 #[test]
