@@ -81,6 +81,9 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     args.overrides.check()?;
     let mut scene = load_scene(args.scene.as_deref())?;
     args.overrides.apply(&mut scene)?;
+    if args.time.is_some() && scene.render.integrator == luxel::scene::IntegratorKind::Raster {
+        return Err(Failure::Input("error: --time renders the ray-traced integrators progressively; the raster integrator draws one frame (leave --time out)".into()));
+    }
     crate::advice::warn(&scene, &args.overrides);
     let output = OutputOptions {
         exposure: scene.render.exposure,

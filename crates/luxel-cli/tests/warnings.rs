@@ -85,3 +85,12 @@ fn a_full_standard_error_never_panics() {
     let out = luxel().current_dir(&dir).args(["render", "missing.toml"]).stderr(full).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn time_with_the_rasteriser_is_refused() {
+    let dir = temp_dir("warn-raster-time");
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "--integrator", "raster", "--time", "1s", "-o", "r.png"]));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("draws one frame"), "{err}");
+    assert!(!dir.join("r.png").exists());
+}

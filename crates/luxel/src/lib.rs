@@ -79,6 +79,7 @@ pub mod film;
 pub mod inspect;
 pub mod geometry;
 pub mod integrators;
+pub mod job;
 pub mod lights;
 pub mod materials;
 pub mod math;

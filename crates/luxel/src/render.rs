@@ -15,58 +15,7 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, AtomicU32, Ordering};
 use std::time::Instant;
 
-/// Called with (rows finished, total rows) as rows complete.
-pub type Progress<'a> = &'a (dyn Fn(u32, u32) + Sync);
-
-/// How to run a render (what the scene does not say).
-#[derive(Clone, Copy, Default)]
-pub struct RenderOptions<'a> {
-    /// Worker threads; `None` uses every core.
-    pub threads: Option<usize>,
-    /// Progress callback.
-    pub progress: Option<Progress<'a>>,
-}
-
-/// What a render did.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RenderStats {
-    /// Wall-clock seconds.
-    pub seconds: f64,
-    /// Samples taken (pixels × spp).
-    pub samples: u64,
-    /// Rays traced.
-    pub rays: RayCount,
-    /// Threads used.
-    pub threads: usize,
-}
-
-impl RenderStats {
-    /// Millions of rays per second.
-    #[must_use]
-    pub fn mrays_per_second(&self) -> f64 {
-        self.rays.total() as f64 / self.seconds.max(1e-9) / 1e6
-    }
-}
-
-/// A render could not run.
-#[derive(Debug)]
-pub enum RenderError {
-    /// Not enough memory for the film.
-    Film(FilmAllocError),
-    /// The thread pool could not start.
-    Threads(String),
-}
-
-impl std::fmt::Display for RenderError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RenderError::Film(e) => e.fmt(f),
-            RenderError::Threads(e) => write!(f, "cannot start the render threads: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for RenderError {}
+pub use crate::job::{thread_pool, Progress, RenderError, RenderOptions, RenderStats};
 
 /// The film coordinates of sample `s` of pixel (x, y): the exact pixel
 /// centre when there is one sample, else stratified (correlated
@@ -218,18 +167,6 @@ pub fn for_each_row<T: Send>(
     })
 }
 
-/// The render's thread pool: `options.threads` workers, or every core.
-///
-/// # Errors
-/// [`RenderError::Threads`] when the pool cannot start.
-pub fn thread_pool(options: &RenderOptions<'_>) -> Result<rayon::ThreadPool, RenderError> {
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = options.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    builder.build().map_err(|e| RenderError::Threads(e.to_string()))
-}
-
 /// A time-budgeted render and what it reached.
 #[derive(Clone, Debug)]
 pub struct Progressive {
@@ -258,6 +195,11 @@ pub struct Progressive {
 pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time::Duration) -> Result<Progressive, RenderError> {
     use crate::color::luminance;
     use crate::sampling::sobol_pair;
+    if scene.render.integrator == crate::scene::IntegratorKind::Raster {
+        // The rasteriser draws one frame; there are no samples to add.
+        let (film, stats) = render(scene, options)?;
+        return Ok(Progressive { film, spp: 1, stats, noise: 0.0 });
+    }
     let (w, h) = (scene.render.width, scene.render.height);
     let n = w as usize * h as usize;
     let mut acc: Vec<[f64; 5]> = Vec::new();
@@ -266,7 +208,14 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
     let start = Instant::now();
     let mut total = RenderStats { seconds: 0.0, samples: 0, rays: RayCount::default(), threads: 0 };
     let mut spp = 0u32;
-    let quiet = RenderOptions { threads: options.threads, progress: None };
+    // Progress is the share of the budget spent, told as rows finish.
+    let spent = || ((start.elapsed().as_secs_f64() / budget.as_secs_f64().max(1e-9)) * f64::from(h)).min(f64::from(h)) as u32;
+    let timed = |_: u32, _: u32| {
+        if let Some(p) = options.progress {
+            p(spent(), h);
+        }
+    };
+    let quiet = RenderOptions { threads: options.threads, progress: Some(&timed) };
     let packets = packets_for(scene);
     // Eight samples of a pixel in packets cost what one does, so passes
     // take them eight at a time.
@@ -305,10 +254,6 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
         total.rays.add(stats.rays);
         total.threads = stats.threads;
         spp += k;
-        if let Some(p) = options.progress {
-            let done = ((start.elapsed().as_secs_f64() / budget.as_secs_f64().max(1e-9)) * f64::from(h)).min(f64::from(h)) as u32;
-            p(done, h);
-        }
     }
     let mut film = Film::new(w, h).map_err(RenderError::Film)?;
     let k = f64::from(spp);

@@ -241,3 +241,16 @@ fn gouraud_and_flat_shading_show_a_spot_light_s_pool_on_the_ground_plane() {
         assert!((mean - phong_mean).abs() < 0.25 * phong_mean, "{mode:?}: mean {mean} against Phong's {phong_mean}");
     }
 }
+
+#[test]
+fn a_timed_render_of_the_raster_integrator_is_the_rasterised_frame() {
+    // Not a ray-traced image under the rasteriser's name.
+    let mut scene = builtin();
+    small(&mut scene);
+    scene.render.integrator = IntegratorKind::Raster;
+    scene.render.raster.shading = Shading::Gouraud;
+    let frame = luxel::render::render(&scene, &luxel::render::RenderOptions::default()).unwrap().0;
+    let timed = luxel::render::render_for(&scene, &luxel::render::RenderOptions::default(), std::time::Duration::from_millis(50)).unwrap();
+    assert_eq!(timed.film, frame);
+    assert_eq!(timed.spp, 1);
+}

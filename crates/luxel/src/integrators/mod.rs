@@ -17,32 +17,7 @@ use crate::color::Color;
 use crate::math::Ray;
 use crate::scene::{IntegratorKind, Scene};
 
-/// Counters an integrator keeps while it works.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct RayCount {
-    /// Rays traced from the camera and on from each surface (reflected,
-    /// refracted and path-bounce rays).
-    pub camera_and_bounce: u64,
-    /// Shadow rays traced.
-    pub shadow: u64,
-    /// Samples dropped because they were NaN or infinite.
-    pub discarded: u64,
-}
-
-impl RayCount {
-    /// All rays.
-    #[must_use]
-    pub fn total(&self) -> u64 {
-        self.camera_and_bounce + self.shadow
-    }
-
-    /// Adds another count to this one.
-    pub fn add(&mut self, other: RayCount) {
-        self.camera_and_bounce += other.camera_and_bounce;
-        self.shadow += other.shadow;
-        self.discarded += other.discarded;
-    }
-}
+pub use crate::job::RayCount;
 
 /// The radiance arriving at the camera along `ray`, by the scene's
 /// integrator; `rng` serves the integrators that make random choices.

@@ -71,17 +71,41 @@ impl ShadingPoint {
     }
 }
 
-/// How a light's visibility from a shading point is found.
+/// How much of a light reaches a shading point: the lecture's shadow rays
+/// ([`Shadows`]) or, in the rasteriser, shadow maps. `shade` is generic over
+/// it, so the local model never names a renderer above it.
+pub trait Visibility {
+    /// The first occluder, where one is known, and the fraction of light
+    /// `light` (its index in `Scene::lights`) arriving along `incident` that
+    /// reaches `point` (1 unblocked, 0 blocked, between for transmissive
+    /// occluders).
+    fn visibility(&self, scene: &Scene, point: &ShadingPoint, light: usize, incident: &Incident, rays: &mut RayCount) -> (Option<usize>, Color);
+}
+
+/// Shadow rays, or none.
 #[derive(Clone, Copy, Debug)]
-pub enum Shadows<'a> {
+pub enum Shadows {
     /// A shadow ray; anything blocks the light (the lecture's model).
     Opaque,
     /// A shadow ray; transmissive surfaces let their `transmission` through.
     Transmissive,
-    /// Shadow maps (the rasteriser's); lights without one are unshadowed.
-    Maps(&'a crate::raster::shadow_map::ShadowMaps),
     /// No shadows: every light reaches every point that faces it.
     Off,
+}
+
+impl Visibility for Shadows {
+    #[inline]
+    fn visibility(&self, scene: &Scene, point: &ShadingPoint, _light: usize, incident: &Incident, rays: &mut RayCount) -> (Option<usize>, Color) {
+        match self {
+            Shadows::Opaque => {
+                rays.shadow += 1;
+                let o = scene.occluder(point.hit.point, point.hit.normal, incident.l, incident.distance);
+                (o, if o.is_some() { Color::ZERO } else { Color::ONE })
+            }
+            Shadows::Transmissive => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, rays),
+            Shadows::Off => (None, Color::ONE),
+        }
+    }
 }
 
 /// The radiance the `phong` integrator assigns to `ray`.
@@ -133,7 +157,7 @@ pub fn shade(
     scene: &Scene,
     point: &ShadingPoint,
     material: &Material,
-    shadows: Shadows<'_>,
+    shadows: impl Visibility,
     rays: &mut RayCount,
     mut visit: impl FnMut(&LightTerm),
 ) -> Color {
@@ -143,16 +167,10 @@ pub fn shade(
         let Some(incident) = light.incident(point.hit.point) else { continue };
         let reflection = material.reflection(point.n, incident.l, point.v);
         let lit = reflection.n_dot_l > 0.0 && incident.intensity != Color::ZERO;
-        let (occluder, visibility) = match (lit && light.shadows, shadows) {
-            (false, _) => (None, if lit { Color::ONE } else { Color::ZERO }),
-            (true, Shadows::Opaque) => {
-                rays.shadow += 1;
-                let o = scene.occluder(point.hit.point, point.hit.normal, incident.l, incident.distance);
-                (o, if o.is_some() { Color::ZERO } else { Color::ONE })
-            }
-            (true, Shadows::Transmissive) => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, rays),
-            (true, Shadows::Maps(maps)) => (None, maps.visibility(index, point.hit.point, point.n, incident.l)),
-            (true, Shadows::Off) => (None, Color::ONE),
+        let (occluder, visibility) = if lit && light.shadows {
+            shadows.visibility(scene, point, index, &incident, rays)
+        } else {
+            (None, if lit { Color::ONE } else { Color::ZERO })
         };
         let (diffuse, specular) = if lit && visibility != Color::ZERO {
             let i = incident.intensity * visibility;

@@ -28,70 +28,16 @@ use super::tiles::{FragmentShader, Fragments, Lanes, Rasterizer, Target, LANES};
 use crate::color::Color;
 use crate::film::Film;
 use crate::geometry::Hit;
-use crate::integrators::phong::{shade, ShadingPoint, Shadows};
-use crate::integrators::RayCount;
+use crate::integrators::phong::{shade, ShadingPoint};
+use crate::job::RayCount;
 use crate::lights::LightKind;
 use crate::math::{Mat4, Ray, Vec3};
-use crate::render::{thread_pool, RenderError, RenderOptions, RenderStats};
+use crate::job::{thread_pool, RenderError, RenderOptions, RenderStats};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Where lighting is evaluated.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Shading {
-    /// Once per face.
-    Flat,
-    /// Once per vertex, colours interpolated.
-    Gouraud,
-    /// Once per fragment, normals interpolated.
-    #[default]
-    Phong,
-}
-
-impl Shading {
-    /// The scene-file spelling.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Shading::Flat => "flat",
-            Shading::Gouraud => "gouraud",
-            Shading::Phong => "phong",
-        }
-    }
-}
-
-/// The rasteriser's `[render]` settings.
-///
-/// | key | type | default |
-/// |---|---|---|
-/// | `shading` | `"flat"`, `"gouraud"` or `"phong"` | `"phong"` |
-/// | `shadow_maps` | boolean | `false` |
-/// | `shadow_map_size` | 16 to 16384 pixels | `2048` |
-/// | `msaa` | 1 or 4 samples per pixel | `1` |
-/// | `glsl_exact` | boolean | `false` |
-/// | `sphere_stacks` | 2 to 4096 | `64` |
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RasterSettings {
-    /// Where lighting is evaluated.
-    pub shading: Shading,
-    /// Shadow maps for directional and spot lights.
-    pub shadow_maps: bool,
-    /// Shadow map side in pixels.
-    pub shadow_map_size: u32,
-    /// Coverage samples per pixel (1 or 4).
-    pub msaa: u32,
-    /// Run the lecture's GLSL shaders exactly (see [`super::gl_exact`]).
-    pub glsl_exact: bool,
-    /// Stacks of tessellated spheres (slices are twice as many).
-    pub sphere_stacks: u32,
-}
-
-impl Default for RasterSettings {
-    fn default() -> Self {
-        Self { shading: Shading::Phong, shadow_maps: false, shadow_map_size: 2048, msaa: 1, glsl_exact: false, sphere_stacks: 64 }
-    }
-}
+pub use crate::scene::raster_settings::{RasterSettings, Shading};
 
 /// What is interpolated across a triangle.
 #[derive(Clone, Copy, Debug, Default)]
@@ -158,7 +104,8 @@ fn draw(scene: &Scene) -> Vec<[f32; 4]> {
     let (w, h) = (scene.render.width, scene.render.height);
     let view_projection = scene.camera.projection_matrix(w, h) * scene.camera.view_matrix();
     let maps = settings.shadow_maps.then(|| ShadowMaps::build(scene, &tris, settings.shadow_map_size));
-    let shadows = maps.as_ref().map_or(Shadows::Off, Shadows::Maps);
+    // No maps: unshadowed.
+    let shadows = maps.as_ref();
     // Per-vertex lighting for Gouraud shading: each corner belongs to one object.
     let mut corner_object = vec![0u32; tris.positions.len()];
     for (t, tri) in tris.triangles.iter().enumerate() {
@@ -198,14 +145,14 @@ fn draw(scene: &Scene) -> Vec<[f32; 4]> {
 
 /// The `phong` integrator's colour at a point of object `object` seen from
 /// the camera (for vertices and face centroids).
-fn shade_at(scene: &Scene, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Shadows<'_>) -> Color {
+fn shade_at(scene: &Scene, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Option<&ShadowMaps>) -> Color {
     let ray = scene.camera.ray_to(p);
     shade_hit(scene, &ray, object, p, normal.normalize_or_zero(), shading_normal.normalize_or_zero(), uv, shadows)
 }
 
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn shade_hit(scene: &Scene, ray: &Ray, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Shadows<'_>) -> Color {
+fn shade_hit(scene: &Scene, ray: &Ray, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Option<&ShadowMaps>) -> Color {
     let material = &scene.materials[scene.objects[object].material];
     let hit = Hit { t: (p - ray.origin).length(), point: p, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object };
     let point = ShadingPoint::new(hit, ray, material, scene);
@@ -220,7 +167,7 @@ struct SceneShader<'a> {
     source: &'a [u32],
     flat: &'a [Color],
     shading: Shading,
-    shadows: Shadows<'a>,
+    shadows: Option<&'a ShadowMaps>,
     width: u32,
     height: u32,
 }

@@ -174,3 +174,15 @@ fn render_depth(raster: &mut Rasterizer, tris: &SceneTriangles, view_projection:
     raster.draw(&clipped.screen, &clipped.triangles, &target, &DepthShader, &mut depth);
     depth
 }
+
+/// Shadow maps as the local model's visibility: lights without a map (and
+/// no maps at all, `None`) are unshadowed.
+impl crate::integrators::phong::Visibility for Option<&ShadowMaps> {
+    #[inline]
+    fn visibility(&self, _: &crate::scene::Scene, point: &crate::integrators::phong::ShadingPoint, light: usize, incident: &crate::lights::Incident, _: &mut crate::job::RayCount) -> (Option<usize>, crate::color::Color) {
+        match self {
+            Some(maps) => (None, maps.visibility(light, point.hit.point, point.n, incident.l)),
+            None => (None, crate::color::Color::ONE),
+        }
+    }
+}

@@ -12,6 +12,7 @@ mod document;
 mod json;
 pub mod import;
 mod reader;
+pub mod raster_settings;
 mod value;
 
 pub use builtin::{default_scene, DEFAULT_SCENE_TOML};
@@ -108,7 +109,7 @@ pub struct RenderSettings {
     /// `path`: the sequence its random decisions come from.
     pub sampler: crate::sampling::SamplerKind,
     /// The rasteriser's settings (`shading`, `shadow_maps`, `msaa`, …).
-    pub raster: crate::raster::pipeline::RasterSettings,
+    pub raster: raster_settings::RasterSettings,
 }
 
 impl Default for RenderSettings {
@@ -127,7 +128,7 @@ impl Default for RenderSettings {
             transmissive_shadows: true,
             rr_depth: 5,
             sampler: crate::sampling::SamplerKind::Sobol,
-            raster: crate::raster::pipeline::RasterSettings::default(),
+            raster: raster_settings::RasterSettings::default(),
         }
     }
 }
@@ -336,7 +337,7 @@ impl Scene {
     /// `transmission` pass that fraction, others stop it. Returns the first
     /// object met, if any, and the transmitted fraction.
     #[must_use]
-    pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, rays: &mut crate::integrators::RayCount) -> (Option<usize>, Color) {
+    pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, rays: &mut crate::job::RayCount) -> (Option<usize>, Color) {
         let mut first = None;
         let mut through = Color::ONE;
         let mut origin = leave_surface(from, normal, l);

@@ -508,16 +508,16 @@ impl Reader<'_> {
         })
     }
 
-    fn raster_settings(&mut self, f: &Fields<'_>) -> crate::raster::pipeline::RasterSettings {
-        use crate::raster::pipeline::Shading;
-        let d = crate::raster::pipeline::RasterSettings::default();
+    fn raster_settings(&mut self, f: &Fields<'_>) -> super::raster_settings::RasterSettings {
+        use super::raster_settings::Shading;
+        let d = super::raster_settings::RasterSettings::default();
         let msaa = self.integer(f, "msaa", 1, 4).map(|v| v as u32);
         if let (Some(m), Some(node)) = (msaa, f.get("msaa")) {
             if m != 1 && m != 4 {
                 self.err(&node.span, format!("`msaa` of {} must be 1 or 4 samples per pixel, found {m}", f.what), Some("write msaa = 4 for 4× multisampling".into()));
             }
         }
-        crate::raster::pipeline::RasterSettings {
+        super::raster_settings::RasterSettings {
             shading: match self.choice(f, "shading", &["flat", "gouraud", "phong"]) {
                 Some("flat") => Shading::Flat,
                 Some("gouraud") => Shading::Gouraud,

@@ -1,0 +1,100 @@
+//! A render job's shared vocabulary, below every renderer: how to run it
+//! (threads, progress), what it did (statistics, ray counts), how it can
+//! fail, and its thread pool. The ray-traced integrators, the rasteriser
+//! and the scene's transmittance queries all speak it; it depends on none
+//! of them.
+
+use crate::film::FilmAllocError;
+
+/// Called with (rows finished, total rows) as rows complete.
+pub type Progress<'a> = &'a (dyn Fn(u32, u32) + Sync);
+
+/// How to run a render (what the scene does not say).
+#[derive(Clone, Copy, Default)]
+pub struct RenderOptions<'a> {
+    /// Worker threads; `None` uses every core.
+    pub threads: Option<usize>,
+    /// Progress callback.
+    pub progress: Option<Progress<'a>>,
+}
+
+/// What a render did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderStats {
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Samples taken (pixels × spp).
+    pub samples: u64,
+    /// Rays traced.
+    pub rays: RayCount,
+    /// Threads used.
+    pub threads: usize,
+}
+
+impl RenderStats {
+    /// Millions of rays per second.
+    #[must_use]
+    pub fn mrays_per_second(&self) -> f64 {
+        self.rays.total() as f64 / self.seconds.max(1e-9) / 1e6
+    }
+}
+
+/// A render could not run.
+#[derive(Debug)]
+pub enum RenderError {
+    /// Not enough memory for the film.
+    Film(FilmAllocError),
+    /// The thread pool could not start.
+    Threads(String),
+}
+
+impl std::fmt::Display for RenderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RenderError::Film(e) => e.fmt(f),
+            RenderError::Threads(e) => write!(f, "cannot start the render threads: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// Counters an integrator keeps while it works.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayCount {
+    /// Rays traced from the camera and on from each surface (reflected,
+    /// refracted and path-bounce rays).
+    pub camera_and_bounce: u64,
+    /// Shadow rays traced.
+    pub shadow: u64,
+    /// Samples dropped because they were NaN or infinite.
+    pub discarded: u64,
+}
+
+impl RayCount {
+    /// All rays.
+    #[must_use]
+    pub fn total(&self) -> u64 {
+        self.camera_and_bounce + self.shadow
+    }
+
+    /// Adds another count to this one.
+    pub fn add(&mut self, other: RayCount) {
+        self.camera_and_bounce += other.camera_and_bounce;
+        self.shadow += other.shadow;
+        self.discarded += other.discarded;
+    }
+}
+
+/// The render's thread pool: `options.threads` workers, or every core.
+///
+/// # Errors
+/// [`RenderError::Threads`] when the pool cannot start.
+pub fn thread_pool(options: &RenderOptions<'_>) -> Result<rayon::ThreadPool, RenderError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = options.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    builder.build().map_err(|e| RenderError::Threads(e.to_string()))
+}
+
