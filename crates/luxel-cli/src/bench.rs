@@ -114,12 +114,8 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             Ok(())
         }
         BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
-        BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => {
-            luxel::simd::use_portable_code(*portable);
-            raster(mesh, *res, (*frames, *runs), *threads)
-        }
+        BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => raster(mesh, *res, (*frames, *runs), *threads, luxel::simd::Build::chosen(*portable)),
         BenchCommand::Render { scene, overrides, reference, time, portable } => {
-            luxel::simd::use_portable_code(*portable);
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
             let reference = match reference {
@@ -130,7 +126,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 }
                 None => None,
             };
-            let options = RenderOptions { threads: overrides.threads, progress: None };
+            let options = RenderOptions { threads: overrides.threads, progress: None, portable: *portable };
             let (film, stats) = match time {
                 Some(budget) => {
                     let p = luxel::render::render_for(&scene, &options, *budget).map_err(|e| Failure::Run(e.to_string()))?;
@@ -144,8 +140,10 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             } else {
                 // How the path integrator traced: in packets (and which build) or one sample at a time.
                 let how = match scene.render.integrator {
-                    luxel::scene::IntegratorKind::Path if luxel::render::packets_for(&scene).is_some() => format!(", in packets ({})", luxel::integrators::packet::PacketScene::build()),
-                    luxel::scene::IntegratorKind::Path => ", one sample at a time".to_string(),
+                    luxel::scene::IntegratorKind::Path => match luxel::render::packets_for(&scene, options.build()) {
+                        Some(p) => format!(", in packets ({})", p.build_name()),
+                        None => ", one sample at a time".to_string(),
+                    },
                     _ => String::new(),
                 };
                 outln!(
@@ -190,7 +188,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
     let load_start = Instant::now();
     let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();
-    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
+    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None, portable: false }).map_err(|e| Failure::Run(e.to_string()))?;
     let n = pool.current_num_threads();
     pool.install(|| {
         let build_start = Instant::now();
@@ -226,7 +224,7 @@ fn parse_res(s: &str) -> Result<(u32, u32), String> {
     Ok((n(w)?, n(h)?))
 }
 
-fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32), threads: Option<usize>) -> Result<(), Failure> {
+fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32), threads: Option<usize>, build: luxel::simd::Build) -> Result<(), Failure> {
     use luxel::raster::gl_exact::{look_at, mul, perspective, Frame, GlExact, LectureLight, LectureMaterial};
     if threads == Some(0) || frames == 0 || runs == 0 {
         return Err(Failure::Input("error: --threads, --frames and --runs must be at least 1".into()));
@@ -265,8 +263,8 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32)
     let p = perspective(45.0, w as f32 / h as f32, 0.1 * r, 100.0 * r);
     let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
     let lights = [LectureLight::Point { position: light, color: [1.0; 3] }];
-    let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), lights: &lights, materials: &[LectureMaterial::LECTURE], triangle_material: &[], width: w, height: h };
-    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None }).map_err(|e| Failure::Run(e.to_string()))?;
+    let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), lights: &lights, materials: &[LectureMaterial::LECTURE], triangle_material: &[], width: w, height: h, build };
+    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None, portable: false }).map_err(|e| Failure::Run(e.to_string()))?;
     let (mut rates, covered) = pool.install(|| {
         let mut pipeline = GlExact::new();
         let mut image = vec![[0u8; 4]; w as usize * h as usize];
@@ -294,7 +292,7 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32)
         1000.0 / fps,
         fps * indices.len() as f64 / 1e6,
         crate::render::threads(pool.current_num_threads()),
-        if luxel::simd::simd_in_use() { ", AVX2" } else { ", portable build" },
+        if build.avx2() { ", AVX2" } else { ", portable build" },
         if runs > 1 { format!("; the best of {runs} runs of {frames} frames (median {median:.1} frames/s)") } else { String::new() }
     );
     Ok(())

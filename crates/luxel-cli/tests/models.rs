@@ -132,7 +132,7 @@ fn bench_render_says_how_the_paths_were_traced() {
     let small = ["--width", "16", "--height", "16", "--spp", "2"];
     let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small).args(["--threads", "1"]));
     assert_eq!(code, Some(0), "{err}");
-    assert_eq!(out.contains(", in packets ("), luxel::simd::simd_in_use(), "{out}");
+    assert_eq!(out.contains(", in packets ("), luxel::simd::Build::best().avx2(), "{out}");
     // One thread is "1 thread", as every report says it.
     assert!(out.contains(" on 1 thread,") || out.contains(" on 1 thread\n"), "{out}");
     // The portable build of the packets is slower than one sample at a time.

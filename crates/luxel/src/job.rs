@@ -16,6 +16,17 @@ pub struct RenderOptions<'a> {
     pub threads: Option<usize>,
     /// Progress callback.
     pub progress: Option<Progress<'a>>,
+    /// Run the portable build of the lane loops even where the processor
+    /// has AVX2 (both draw the same images; see [`crate::simd`]).
+    pub portable: bool,
+}
+
+impl RenderOptions<'_> {
+    /// The build of the lane loops this render runs.
+    #[must_use]
+    pub fn build(&self) -> crate::simd::Build {
+        crate::simd::Build::chosen(self.portable)
+    }
 }
 
 /// What a render did.

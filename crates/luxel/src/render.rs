@@ -67,11 +67,11 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
 
 /// The packet form of `scene` when its integrator is `path`, the packets
 /// cover it ([`PacketScene::new`]) and the processor has AVX2 (the portable
-/// build of the packets is slower than tracing one sample at a time), else
-/// `None`.
+/// build of the packets is slower than tracing one sample at a time) and
+/// `build` is its AVX2 one, else `None`.
 #[must_use]
-pub fn packets_for(scene: &Scene) -> Option<PacketScene> {
-    (scene.render.integrator == crate::scene::IntegratorKind::Path && crate::simd::simd_in_use()).then(|| PacketScene::new(scene)).flatten()
+pub fn packets_for(scene: &Scene, build: crate::simd::Build) -> Option<PacketScene> {
+    (scene.render.integrator == crate::scene::IntegratorKind::Path && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
 }
 
 /// Calls `sink` with the radiance of each of samples `samples` of pixel
@@ -116,7 +116,7 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
     }
     let w = scene.render.width;
     let mut film = Film::new(w, scene.render.height).map_err(RenderError::Film)?;
-    let packets = packets_for(scene);
+    let packets = packets_for(scene, options.build());
     let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |y, row, rays| {
         for (x, px) in row.iter_mut().enumerate() {
             let c = render_pixel(scene, packets.as_ref(), x as u32, y, rays);
@@ -215,8 +215,8 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
             p(spent(), h);
         }
     };
-    let quiet = RenderOptions { threads: options.threads, progress: Some(&timed) };
-    let packets = packets_for(scene);
+    let quiet = RenderOptions { threads: options.threads, progress: Some(&timed), portable: options.portable };
+    let packets = packets_for(scene, options.build());
     // Eight samples of a pixel in packets cost what one does, so passes
     // take them eight at a time.
     let batch = if packets.is_some() { crate::integrators::packet::LANES as u32 } else { 1 };

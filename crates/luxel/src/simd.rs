@@ -12,46 +12,65 @@
 //! (`integrators::packet_avx512`), so their images agree to rounding but
 //! for the few samples whose rays pass within about 10⁻⁷ of an edge.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
-/// Whether [`use_portable_code`] asked for the portable build.
-static PORTABLE: AtomicBool = AtomicBool::new(false);
-
-/// Makes every later frame use the portable build even where the processor
-/// has AVX2 (`false` undoes it). Both give the same images bit for bit;
-/// tests check that.
-pub fn use_portable_code(portable: bool) {
-    PORTABLE.store(portable, Ordering::Relaxed);
+/// Which build of the lane loops runs: the AVX2 one (where the processor
+/// has AVX2 and FMA) or the portable one. Chosen per render
+/// ([`crate::job::RenderOptions::portable`]) and handed down, so no global
+/// state decides it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Build {
+    avx2: bool,
 }
 
-/// Whether frames are drawn by the AVX2 build.
-#[must_use]
-pub fn simd_in_use() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    if !PORTABLE.load(Ordering::Relaxed)
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-    {
-        return true;
-    }
-    false
-}
+impl Build {
+    /// The portable (SSE2) build.
+    pub const PORTABLE: Build = Build { avx2: false };
 
-/// Runs `work`, compiled for AVX2 and FMA where the processor has them.
-/// The compiler must inline `work` into the AVX2 function for this to
-/// help: fine for small loops whose callees are `#[inline]`; a large body
-/// needs its own `#[target_feature]` twin (as the tile loop has).
-#[inline(always)]
-#[allow(unsafe_code)]
-pub fn with_simd<R>(work: impl FnOnce() -> R) -> R {
-    #[cfg(target_arch = "x86_64")]
-    if simd_in_use() {
-        #[target_feature(enable = "avx2,fma")]
-        fn avx2<R>(work: impl FnOnce() -> R) -> R {
-            work()
+    /// The fastest build this processor runs.
+    #[must_use]
+    pub fn best() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            return Build { avx2: true };
         }
-        // SAFETY: the processor has the features `avx2` is compiled for.
-        return unsafe { avx2(work) };
+        Build::PORTABLE
     }
-    work()
+
+    /// The portable build when `portable` is asked for, else the best.
+    #[must_use]
+    pub fn chosen(portable: bool) -> Self {
+        if portable { Build::PORTABLE } else { Build::best() }
+    }
+
+    /// Whether this is the AVX2 build (the processor then has AVX2 and FMA).
+    #[inline]
+    #[must_use]
+    pub fn avx2(self) -> bool {
+        self.avx2
+    }
+
+    /// Runs `work`, compiled for AVX2 and FMA in the AVX2 build.
+    /// The compiler must inline `work` into the AVX2 function for this to
+    /// help: fine for small loops whose callees are `#[inline]`; a large body
+    /// needs its own `#[target_feature]` twin (as the tile loop has).
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub fn run<R>(self, work: impl FnOnce() -> R) -> R {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            #[target_feature(enable = "avx2,fma")]
+            fn avx2<R>(work: impl FnOnce() -> R) -> R {
+                work()
+            }
+            // SAFETY: `avx2` is set only by `best`, where the processor has the features.
+            return unsafe { avx2(work) };
+        }
+        work()
+    }
 }
+
+impl Default for Build {
+    fn default() -> Self {
+        Build::best()
+    }
+}
+

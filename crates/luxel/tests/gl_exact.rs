@@ -37,6 +37,7 @@ fn check(frame: &str, mesh: &str) {
         triangle_material: &[],
         width: w,
         height: h,
+        build: luxel::simd::Build::best(),
     });
     let want: Vec<f32> = f32s(&std::fs::read(dir.join(format!("{frame}.rgba.f32le.bin"))).unwrap());
     let (mut coverage_mismatch, mut worst, mut off_by_one, mut off_more, mut covered) = (0, 0f32, 0, 0, 0);
@@ -116,6 +117,7 @@ fn frames_do_not_depend_on_threads_and_helpers_match_the_shared_matrices() {
         triangle_material: &[],
         width: 200,
         height: 120,
+        build: luxel::simd::Build::best(),
     };
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| render(&frame));
     let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| render(&frame));
@@ -144,11 +146,10 @@ fn the_portable_build_draws_what_the_simd_build_does() {
             triangle_material: &[],
             width: 160,
             height: 100,
+            build: luxel::simd::Build::best(),
         };
         let simd = render(&frame);
-        luxel::simd::use_portable_code(true);
-        let portable = render(&frame);
-        luxel::simd::use_portable_code(false);
+        let portable = render(&Frame { build: luxel::simd::Build::PORTABLE, ..frame });
         assert!(simd.iter().filter(|c| c[3] > 0.0).count() > 3000);
         let differ = simd.iter().zip(&portable).filter(|(a, b)| a.map(f32::to_bits) != b.map(f32::to_bits)).count();
         assert_eq!(differ, 0, "{stacks} stacks: {differ} pixels differ between the builds");

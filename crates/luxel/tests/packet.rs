@@ -10,6 +10,7 @@ use luxel::integrators::RayCount;
 use luxel::integrators::packet::PacketScene;
 use luxel::render::{packets_for, render_pixel};
 use luxel::scene::Scene;
+use luxel::simd::Build;
 
 fn cornell_toml() -> String {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
@@ -24,10 +25,14 @@ fn cornell(width: u32, spp: u32) -> Scene {
     scene
 }
 
-/// Every pixel by the packets (`packets`, in whichever build
-/// `luxel::simd` selects) or one sample at a time.
+/// Every pixel by the packets (`packets`, in the best build) or one sample at a time.
 fn image(scene: &Scene, packets: bool) -> (Vec<[f64; 3]>, RayCount) {
-    let p = if packets { PacketScene::new(scene) } else { None };
+    image_by(scene, packets, Build::best())
+}
+
+/// [`image`] with the packets traced by `build`.
+fn image_by(scene: &Scene, packets: bool, build: Build) -> (Vec<[f64; 3]>, RayCount) {
+    let p = if packets { PacketScene::new(scene).map(|p| p.with_build(build)) } else { None };
     assert_eq!(p.is_some(), packets, "the packets must take this scene");
     let mut rays = RayCount::default();
     let mut px = Vec::new();
@@ -136,8 +141,7 @@ fn packets_give_each_mesh_its_own_material() {
 
 #[test]
 fn packets_take_only_the_scenes_they_cover() {
-    // (`PacketScene::new`: `packets_for` also asks for AVX2, which another
-    // test here turns off for a moment.)
+    // (`PacketScene::new`: `packets_for` also asks for the AVX2 build.)
     assert!(PacketScene::new(&cornell(8, 1)).is_some());
     let with = |extra: &str| {
         let mut s = common::scene(&(cornell_toml() + extra));
@@ -159,7 +163,7 @@ fn packets_take_only_the_scenes_they_cover() {
     assert!(PacketScene::new(&lit).is_none(), "with an environment");
     let mut whitted = cornell(8, 1);
     whitted.render.integrator = luxel::scene::IntegratorKind::Whitted;
-    assert!(packets_for(&whitted).is_none(), "under another integrator");
+    assert!(packets_for(&whitted, Build::best()).is_none(), "under another integrator");
 }
 
 #[test]
@@ -170,11 +174,9 @@ fn the_portable_build_traces_what_the_simd_build_does() {
     // ray within about 1e-7 of an edge. Elsewhere they agree to rounding.
     let scene = cornell(32, 8);
     let simd = image(&scene, true).0;
-    luxel::simd::use_portable_code(true);
-    let portable = image(&scene, true).0;
+    let portable = image_by(&scene, true, Build::PORTABLE).0;
     // Where the processor lacks AVX2, render traces one sample at a time.
-    assert!(packets_for(&scene).is_none());
-    luxel::simd::use_portable_code(false);
+    assert!(packets_for(&scene, Build::PORTABLE).is_none());
     let close = |a: &[f64; 3], b: &[f64; 3]| (0..3).all(|c| (a[c] - b[c]).abs() <= 1e-9 * (1.0 + b[c].abs()));
     let same = simd.iter().zip(&portable).filter(|(a, b)| close(a, b)).count();
     assert!(same * 100 >= simd.len() * 98, "{same} of {} pixels the same", simd.len());

@@ -228,7 +228,8 @@ fn packet_images_do_not_depend_on_threads() {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
     let mut scene = luxel::scene::load(&path).unwrap();
     (scene.render.width, scene.render.height, scene.render.spp) = (24, 24, 12);
-    assert_eq!(luxel::render::packets_for(&scene).is_some(), luxel::simd::simd_in_use());
+    let build = luxel::simd::Build::best();
+    assert_eq!(luxel::render::packets_for(&scene, build).is_some(), build.avx2());
     assert_eq!(common::render_with(&scene, Some(1)).pixels(), common::render_with(&scene, Some(2)).pixels());
 }
 

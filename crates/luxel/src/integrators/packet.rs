@@ -285,6 +285,8 @@ pub struct PacketScene {
     /// lobe choice (Lambert is the only lobe). A pair of dimensions both
     /// unused is not computed.
     unused: u64,
+    /// Which build of the lane loops traces the packets.
+    build: crate::simd::Build,
 }
 
 impl PacketScene {
@@ -391,6 +393,7 @@ impl PacketScene {
             [PlanarPair::pairs(&all), PlanarPair::pairs(&occluders)]
         };
         Some(Self {
+            build: crate::simd::Build::best(),
             #[cfg(target_arch = "x86_64")]
             pairs,
             planar,
@@ -404,12 +407,19 @@ impl PacketScene {
         })
     }
 
-    /// Which build traces the packets here: `"AVX-512"`, `"AVX2"` or
+    /// These packets traced by `build` instead of the best build.
+    #[must_use]
+    pub fn with_build(mut self, build: crate::simd::Build) -> Self {
+        self.build = build;
+        self
+    }
+
+    /// Which build traces the packets: `"AVX-512"`, `"AVX2"` or
     /// `"portable"` (see [`crate::simd`]).
     #[must_use]
-    pub fn build() -> &'static str {
+    pub fn build_name(&self) -> &'static str {
         #[cfg(target_arch = "x86_64")]
-        if crate::simd::simd_in_use() {
+        if self.build.avx2() {
             return if avx512() { "AVX-512" } else { "AVX2" };
         }
         "portable"
@@ -422,7 +432,7 @@ impl PacketScene {
     #[allow(unsafe_code)]
     pub fn pixel(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
         #[cfg(target_arch = "x86_64")]
-        if crate::simd::simd_in_use() {
+        if self.build.avx2() {
             if avx512() {
                 // SAFETY: the processor has the features `pixel_avx512` is compiled for.
                 return unsafe { self.pixel_avx512(scene, xy, samples, place, rays, sink) };

@@ -20,7 +20,6 @@
 
 use super::clip::{clip_triangles, outcode, Lerp};
 use super::setup::{Cull, ScreenVertex};
-use crate::simd::with_simd;
 use super::tiles::{by_triangle, FragmentShader, Fragments, Lanes, Parts, Pixel, Rasterizer, Target, GROUPS, LANES};
 use rayon::prelude::*;
 
@@ -51,6 +50,8 @@ pub struct Frame<'a> {
     pub width: u32,
     /// Framebuffer height.
     pub height: u32,
+    /// Which build of the lane loops draws.
+    pub build: crate::simd::Build,
 }
 
 /// A light as the shader sees it, world space.
@@ -165,7 +166,7 @@ impl GlExact {
             .zip(self.clip.par_chunks_mut(4096))
             .enumerate()
             .map(|(chunk, ((screen, varyings), clips))| {
-                with_simd(|| {
+                f.build.run(|| {
                     let mut outside = false;
                     for (k, ((s, v), cl)) in screen.iter_mut().zip(varyings.iter_mut()).zip(clips.iter_mut()).enumerate() {
                         let i = chunk * 4096 + k;
@@ -181,7 +182,7 @@ impl GlExact {
                 })
             })
             .reduce(|| false, |a, b| a | b);
-        let target = Target { width: f.width, height: f.height, cull: Cull::Back, samples: 1, background: [0.0; 4] };
+        let target = Target { width: f.width, height: f.height, cull: Cull::Back, samples: 1, background: [0.0; 4], build: f.build };
         let (triangles, source): (&[[u32; 3]], &[u32]) = if outside {
             // Some triangle crosses a clip plane: clip, then set up the new corners.
             clip_triangles(&mut self.clip, &mut self.varyings, f.indices, &mut self.clipped, &mut self.source);
@@ -198,7 +199,7 @@ impl GlExact {
         // Whether every fragment has the lecture's material (so none need be looked up).
         let lecture_material = !f.materials.is_empty() && f.materials.iter().all(|m| *m == LectureMaterial::LECTURE);
         // Only the lecture's light and material: the AVX2 shader where it runs.
-        let avx2 = crate::simd::simd_in_use() && lecture_light.is_some() && lecture_material;
+        let avx2 = f.build.avx2() && lecture_light.is_some() && lecture_material;
         #[cfg(target_arch = "x86_64")]
         let avx512 = avx2 && std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl");
         #[cfg(not(target_arch = "x86_64"))]
@@ -295,7 +296,7 @@ impl FragmentShader for LectureShader<'_> {
     fn shade_groups(&self, groups: &[Parts<'_>; GROUPS]) -> [[Lanes; 4]; GROUPS] {
         #[cfg(target_arch = "x86_64")]
         if let Some(light) = self.lecture_light.filter(|_| self.avx2) {
-            // SAFETY: `avx2` is set only where `simd_in_use` found AVX2 and
+            // SAFETY: `avx2` is set only where the frame's build is AVX2 (chosen only where the processor has it) and
             // FMA, `avx512` only where AVX-512F and VL were found too.
             return unsafe {
                 if self.avx512 {

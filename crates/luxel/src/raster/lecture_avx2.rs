@@ -29,7 +29,7 @@ type V = [__m256; GROUPS];
 /// direction), lit by the lecture's point light at `light`.
 ///
 /// # Safety
-/// The processor must have AVX2 (as [`crate::simd::simd_in_use`] checks).
+/// The processor must have AVX2 (as [`crate::simd::Build::best`] checks).
 #[target_feature(enable = "avx2,fma")]
 #[must_use]
 pub unsafe fn lecture_groups(groups: &[Parts<'_>; GROUPS], corners: impl Fn([u32; 3]) -> [[f32; 6]; 3], light: [f32; 3]) -> [[Lanes; 4]; GROUPS] {

@@ -69,7 +69,7 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
     let mut film = Film::new(w, h).map_err(RenderError::Film)?;
     let pool = thread_pool(options)?;
     let start = Instant::now();
-    let image = pool.install(|| draw(scene));
+    let image = pool.install(|| draw(scene, options.build()));
     // Uncovered (or partly covered) pixels show what their camera ray escapes to.
     film.pixels_mut().par_chunks_mut(w as usize).zip(image.par_chunks(w as usize)).enumerate().for_each(|(y, (row, src))| {
         for (x, (px, c)) in row.iter_mut().zip(src).enumerate() {
@@ -95,15 +95,15 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
 }
 
 /// The frame as RGBA (alpha = coverage), top row first.
-fn draw(scene: &Scene) -> Vec<[f32; 4]> {
+fn draw(scene: &Scene, build: crate::simd::Build) -> Vec<[f32; 4]> {
     let settings = scene.render.raster;
     let tris = tessellate(scene, settings.sphere_stacks, settings.shading != Shading::Phong);
     if settings.glsl_exact {
-        return draw_glsl_exact(scene, &tris);
+        return draw_glsl_exact(scene, &tris, build);
     }
     let (w, h) = (scene.render.width, scene.render.height);
     let view_projection = scene.camera.projection_matrix(w, h) * scene.camera.view_matrix();
-    let maps = settings.shadow_maps.then(|| ShadowMaps::build(scene, &tris, settings.shadow_map_size));
+    let maps = settings.shadow_maps.then(|| ShadowMaps::build(scene, &tris, settings.shadow_map_size, build));
     // No maps: unshadowed.
     let shadows = maps.as_ref();
     // Per-vertex lighting for Gouraud shading: each corner belongs to one object.
@@ -137,7 +137,7 @@ fn draw(scene: &Scene) -> Vec<[f32; 4]> {
     };
     let clipped = clip_to_window(project(&view_projection, &tris.positions), &mut varyings, &tris.triangles, w, h);
     let shader = SceneShader { scene, tris: &tris, varyings: &varyings, source: &clipped.source, flat: &flat, shading: settings.shading, shadows, width: w, height: h };
-    let target = Target { width: w, height: h, cull: Cull::None, samples: settings.msaa, background: [0.0; 4] };
+    let target = Target { width: w, height: h, cull: Cull::None, samples: settings.msaa, background: [0.0; 4], build };
     let mut image = vec![[0f32; 4]; w as usize * h as usize];
     Rasterizer::new().draw(&clipped.screen, &clipped.triangles, &target, &shader, &mut image);
     image
@@ -209,7 +209,7 @@ impl FragmentShader for SceneShader<'_> {
 /// The lecture's shaders over the scene: its triangles in `f32` through the
 /// classic camera-space vertex shader, the fragment shader's formula with
 /// each object's `ka`, `kd`, `ks`, `shininess` and the scene's lights.
-fn draw_glsl_exact(scene: &Scene, tris: &SceneTriangles) -> Vec<[f32; 4]> {
+fn draw_glsl_exact(scene: &Scene, tris: &SceneTriangles, build: crate::simd::Build) -> Vec<[f32; 4]> {
     let (w, h) = (scene.render.width, scene.render.height);
     let to_f32 = |m: Mat4| -> gl_exact::Mat4f { std::array::from_fn(|r| std::array::from_fn(|c| m.row(r)[c] as f32)) };
     let v = to_f32(scene.camera.view_matrix());
@@ -253,6 +253,7 @@ fn draw_glsl_exact(scene: &Scene, tris: &SceneTriangles) -> Vec<[f32; 4]> {
         triangle_material: &triangle_material,
         width: w,
         height: h,
+        build,
     };
     let mut image = vec![[0f32; 4]; w as usize * h as usize];
     gl_exact::GlExact::new().draw(&frame, &mut image);

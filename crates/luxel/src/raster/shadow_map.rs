@@ -61,7 +61,7 @@ impl ShadowMaps {
     /// Renders a map for every directional and spot light of `scene` that
     /// casts shadows, from the scene's triangles `tris`.
     #[must_use]
-    pub fn build(scene: &Scene, tris: &SceneTriangles, size: u32) -> Self {
+    pub fn build(scene: &Scene, tris: &SceneTriangles, size: u32, simd: crate::simd::Build) -> Self {
         let bounds = scene.bvh().bounds();
         let (lo, hi) = bounds.corners();
         let finite = lo.is_finite() && hi.is_finite() && hi.cmpge(lo).all();
@@ -95,7 +95,7 @@ impl ShadowMaps {
                     _ => return None,
                 };
                 let view_projection = projection * view;
-                let depth = render_depth(&mut raster, tris, &view_projection, size);
+                let depth = render_depth(&mut raster, tris, &view_projection, size, simd);
                 Some(ShadowMap { view, view_projection, ortho_half, tan_half, near, far, size, depth })
             })
             .collect();
@@ -167,10 +167,10 @@ fn any_up(d: Vec3) -> Vec3 {
 }
 
 /// The depth image of `tris` through `view_projection`.
-fn render_depth(raster: &mut Rasterizer, tris: &SceneTriangles, view_projection: &Mat4, size: u32) -> Vec<f32> {
+fn render_depth(raster: &mut Rasterizer, tris: &SceneTriangles, view_projection: &Mat4, size: u32, simd: crate::simd::Build) -> Vec<f32> {
     let clipped = clip_to_window(project(view_projection, &tris.positions), &mut vec![(); tris.positions.len()], &tris.triangles, size, size);
     let mut depth = vec![f32::INFINITY; size as usize * size as usize];
-    let target = Target { width: size, height: size, cull: Cull::None, samples: 1, background: [f32::INFINITY; 4] };
+    let target = Target { width: size, height: size, cull: Cull::None, samples: 1, background: [f32::INFINITY; 4], build: simd };
     raster.draw(&clipped.screen, &clipped.triangles, &target, &DepthShader, &mut depth);
     depth
 }

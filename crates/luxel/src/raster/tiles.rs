@@ -21,7 +21,7 @@
 //! per triangle or per fragment.
 
 use super::setup::{Cull, ScreenVertex, Setup};
-use crate::simd::{simd_in_use, with_simd};
+
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -487,6 +487,8 @@ pub struct Target {
     pub samples: u32,
     /// The clear colour.
     pub background: [f32; 4],
+    /// Which build of the lane loops draws.
+    pub build: crate::simd::Build,
 }
 
 /// Reusable buffers of the tiled rasteriser.
@@ -538,7 +540,7 @@ impl Rasterizer {
             bins.iter_mut().for_each(Vec::clear);
             let start = (chunk * per_chunk).min(triangles.len());
             let end = (start + per_chunk).min(triangles.len());
-            with_simd(|| {
+            target.build.run(|| {
                 for (t, tri) in triangles[start..end].iter().enumerate() {
                     let Some(s) = Setup::new((start + t) as u32, *tri, vertices, target.cull, target.width, target.height, margin) else { continue };
                     let index = setups.len() as u32;
@@ -590,14 +592,14 @@ struct Pass<'a, S> {
 
 impl<S: FragmentShader> Pass<'_, S> {
     /// Draws band `band` of tiles (output rows `band·TILE_H ..`, `rows`),
-    /// with the AVX2 build where [`simd_in_use`]. (Not through
-    /// [`crate::simd::with_simd`]: a closure this large would not be inlined
+    /// with the AVX2 build where the target asks for it. (Not through
+    /// [`crate::simd::Build::run`]: a closure this large would not be inlined
     /// into the AVX2 function, and so would not be compiled for AVX2.)
     #[allow(unsafe_code)]
     fn band<P: Pixel>(&self, scratch: &mut Scratch, band: usize, rows: &mut [P]) {
         #[cfg(target_arch = "x86_64")]
-        if simd_in_use() {
-            // SAFETY: the processor has the features `band_avx2` is compiled for.
+        if self.target.build.avx2() {
+            // SAFETY: the AVX2 build is chosen only where the processor has the features `band_avx2` is compiled for.
             unsafe { self.band_avx2(scratch, band, rows) };
             return;
         }
@@ -881,7 +883,7 @@ mod tests {
             v.push(ScreenVertex { fixed: [((x - 0.5) * 256.0).round() as i64, ((y - 0.5) * 256.0).round() as i64], win: [x, y], z: 0.5 * a.sin(), rw: 1.0 / (2.0 + a.cos()) });
         }
         let tris: Vec<[u32; 3]> = (1..=n as u32).map(|k| [0, k, k + 1]).collect();
-        let target = Target { width: w, height: h, cull: Cull::Back, samples: 1, background: [0.0; 4] };
+        let target = Target { width: w, height: h, cull: Cull::Back, samples: 1, background: [0.0; 4], build: crate::simd::Build::best() };
         let draw = |queued: bool| {
             let mut image = vec![[-1f32; 4]; (w * h) as usize];
             Rasterizer::new().draw(&v, &tris, &target, &Probe(queued), &mut image);
