@@ -1,0 +1,165 @@
+//! The samplers an integrator draws its numbers from: one sample at a time
+//! ([`Sampler`]) or a packet's lanes at once ([`LaneSampler`]), giving
+//! exactly the same numbers.
+
+use super::rng::{mix64, pixel_pattern, Rng};
+use super::sobol::{sobol_pair_bits, unit};
+
+/// Which sequence feeds a path's random decisions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SamplerKind {
+    /// Owen-scrambled Sobol (0,2)-sequence points, padded per pair of dimensions.
+    #[default]
+    Sobol,
+    /// Independent uniform numbers.
+    Independent,
+}
+
+impl SamplerKind {
+    /// The scene-file spelling.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            SamplerKind::Sobol => "sobol",
+            SamplerKind::Independent => "independent",
+        }
+    }
+}
+
+/// The numbers one pixel sample consumes, dimension after dimension.
+///
+/// `Sobol` is Burley's practical hash-based Owen scrambling (JCGT 2020) of
+/// the first two Sobol dimensions — a (0, 2)-sequence — with the sample
+/// index shuffled and each pair of dimensions scrambled by its own seed
+/// ("padding"), so every pair of successive decisions of a path is
+/// stratified across a pixel's samples. Both are a pure function of
+/// (seed, pixel, sample index, dimension).
+#[derive(Clone, Debug)]
+pub enum Sampler {
+    /// Padded, Owen-scrambled Sobol.
+    Sobol {
+        /// The sample's index within its pixel, bits reversed.
+        index_reversed: u32,
+        /// The pixel's seed.
+        seed: u32,
+        /// The next dimension.
+        dim: u32,
+        /// The second number of the current pair, once the first is taken.
+        pending: Option<f64>,
+    },
+    /// Independent numbers.
+    Independent(Rng),
+}
+
+impl Sampler {
+    /// The sampler for sample `s` of pixel (x, y).
+    #[must_use]
+    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, s: u32) -> Self {
+        match kind {
+            SamplerKind::Sobol => Sampler::Sobol { index_reversed: s.reverse_bits(), seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y), dim: 0, pending: None },
+            SamplerKind::Independent => Sampler::Independent(Rng::for_sample(seed, x, y, s)),
+        }
+    }
+
+    /// The next number in [0, 1).
+    #[inline]
+    pub fn next_f64(&mut self) -> f64 {
+        match self {
+            Sampler::Independent(r) => r.next_f64(),
+            Sampler::Sobol { index_reversed, seed, dim, pending } => {
+                *dim += 1;
+                if let Some(v) = pending.take() {
+                    return v;
+                }
+                let (x, y) = sobol_pair_bits(*index_reversed, pair_seed(*seed, (*dim - 1) / 2));
+                *pending = Some(unit(y));
+                unit(x)
+            }
+        }
+    }
+}
+
+/// The scramble of pair `pair` of dimensions (dimensions 2·pair and
+/// 2·pair + 1) for the pixel seed `seed`: each pair is its own padded
+/// (0, 2)-sequence.
+#[inline]
+pub(super) fn pair_seed(seed: u32, pair: u32) -> u32 {
+    (mix64(u64::from(seed) << 32 | u64::from(pair)) >> 16) as u32
+}
+
+/// [`Sampler`] for many samples of one pixel at once, in lanes (the
+/// wavefronts of [`crate::integrators::packet`]): each sample is named by a
+/// [`LaneSampler::key`], and [`LaneSampler::fill`] gives any run of
+/// dimensions of eight (or `N`) samples together — exactly the numbers
+/// `Sampler::new(kind, seed, x, y, s)` would give them in turn. Random
+/// access to the dimensions is what lets paths at the same depth be packed
+/// into lanes whatever samples they belong to.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneSampler {
+    kind: SamplerKind,
+    /// The render's seed and the pixel (for independent numbers).
+    seed: u64,
+    pixel: (u32, u32),
+    /// The pixel's Sobol seed.
+    sobol_seed: u32,
+}
+
+impl LaneSampler {
+    /// The sampler of pixel (x, y) under `seed`.
+    #[must_use]
+    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32) -> Self {
+        Self { kind, seed, pixel: (x, y), sobol_seed: pixel_pattern(seed ^ 0x50b0_15ee, x, y) }
+    }
+
+    /// The key of the pixel's sample `s`: its reversed index for Sobol, its
+    /// generator's start for independent numbers.
+    #[must_use]
+    pub fn key(&self, s: u32) -> u64 {
+        match self.kind {
+            SamplerKind::Sobol => u64::from(s.reverse_bits()),
+            SamplerKind::Independent => Rng::for_sample(self.seed, self.pixel.0, self.pixel.1, s).0,
+        }
+    }
+
+    /// Dimensions `first ..` of the samples with keys `keys`, one array of
+    /// lanes per dimension, as many as `out` holds — but for those whose
+    /// bit is set in `unused` (bit `j` for dimension `first + j`), which
+    /// are left as they are where that saves computing a pair.
+    #[inline(always)]
+    pub fn fill<const N: usize>(&self, first: u32, keys: &[u64; N], out: &mut [[f64; N]], unused: u64) {
+        let len = out.len() as u32;
+        let used = |dim: u32| (first..first + len).contains(&dim) && unused >> (dim - first) & 1 == 0;
+        match self.kind {
+            SamplerKind::Independent => {
+                // SplitMix64 advances by a constant γ: number k (from 0) of a
+                // generator that starts at z is the next of one at z + k·γ.
+                for (j, o) in out.iter_mut().enumerate() {
+                    let skip = 0x9e37_79b9_7f4a_7c15u64.wrapping_mul(u64::from(first) + j as u64);
+                    for l in 0..N {
+                        o[l] = Rng(keys[l].wrapping_add(skip)).next_f64();
+                    }
+                }
+            }
+            SamplerKind::Sobol => {
+                let end = first + len;
+                for pair in first / 2..end.div_ceil(2) {
+                    if !used(2 * pair) && !used(2 * pair + 1) {
+                        continue;
+                    }
+                    let s = pair_seed(self.sobol_seed, pair);
+                    let (mut a, mut b) = ([0.0; N], [0.0; N]);
+                    for l in 0..N {
+                        let (x, y) = sobol_pair_bits(keys[l] as u32, s);
+                        a[l] = unit(x);
+                        b[l] = unit(y);
+                    }
+                    for (dim, v) in [(2 * pair, a), (2 * pair + 1, b)] {
+                        if (first..end).contains(&dim) {
+                            out[(dim - first) as usize] = v;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
