@@ -120,6 +120,8 @@ pub fn radiance(scene: &Scene, ray: &Ray, rays: &mut RayCount) -> Color {
 
 /// What a ray meets first, as the `phong` integrator sees it and the tools
 /// that take its picture apart (explain, components) see it too.
+// Returned and matched at once, never stored: no box for the large variant.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum FirstHit<'s> {
     /// The nearest surface: its shading frame and material.

@@ -135,6 +135,17 @@ impl ImageTexture {
     }
 }
 
+/// The most texels an image may have (8192 × 8192): a file that claims
+/// more is refused before its texels are allocated.
+pub const MAX_TEXELS: u64 = 1 << 26;
+
+fn check_size(w: u64, h: u64) -> Result<(), String> {
+    if w * h > MAX_TEXELS {
+        return Err(format!("the image is {w}×{h} texels; Luxel reads images of at most {MAX_TEXELS} texels (8192×8192)"));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -155,7 +166,7 @@ mod tests {
             bytes[at + 8..at + 12].copy_from_slice(&99_999i32.to_le_bytes());
             bytes[at + 12..at + 16].copy_from_slice(&99_999i32.to_le_bytes());
         }
-        let e = ImageTexture::decode_exr(&bytes, Wrap::Clamp).err().expect("refused");
+        let e = ImageTexture::decode_exr(&bytes, Wrap::Clamp).expect_err("refused");
         assert!(e.contains("100000×100000 texels"), "{e}");
     }
 
@@ -171,15 +182,4 @@ mod tests {
         let c = ImageTexture { wrap: Wrap::Clamp, ..t };
         assert_eq!(c.eval([-3.0, 0.75]), Color::new(1.0, 0.0, 0.0));
     }
-}
-
-/// The most texels an image may have (8192 × 8192): a file that claims
-/// more is refused before its texels are allocated.
-pub const MAX_TEXELS: u64 = 1 << 26;
-
-fn check_size(w: u64, h: u64) -> Result<(), String> {
-    if w * h > MAX_TEXELS {
-        return Err(format!("the image is {w}×{h} texels; Luxel reads images of at most {MAX_TEXELS} texels (8192×8192)"));
-    }
-    Ok(())
 }
