@@ -2,7 +2,7 @@
 //! threads, with progress and statistics.
 //!
 //! Each pixel is a pure function of the scene, its coordinates and the seed
-//! (its samples are placed by [`crate::sampling::cmj`] with a per-pixel
+//! (its samples are placed by [`crate::sampling::cmj()`] with a per-pixel
 //! pattern), so the image is bit-identical on any number of threads.
 
 use crate::color::Color;

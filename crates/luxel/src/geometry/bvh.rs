@@ -24,10 +24,10 @@ use crate::math::Ray;
 /// The most primitives in a leaf.
 pub const MAX_LEAF: usize = 4;
 const BINS: usize = 16;
-/// The deepest the binary tree may grow. Past [`MEDIAN_DEPTH`] a node is
+/// The deepest the binary tree may grow. Past depth 48 a node is
 /// split at its median, which halves it, so no tree is deeper than this
 /// whatever its primitives (`u32` ids, so at most 32 halvings), and a
-/// traversal stack of [`STACK`] entries can never overflow.
+/// traversal stack of 3 × `MAX_DEPTH` entries can never overflow.
 pub const MAX_DEPTH: usize = MEDIAN_DEPTH + 32;
 /// The depth from which the build stops looking for SAH splits.
 const MEDIAN_DEPTH: usize = 48;

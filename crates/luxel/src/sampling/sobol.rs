@@ -6,7 +6,7 @@ use super::ONE_MINUS_EPSILON;
 /// Point `index` of the Owen-scrambled Sobol (0, 2)-sequence of `seed`
 /// (Burley 2020): every prefix of a power-of-two length is stratified in
 /// every elementary interval of that area, so it suits sample counts not
-/// known in advance. The pairs of [`Sampler`] are this sequence.
+/// known in advance. The pairs of [`super::Sampler`] are this sequence.
 #[must_use]
 pub fn sobol_pair(index: u32, seed: u32) -> (f64, f64) {
     let (x, y) = sobol_pair_bits(index.reverse_bits(), seed);

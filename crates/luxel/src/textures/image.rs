@@ -48,7 +48,7 @@ impl ImageTexture {
     }
 
     /// Decodes OpenEXR bytes (the first RGBA layer, linear). An image
-    /// larger than [`MAX_TEXELS`] is refused before its pixels are allocated.
+    /// larger than [`MAX_TEXELS`](crate::textures::MAX_TEXELS) is refused before its pixels are allocated.
     ///
     /// # Errors
     /// What went wrong, as a sentence.
@@ -80,7 +80,7 @@ impl ImageTexture {
     }
 
     /// Decodes PNG, JPEG or Radiance HDR bytes (the `image` crate's own
-    /// limits bound the decoding; [`MAX_TEXELS`] the texels).
+    /// limits bound the decoding; [`MAX_TEXELS`](crate::textures::MAX_TEXELS) the texels).
     ///
     /// # Errors
     /// What went wrong, as a sentence.

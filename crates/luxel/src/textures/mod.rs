@@ -23,7 +23,7 @@ mod checker;
 mod image;
 
 pub use checker::{Checker, CheckerSpace};
-pub use image::{ImageTexture, Wrap};
+pub use image::{ImageTexture, Wrap, MAX_TEXELS};
 
 use crate::color::Color;
 use crate::math::Vec3;
