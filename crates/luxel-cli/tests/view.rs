@@ -116,4 +116,34 @@ fn the_viewer_shows_the_rasterised_scene_under_xvfb() {
         }
     }
     assert!(close as f64 >= 0.999 * total as f64, "only {close} of {total} window pixels show the scene");
+    // Idle, the viewer draws nothing and sleeps: well under a tenth of a core.
+    let cpu = |pid: u32| {
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+        let fields: Vec<&str> = stat.rsplit_once(')').unwrap().1.split_whitespace().collect();
+        fields[11].parse::<u64>().unwrap() + fields[12].parse::<u64>().unwrap()
+    };
+    let ticks = 100.0; // USER_HZ
+    let (before, at) = (cpu(viewer.0.id()), Instant::now());
+    std::thread::sleep(Duration::from_secs(2));
+    let share = (cpu(viewer.0.id()) - before) as f64 / ticks / at.elapsed().as_secs_f64();
+    assert!(share < 0.1, "the idle viewer used {:.0} % of a core", 100.0 * share);
+    // A short key tap is not lost: S switches to flat shading.
+    let tap = Command::new("xdotool").args(["search", "--name", "luxel view", "windowfocus", "--sync", "key", "--delay", "1", "s"]).env("DISPLAY", &display).status().unwrap();
+    assert!(tap.success());
+    let at = Instant::now();
+    loop {
+        let name = Command::new("xdotool").args(["search", "--name", "luxel view", "getwindowname"]).env("DISPLAY", &display).output().unwrap();
+        if String::from_utf8_lossy(&name.stdout).contains("flat shading") {
+            break;
+        }
+        assert!(at.elapsed() < Duration::from_secs(5), "the tap on S was lost: {}", String::from_utf8_lossy(&name.stdout));
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    // And Q quits.
+    let _ = Command::new("xdotool").args(["search", "--name", "luxel view", "windowfocus", "--sync", "key", "q"]).env("DISPLAY", &display).status();
+    let at = Instant::now();
+    while viewer.0.try_wait().unwrap().is_none() {
+        assert!(at.elapsed() < Duration::from_secs(5), "Q did not quit the viewer");
+        std::thread::sleep(Duration::from_millis(50));
+    }
 }
