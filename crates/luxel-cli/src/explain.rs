@@ -17,7 +17,38 @@ pub struct ExplainArgs {
     #[arg(long)]
     json: bool,
     #[command(flatten)]
-    overrides: Overrides,
+    overrides: ExplainOverrides,
+}
+
+/// The overrides that change what `explain` says: the image size (which
+/// ray a pixel is), the sample count and integrator (what its notes say the
+/// sum is), and the rasteriser's shading and shadows (the same).
+#[derive(Args)]
+struct ExplainOverrides {
+    /// Image width in pixels (overrides [render] width).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (overrides [render] height).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Samples per pixel the render would take (overrides [render] spp).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Integrator the render would use (overrides [render] integrator).
+    #[arg(long, value_enum)]
+    integrator: Option<crate::overrides::IntegratorArg>,
+    /// Rasteriser: where lighting is evaluated (overrides [render] shading).
+    #[arg(long, value_enum)]
+    shading: Option<crate::overrides::ShadingArg>,
+    /// Rasteriser: shadow maps ([render] shadow_maps = true).
+    #[arg(long)]
+    shadows: bool,
+}
+
+impl ExplainOverrides {
+    fn all(&self) -> Overrides {
+        Overrides { width: self.width, height: self.height, spp: self.spp, integrator: self.integrator, shading: self.shading, shadows: self.shadows, ..Overrides::default() }
+    }
 }
 
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
@@ -28,7 +59,9 @@ fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
 
 pub fn run(args: &ExplainArgs) -> Result<(), Failure> {
     let mut scene = load_scene(args.scene.as_deref())?;
-    args.overrides.apply(&mut scene)?;
+    let overrides = args.overrides.all();
+    overrides.check()?;
+    overrides.apply(&mut scene)?;
     let (x, y) = args.pixel;
     let (w, h) = (scene.render.width, scene.render.height);
     if x >= w || y >= h {

@@ -176,3 +176,15 @@ fn a_reader_that_goes_away_ends_the_output_quietly() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn explain_help_lists_only_what_explain_uses() {
+    let (code, help, _) = output(luxel().args(["explain", "--help"]));
+    assert_eq!(code, Some(0));
+    for used in ["--pixel", "--json", "--width", "--height", "--spp", "--integrator", "--shading", "--shadows"] {
+        assert!(help.contains(used), "{used} missing:\n{help}");
+    }
+    for unused in ["--threads", "--seed", "--exposure", "--tonemap", "--msaa", "--glsl-exact"] {
+        assert!(!help.contains(unused), "{unused} listed though explain ignores it:\n{help}");
+    }
+}
