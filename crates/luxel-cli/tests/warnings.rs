@@ -31,8 +31,11 @@ fn empty_scenes_and_models_without_faces_say_so() {
     std::fs::write(dir.join("zero.obj"), "").unwrap();
     for file in ["empty.toml", "points.obj", "zero.obj"] {
         let (code, _, err) = output(luxel().current_dir(&dir).args(["render", file, "--width", "8", "--height", "8", "-o", "e.png"]));
-        assert!(code == Some(0) || code == Some(2), "{file}: {code:?} {err}");
-        assert!(err.contains("no objects") || err.contains("no faces") || err.contains("no triangles") || err.contains("empty"), "{file}: {err}");
+        assert_eq!(code, Some(0), "{file}: {err}");
+        assert!(err.contains("the scene has no objects"), "{file}: {err}");
+        if file.ends_with(".obj") {
+            assert!(err.contains("the model has no faces") && !err.contains("default light rig"), "{file}: {err}");
+        }
     }
 }
 

@@ -50,9 +50,12 @@ pub fn scene_from_model(model: Model, file: &str) -> Scene {
             Err(m) => warnings.push(format!("{file}: {m}; the rest of the model is left out")),
         }
     }
+    if objects.is_empty() {
+        warnings.push(format!("{file}: the model has no faces (an empty file, or only points and lines, which Luxel does not draw): there is nothing to render"));
+    }
     let render = RenderSettings { width: 800, height: 600, spp: 4, background: Color::splat(0.05), ..RenderSettings::default() };
     let camera = camera.unwrap_or_else(|| framing_camera(&bounds, radius));
-    let lights = if lights.is_empty() {
+    let lights = if lights.is_empty() && !objects.is_empty() {
         warnings.push(format!("{file} brings no lights: using the default light rig (ambient 0.15, a key and a fill directional light from the camera's side)"));
         default_rig(&camera)
     } else {
