@@ -598,17 +598,20 @@ mod tests {
         assert!(shared > 100, "{shared} leaves of several cheap primitives");
     }
 
+    /// Where `ray` enters box `b` before `t_max`, in `f64` (the brute-force answer).
+    fn slab(b: &Aabb, ray: &Ray, t_max: f64) -> Option<f64> {
+        let (lo, hi) = b.corners();
+        let inv = ray.dir.recip();
+        let (t0, t1) = ((lo - ray.origin) * inv, (hi - ray.origin) * inv);
+        let (a, b) = (t0.min(t1).max_element().max(0.0), t0.max(t1).min_element().min(t_max));
+        (a <= b).then_some(a)
+    }
+
     #[test]
     fn queries_match_brute_force_on_boxes() {
         let prims = boxes(2000);
         let bvh = Bvh::build(prims.clone());
-        let hit = |id: u32, ray: &Ray, t_max: f64| {
-            let (lo, hi) = prims[id as usize].1.corners();
-            let inv = ray.dir.recip();
-            let (t0, t1) = ((lo - ray.origin) * inv, (hi - ray.origin) * inv);
-            let (a, b) = (t0.min(t1).max_element().max(0.0), t0.max(t1).min_element().min(t_max));
-            (a <= b).then_some(a)
-        };
+        let hit = |id: u32, ray: &Ray, t_max: f64| slab(&prims[id as usize].1, ray, t_max);
         for i in 0..500 {
             let f = f64::from(i);
             let origin = Vec3::new((f * 0.3).sin() * 15.0, (f * 0.7).cos() * 15.0, (f * 0.13).sin() * 15.0);
@@ -652,13 +655,7 @@ mod tests {
         let depth = bvh.depth();
         assert!(depth <= MAX_DEPTH, "4-wide depth {depth} > {MAX_DEPTH}");
         // Rays from far out toward each box's centre: the closest hit is that box or one in front.
-        let hit = |id: u32, ray: &Ray, t_max: f64| {
-            let (lo, hi) = prims[id as usize].1.corners();
-            let inv = ray.dir.recip();
-            let (t0, t1) = ((lo - ray.origin) * inv, (hi - ray.origin) * inv);
-            let (a, b) = (t0.min(t1).max_element().max(0.0), t0.max(t1).min_element().min(t_max));
-            (a <= b).then_some(a)
-        };
+        let hit = |id: u32, ray: &Ray, t_max: f64| slab(&prims[id as usize].1, ray, t_max);
         for (n, &(id, b)) in prims.iter().enumerate().step_by(37) {
             let c = Vec3::new(f64::from(b.min[0] + b.max[0]) / 2.0, f64::from(b.min[1] + b.max[1]) / 2.0, f64::from(b.min[2] + b.max[2]) / 2.0);
             // From a point as far off as the box is from the origin.
