@@ -62,7 +62,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
     for m in doc.materials() {
         let mut mat = material(&m, model.materials.len());
         if let Some(info) = m.pbr_metallic_roughness().base_color_texture() {
-            match texture(&info.texture(), &buffers, path) {
+            match texture(&doc, &info.texture(), &buffers, path) {
                 Ok(t) if info.tex_coord() == 0 => {
                     model.textures.push(t);
                     mat.diffuse_texture = Some(model.textures.len() as u32 - 1);
@@ -159,13 +159,19 @@ fn percent_decode(s: &str) -> String {
 }
 
 /// A glTF texture's image (from a buffer view, a data URI or a file) as an sRGB colour map.
-fn texture(t: &gltf::Texture<'_>, buffers: &[Vec<u8>], path: &Path) -> Result<crate::textures::Texture, String> {
+fn texture(doc: &gltf::Document, t: &gltf::Texture<'_>, buffers: &[Vec<u8>], path: &Path) -> Result<crate::textures::Texture, String> {
     use crate::textures::{ImageTexture, Texture, Wrap};
     use gltf::texture::WrappingMode;
     let wrap = if t.sampler().wrap_s() == WrappingMode::ClampToEdge { Wrap::Clamp } else { Wrap::Repeat };
+    // The gltf crate's `Image::source` panics on an image with neither a
+    // `uri` nor a `bufferView` (found by fuzzing): refuse it first.
+    let image = doc.as_json().images.get(t.source().index()).ok_or("its image does not exist")?;
+    if image.uri.is_none() && image.buffer_view.is_none() {
+        return Err("its image has neither a `uri` nor a `bufferView`".into());
+    }
     let bytes: Vec<u8> = match t.source().source() {
         gltf::image::Source::View { view, .. } => {
-            let data = &buffers[view.buffer().index()];
+            let data = buffers.get(view.buffer().index()).ok_or("its image's buffer view names a missing buffer")?;
             data.get(view.offset()..view.offset() + view.length()).ok_or("its image's buffer view reaches outside the buffer")?.to_vec()
         }
         gltf::image::Source::Uri { uri, .. } => {
@@ -418,4 +424,21 @@ fn camera(cam: &gltf::Camera<'_>, world: &Mat4) -> Option<Camera> {
         gltf::camera::Projection::Orthographic(o) => Projection::Orthographic { height: 2.0 * f64::from(o.ymag()).abs().max(1e-6) },
     };
     Camera::new(position, position + forward, up, projection)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_image_with_neither_uri_nor_buffer_view_is_refused_not_a_panic() {
+        // The shape of a crash the fuzzer found (fuzz/ gltf target): a
+        // material's base colour texture whose image has no source.
+        let json = r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[]}],
+            "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
+            "textures":[{"source":0}],"images":[{"mimeType":"image/png"}]}"#;
+        let model = parse(json.as_bytes(), Path::new("no-source.gltf")).expect("the model loads, without the texture");
+        assert!(model.warnings.iter().any(|w| w.contains("neither a `uri` nor a `bufferView`")), "{:?}", model.warnings);
+        assert!(model.textures.is_empty());
+    }
 }
