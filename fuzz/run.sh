@@ -1,16 +1,33 @@
 #!/usr/bin/env bash
-# Runs every fuzz target (or those named) for SECONDS each, seeded from
-# ../shared/testdata at run time (read in place, never copied into the
-# repository); new inputs go to fuzz/corpus/TARGET, crashes to
-# fuzz/artifacts/TARGET. Exits non-zero on the first crash.
-#   fuzz/run.sh 30                 # the smoke run .ci/run does
-#   fuzz/run.sh 3600 ply gltf      # a long run of two targets
+# Runs every fuzz target (or those named), seeded from ../shared/testdata at
+# run time (read in place, never copied into the repository). Exits
+# non-zero on the first crash, whose input is left in fuzz/artifacts/TARGET.
+#
+#   fuzz/run.sh --smoke            # what test-all.sh and CI run: a fixed number
+#                                  # of executions per target (about 30 s each here),
+#                                  # seed 1, a fresh corpus: the same run everywhere
+#   fuzz/run.sh 3600               # an hour a target, growing fuzz/corpus/TARGET
+#   fuzz/run.sh 3600 ply gltf      # an hour each of two targets
 set -euo pipefail
 cd "$(dirname "$0")"
-seconds="${1:-30}"
-shift || true
+smoke=false
+if [ "${1:-}" = "--smoke" ]; then
+  smoke=true
+  shift
+  seconds=0
+else
+  seconds="${1:-30}"
+  shift || true
+fi
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(scene_toml scene_json obj mtl ply gltf image exr)
+# Executions of a smoke run, about 30 s of each target on the 2-core machine.
+runs() {
+  case "$1" in
+    scene_toml) echo 40000 ;; scene_json) echo 120000 ;; obj) echo 14000 ;; mtl) echo 16000 ;;
+    ply) echo 600000 ;; gltf) echo 80000 ;; image) echo 3000 ;; exr) echo 4000 ;;
+  esac
+}
 shared="$(cd .. && pwd)/../shared"
 [ -d "$shared/testdata" ] || { echo "error: $shared/testdata is missing (the seeds come from there)" >&2; exit 1; }
 seeds() {
@@ -33,16 +50,28 @@ printf 'ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty floa
   printf '\x03\x00\x00\x00\x00\x01\x00\x00\x00\x02\x00\x00\x00'; } > "$ply_seeds/triangle-binary.ply"
 cargo +nightly fuzz build -O
 for target in "${targets[@]}"; do
-  mkdir -p "corpus/$target" "artifacts/$target"
-  # shellcheck disable=SC2046
+  mkdir -p "artifacts/$target"
+  if $smoke; then
+    corpus="$(mktemp -d)"
+    limit=(-runs="$(runs "$target")" -seed=1)
+    what="$(runs "$target") runs (seed 1)"
+  else
+    corpus="corpus/$target"
+    mkdir -p "$corpus"
+    limit=(-max_total_time="$seconds")
+    what="${seconds}s"
+  fi
   log="$(mktemp)"
-  if ! cargo +nightly fuzz run -O "$target" "corpus/$target" $(seeds "$target") -- \
-      -max_total_time="$seconds" -rss_limit_mb=2560 -timeout=20 -max_len=1048576 -print_final_stats=1 >"$log" 2>&1; then
-    tail -40 "$log" >&2
-    echo "fuzz: $target FAILED (artifacts in fuzz/artifacts/$target)" >&2
+  # shellcheck disable=SC2046
+  if ! cargo +nightly fuzz run -O "$target" "$corpus" $(seeds "$target") -- \
+      "${limit[@]}" -rss_limit_mb=2560 -timeout=20 -max_len=1048576 -print_final_stats=1 >"$log" 2>&1; then
+    grep -E "panicked|ERROR|SUMMARY|Failing input|crash-|oom-|timeout-" "$log" | head -20 >&2 || true
+    tail -15 "$log" >&2
+    echo "fuzz: $target FAILED (the input is in fuzz/artifacts/$target)" >&2
     exit 1
   fi
   stats="$(grep -E 'stat::number_of_executed_units|cov: ' "$log" | tail -2 | tr '\n' ' ')"
-  echo "fuzz: $target ok for ${seconds}s: $stats"
+  echo "fuzz: $target ok, $what: $stats"
   rm -f "$log"
+  $smoke && rm -rf "$corpus"
 done

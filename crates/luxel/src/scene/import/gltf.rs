@@ -56,6 +56,7 @@ pub fn load(path: &Path) -> Result<Model, ImportError> {
 pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
     let fail = |m: String| ImportError::new(path, m);
     check_glb_header(bytes).map_err(&fail)?;
+    check_position_accessors(bytes).map_err(&fail)?;
     let doc = gltf::Gltf::from_slice(bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let buffers = load_buffers(&doc, path)?;
     let mut model = Model::default();
@@ -137,6 +138,32 @@ fn load_buffers(doc: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, ImportErr
         out.push(data);
     }
     Ok(out)
+}
+
+/// Refuses a mesh primitive whose POSITION accessor does not exist: the
+/// `gltf` crate's own validation indexes it before checking it, and panics
+/// (found by fuzzing). Bytes that do not parse are left to that validation.
+fn check_position_accessors(bytes: &[u8]) -> Result<(), String> {
+    use gltf::json::validation::Checked;
+    let json: std::borrow::Cow<'_, [u8]> = if bytes.starts_with(b"glTF") {
+        match gltf::binary::Glb::from_slice(bytes) {
+            Ok(glb) => glb.json,
+            Err(_) => return Ok(()),
+        }
+    } else {
+        bytes.into()
+    };
+    let Ok(root) = gltf::json::deserialize::from_slice::<gltf::json::Root>(&json) else { return Ok(()) };
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if let Some(a) = primitive.attributes.get(&Checked::Valid(gltf::Semantic::Positions)) {
+                if a.value() >= root.accessors.len() {
+                    return Err(format!("not a valid glTF file: mesh {m}, primitive {p}: its POSITION accessor {} does not exist (the file has {})", a.value(), root.accessors.len()));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `%20`-style escapes in a relative URI.
@@ -440,5 +467,13 @@ mod tests {
         let model = parse(json.as_bytes(), Path::new("no-source.gltf")).expect("the model loads, without the texture");
         assert!(model.warnings.iter().any(|w| w.contains("neither a `uri` nor a `bufferView`")), "{:?}", model.warnings);
         assert!(model.textures.is_empty());
+    }
+
+    #[test]
+    fn a_position_accessor_past_the_end_is_refused_not_a_panic() {
+        // Another crash the fuzzer found: the gltf crate's validation panicked.
+        let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":1}}]}],"accessors":[]}"#;
+        let e = parse(json.as_bytes(), Path::new("past.gltf")).err().expect("refused");
+        assert!(e.to_string().contains("POSITION accessor 1 does not exist"), "{e}");
     }
 }
