@@ -473,7 +473,7 @@ mod tests {
     fn a_position_accessor_past_the_end_is_refused_not_a_panic() {
         // Another crash the fuzzer found: the gltf crate's validation panicked.
         let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":1}}]}],"accessors":[]}"#;
-        let e = parse(json.as_bytes(), Path::new("past.gltf")).err().expect("refused");
+        let Err(e) = parse(json.as_bytes(), Path::new("past.gltf")) else { panic!("a missing POSITION accessor was accepted") };
         assert!(e.to_string().contains("POSITION accessor 1 does not exist"), "{e}");
     }
 }
