@@ -21,11 +21,16 @@ else
 fi
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(scene_toml scene_json obj mtl ply gltf image exr)
+# The longest input of a smoke run: images are cut to 64 KiB, so that a
+# fixed number of runs takes a fixed, short time.
+smoke_len() {
+  case "$1" in image|exr) echo 65536 ;; *) echo 1048576 ;; esac
+}
 # Executions of a smoke run, about 30 s of each target on the 2-core machine.
 runs() {
   case "$1" in
     scene_toml) echo 40000 ;; scene_json) echo 120000 ;; obj) echo 14000 ;; mtl) echo 16000 ;;
-    ply) echo 600000 ;; gltf) echo 80000 ;; image) echo 3000 ;; exr) echo 4000 ;;
+    ply) echo 600000 ;; gltf) echo 80000 ;; image) echo 1500 ;; exr) echo 3000 ;;
   esac
 }
 shared="$(cd .. && pwd)/../shared"
@@ -53,18 +58,18 @@ for target in "${targets[@]}"; do
   mkdir -p "artifacts/$target"
   if $smoke; then
     corpus="$(mktemp -d)"
-    limit=(-runs="$(runs "$target")" -seed=1)
+    limit=(-runs="$(runs "$target")" -seed=1 -max_len="$(smoke_len "$target")")
     what="$(runs "$target") runs (seed 1)"
   else
     corpus="corpus/$target"
     mkdir -p "$corpus"
-    limit=(-max_total_time="$seconds")
+    limit=(-max_total_time="$seconds" -max_len=1048576)
     what="${seconds}s"
   fi
   log="$(mktemp)"
   # shellcheck disable=SC2046
   if ! cargo +nightly fuzz run -O "$target" "$corpus" $(seeds "$target") -- \
-      "${limit[@]}" -rss_limit_mb=2560 -timeout=20 -max_len=1048576 -print_final_stats=1 >"$log" 2>&1; then
+      "${limit[@]}" -rss_limit_mb=2560 -timeout=20 -print_final_stats=1 >"$log" 2>&1; then
     grep -E "panicked|ERROR|SUMMARY|Failing input|crash-|oom-|timeout-" "$log" | head -20 >&2 || true
     tail -15 "$log" >&2
     echo "fuzz: $target FAILED (the input is in fuzz/artifacts/$target)" >&2

@@ -85,8 +85,19 @@ impl ImageTexture {
     /// # Errors
     /// What went wrong, as a sentence.
     pub fn decode(bytes: &[u8], srgb: bool, wrap: Wrap) -> Result<Self, String> {
-        let img = image::load_from_memory(bytes).map_err(|e| format!("cannot decode the image: {e}"))?;
-        check_size(u64::from(img.width()), u64::from(img.height()))?;
+        let fail = |e: image::ImageError| format!("cannot decode the image: {e}");
+        let reader = || image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format().map_err(|e| format!("cannot decode the image: {e}"));
+        // The size from the header first: nothing is decoded for an image too large.
+        let (w, h) = reader()?.into_dimensions().map_err(fail)?;
+        check_size(u64::from(w), u64::from(h))?;
+        let mut reader = reader()?;
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(w);
+        limits.max_image_height = Some(h);
+        // At most 16 bytes a texel (four 32-bit channels) while decoding.
+        limits.max_alloc = Some(MAX_TEXELS * 16);
+        reader.limits(limits);
+        let img = reader.decode().map_err(fail)?;
         let rgb = img.to_rgb32f();
         let (w, h) = rgb.dimensions();
         let texels = rgb
