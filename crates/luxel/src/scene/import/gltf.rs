@@ -190,11 +190,15 @@ fn texture(doc: &gltf::Document, t: &gltf::Texture<'_>, buffers: &[Vec<u8>], pat
     use crate::textures::{ImageTexture, Texture, Wrap};
     use gltf::texture::WrappingMode;
     let wrap = if t.sampler().wrap_s() == WrappingMode::ClampToEdge { Wrap::Clamp } else { Wrap::Repeat };
-    // The gltf crate's `Image::source` panics on an image with neither a
-    // `uri` nor a `bufferView` (found by fuzzing): refuse it first.
-    let image = doc.as_json().images.get(t.source().index()).ok_or("its image does not exist")?;
-    if image.uri.is_none() && image.buffer_view.is_none() {
-        return Err("its image has neither a `uri` nor a `bufferView`".into());
+    // The gltf crate's `Image::source` unwraps what it does not check
+    // (found by fuzzing): refuse those images first.
+    let json = doc.as_json();
+    let image = json.images.get(t.source().index()).ok_or("its image does not exist")?;
+    match &image.buffer_view {
+        Some(view) if view.value() >= json.buffer_views.len() => return Err(format!("its image's bufferView {} does not exist", view.value())),
+        Some(_) if image.mime_type.is_none() => return Err("its image is in a bufferView but has no `mimeType`".into()),
+        None if image.uri.is_none() => return Err("its image has neither a `uri` nor a `bufferView`".into()),
+        _ => {}
     }
     let bytes: Vec<u8> = match t.source().source() {
         gltf::image::Source::View { view, .. } => {
@@ -467,6 +471,24 @@ mod tests {
         let model = parse(json.as_bytes(), Path::new("no-source.gltf")).expect("the model loads, without the texture");
         assert!(model.warnings.iter().any(|w| w.contains("neither a `uri` nor a `bufferView`")), "{:?}", model.warnings);
         assert!(model.textures.is_empty());
+    }
+
+    #[test]
+    fn images_the_gltf_crate_would_unwrap_are_refused_not_a_panic() {
+        // Two more shapes of fuzzer crashes: a bufferView past the end, and
+        // a bufferView image without a mimeType.
+        for (image, says) in [(r#"{"bufferView":7,"mimeType":"image/png"}"#, "bufferView 7 does not exist"), (r#"{"bufferView":0}"#, "no `mimeType`")] {
+            let json = format!(
+                r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[]}}],"buffers":[{{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAAAA=="}}],
+                "bufferViews":[{{"buffer":0,"byteLength":4}}],"materials":[{{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":0}}}}}}],
+                "textures":[{{"source":0}}],"images":[{image}]}}"#
+            );
+            // Refused by the glTF validation (a view past the end) or by Luxel, never a panic.
+            match parse(json.as_bytes(), Path::new("views.gltf")) {
+                Ok(model) => assert!(model.warnings.iter().any(|w| w.contains(says)), "{says}: {:?}", model.warnings),
+                Err(e) => assert!(e.to_string().contains("bufferView"), "{e}"),
+            }
+        }
     }
 
     #[test]
