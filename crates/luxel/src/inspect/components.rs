@@ -366,3 +366,24 @@ fn file_safe(name: &str, fallback: &str) -> String {
     let s = s.trim_matches('_');
     if s.is_empty() { fallback.to_string() } else { s.to_string() }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_names_are_safe_and_readable() {
+        assert_eq!(file_safe("point #1", "point"), "point_1");
+        assert_eq!(file_safe("  key light!! ", "spot"), "key_light");
+        assert_eq!(file_safe("#", "point"), "point");
+        assert_eq!(file_safe("fill-2", "x"), "fill-2");
+    }
+
+    #[test]
+    fn the_depth_preview_spans_black_to_white() {
+        let mut f = Film::new(2, 1).unwrap();
+        f.pixels_mut().copy_from_slice(&[[2.0; 3], [8.0; 3]]);
+        let n = normalised(&f);
+        assert_eq!(n.pixels(), &[[0.25; 3], [1.0; 3]]);
+    }
+}
