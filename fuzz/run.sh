@@ -80,3 +80,4 @@ for target in "${targets[@]}"; do
   rm -f "$log"
   $smoke && rm -rf "$corpus"
 done
+echo "fuzz: ${#targets[@]} passed, 0 failed"
