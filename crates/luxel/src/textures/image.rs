@@ -67,6 +67,9 @@ impl ImageTexture {
             )
             .first_valid_layer()
             .all_attributes()
+            // On the caller's thread: no decoder jobs left running on a pool
+            // of the exr crate's own (LeakSanitizer saw one at a fuzz run's end).
+            .non_parallel()
             .from_buffered(std::io::Cursor::new(bytes))
             .map_err(|e| format!("cannot read the EXR image: {e}"))?;
         let size = img.layer_data.size;
