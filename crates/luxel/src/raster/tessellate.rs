@@ -170,12 +170,25 @@ pub fn tessellate(scene: &Scene, stacks: u32, fine_planes: bool) -> SceneTriangl
                     (place(xf, q), n, [rel.dot(ua), rel.dot(ub)])
                 };
                 let nodes = if fine_planes { plane_nodes(distance, r) } else { vec![-1.0, 1.0] };
-                for j in 0..nodes.len() - 1 {
-                    for i in 0..nodes.len() - 1 {
-                        let (a0, a1, b0, b1) = (nodes[i], nodes[i + 1], nodes[j], nodes[j + 1]);
-                        let (c00, c10, c11, c01) = (corner(a0, b0), corner(a1, b0), corner(a1, b1), corner(a0, b1));
-                        out.push_triangle([c00, c10, c11], id, false, plane_uv);
-                        out.push_triangle([c00, c11, c01], id, false, plane_uv);
+                // One vertex per grid node, shared by the cells around it
+                // (Gouraud shading lights each once).
+                let base = out.positions.len() as u32;
+                for &b in &nodes {
+                    for &a in &nodes {
+                        let (p, n, uv) = corner(a, b);
+                        out.positions.push(p);
+                        out.normals.push(n);
+                        out.uvs.push(uv);
+                    }
+                }
+                let k = nodes.len() as u32;
+                let at = |i: u32, j: u32| base + j * k + i;
+                for j in 0..k - 1 {
+                    for i in 0..k - 1 {
+                        out.triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                        out.finish_face(id, false, plane_uv);
+                        out.triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+                        out.finish_face(id, false, plane_uv);
                     }
                 }
             }
