@@ -26,7 +26,9 @@ use crate::film::{write_image, Film, OutputError, OutputOptions};
 use crate::integrators::path::{self, Source, Tally};
 use crate::integrators::phong::{ambient_term, first_hit, shade, FirstHit, ShadingPoint, Shadows};
 use crate::integrators::{whitted, RayCount};
+use crate::geometry::Hit;
 use crate::lights::LightKind;
+use crate::math::Ray;
 use crate::render::{for_each_row, sample_position, RenderError, RenderOptions, RenderStats};
 use crate::sampling::Sampler;
 use crate::scene::{IntegratorKind, Scene};
@@ -60,8 +62,6 @@ pub struct Component {
 /// The component images of one render.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Components {
-    /// The integrator whose parts these are.
-    pub integrator: IntegratorKind,
     /// The picture the parts add up to (the `phong` picture for `raster`).
     pub picture: Film,
     /// The parts, then `normal`, `depth` and `albedo`.
@@ -97,13 +97,12 @@ impl Components {
     pub fn write(&self, dir: &Path, extension: &str, options: &OutputOptions) -> Result<Vec<PathBuf>, OutputError> {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::Io(dir.into(), e.to_string()))?;
         let mut paths = Vec::new();
-        let picture = Component { name: "picture".into(), sums: NEITHER, film: self.picture.clone() };
-        for c in std::iter::once(&picture).chain(&self.images) {
-            let path = dir.join(format!("{}.{extension}", c.name));
-            if c.name == "depth" && extension == "png" {
-                write_image(&normalised(&c.film), &path, &OutputOptions { exposure: 0.0, tonemap: crate::film::Tonemap::Clamp, ..*options })?;
+        for (name, film) in std::iter::once(("picture", &self.picture)).chain(self.images.iter().map(|c| (c.name.as_str(), &c.film))) {
+            let path = dir.join(format!("{name}.{extension}"));
+            if name == "depth" && extension == "png" {
+                write_image(&normalised(film), &path, &OutputOptions { exposure: 0.0, tonemap: crate::film::Tonemap::Clamp, ..*options })?;
             } else {
-                write_image(&c.film, &path, options)?;
+                write_image(film, &path, options)?;
             }
             paths.push(path);
         }
@@ -125,77 +124,77 @@ fn normalised(film: &Film) -> Film {
     out
 }
 
-/// The images an integrator gives, in order: `(name, sums)`.
-fn layout(scene: &Scene) -> Vec<(String, Sums)> {
-    let mut out: Vec<(String, Sums)> = Vec::new();
-    let mut push = |name: String, sums: Sums| out.push((name, sums));
-    if scene.render.integrator == IntegratorKind::Path {
-        for name in ["emission", "background", "direct-diffuse", "direct-specular", "indirect-diffuse", "indirect-specular"] {
-            push(name.into(), TERM);
-        }
-        for (i, light) in scene.lights.iter().enumerate() {
-            if !matches!(light.kind, LightKind::Ambient(_)) {
-                push(format!("light-{i}-{}", file_safe(&light.name, light.kind_name())), SOURCE);
-            }
-        }
-        for (i, o) in scene.objects.iter().enumerate() {
-            if scene.materials[o.material].emission != Color::ZERO {
-                push(emitter_name(scene, i), SOURCE);
-            }
-        }
-        push("environment".into(), SOURCE);
+// The term images come first in every record, in this order (`layout`).
+const EMISSION: usize = 0;
+// The local model's (`phong`, `raster`, `whitted`).
+const AMBIENT: usize = 1;
+const BACKGROUND: usize = 2;
+const DIFFUSE: usize = 3;
+const SPECULAR: usize = 4;
+const TRANSPORTED: usize = 5;
+// The path tracer's: what escapes seen directly, then diffuse and specular
+// of direct light and of indirect light.
+const SEEN_BACKGROUND: usize = 1;
+const DIRECT: usize = 2;
+const INDIRECT: usize = 4;
+
+/// The images an integrator gives, in order, and where each part of a
+/// sample goes in a pixel's record of colours.
+fn layout(scene: &Scene) -> (Vec<(String, Sums)>, Slots) {
+    let mut names: Vec<(String, Sums)> = Vec::new();
+    let mut push = |name: String, sums: Sums| {
+        names.push((name, sums));
+        names.len() - 1
+    };
+    let path = scene.render.integrator == IntegratorKind::Path;
+    let terms: &[(&str, Sums)] = if path {
+        &[("emission", TERM), ("background", TERM), ("direct-diffuse", TERM), ("direct-specular", TERM), ("indirect-diffuse", TERM), ("indirect-specular", TERM)]
+    } else if scene.render.integrator == IntegratorKind::Whitted {
+        &[("emission", BOTH), ("ambient", BOTH), ("background", BOTH), ("diffuse", TERM), ("specular", TERM), ("reflection-refraction", BOTH)]
     } else {
-        for name in ["emission", "ambient", "background"] {
-            push(name.into(), BOTH);
-        }
-        push("diffuse".into(), TERM);
-        push("specular".into(), TERM);
-        if scene.render.integrator == IntegratorKind::Whitted {
-            push("reflection-refraction".into(), BOTH);
-        }
-        for (i, light) in scene.lights.iter().enumerate() {
-            if !matches!(light.kind, LightKind::Ambient(_)) {
-                push(format!("light-{i}-{}", file_safe(&light.name, light.kind_name())), SOURCE);
-            }
-        }
+        &[("emission", BOTH), ("ambient", BOTH), ("background", BOTH), ("diffuse", TERM), ("specular", TERM)]
+    };
+    for &(name, sums) in terms {
+        push(name.into(), sums);
     }
-    out.push(("normal".into(), NEITHER));
-    out.push(("depth".into(), NEITHER));
-    out.push(("albedo".into(), NEITHER));
-    out
+    // Ambient lights have no image of their own: their share is `ambient`
+    // (for `path`, the environment's).
+    let light = scene
+        .lights
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (!matches!(l.kind, LightKind::Ambient(_))).then(|| push(format!("light-{i}-{}", file_safe(&l.name, l.kind_name())), SOURCE)))
+        .collect();
+    let (emitter, environment) = if path {
+        let emitter = scene
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (scene.materials[o.material].emission != Color::ZERO).then(|| push(format!("emitter-{i}-{}", file_safe(&o.name, "object")), SOURCE)))
+            .collect();
+        (emitter, Some(push("environment".into(), SOURCE)))
+    } else {
+        (Vec::new(), None)
+    };
+    let (normal, depth, albedo) = (push("normal".into(), NEITHER), push("depth".into(), NEITHER), push("albedo".into(), NEITHER));
+    let slots = Slots { light, emitter, environment, normal, depth, albedo, picture: names.len() };
+    (names, slots)
 }
 
-/// Where each part of one sample goes in a pixel's record of colours.
+/// Where each part of one sample goes in a pixel's record of colours,
+/// beside the term images at the indices above.
 struct Slots {
-    /// `[emission, ambient, background, diffuse, specular, reflection-refraction]`
-    /// for the local model; `[emission, background, direct-diffuse,
-    /// direct-specular, indirect-diffuse, indirect-specular]` for `path`.
-    terms: usize,
     /// Each light's slot, by index in `Scene::lights` (ambient lights: none).
     light: Vec<Option<usize>>,
-    /// Each object's emitter slot (`path`).
+    /// Each emitting object's slot, by index in `Scene::objects` (`path`).
     emitter: Vec<Option<usize>>,
     /// The uniform environment's slot (`path`).
-    environment: usize,
+    environment: Option<usize>,
     normal: usize,
     depth: usize,
     albedo: usize,
-    /// The picture's slot (last).
+    /// The picture's slot (last; not one of `Components::images`).
     picture: usize,
-}
-
-impl Slots {
-    fn new(scene: &Scene, names: &[(String, Sums)]) -> Self {
-        let at = |name: &str| names.iter().position(|(n, _)| n == name).unwrap_or(usize::MAX);
-        let light = scene
-            .lights
-            .iter()
-            .enumerate()
-            .map(|(i, l)| names.iter().position(|(n, _)| *n == format!("light-{i}-{}", file_safe(&l.name, l.kind_name()))))
-            .collect();
-        let emitter = (0..scene.objects.len()).map(|i| names.iter().position(|(n, _)| *n == emitter_name(scene, i))).collect();
-        Self { terms: 0, light, emitter, environment: at("environment"), normal: at("normal"), depth: at("depth"), albedo: at("albedo"), picture: names.len() }
-    }
 }
 
 /// Renders the scene's component images and its picture, in one pass.
@@ -204,8 +203,7 @@ impl Slots {
 /// [`RenderError`] when memory or threads cannot be had.
 pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Components, RenderStats), RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
-    let names = layout(scene);
-    let slots = Slots::new(scene, &names);
+    let (names, slots) = layout(scene);
     let per_pixel = names.len() + 1;
     let per_row = w as usize * per_pixel;
     let total = per_row * h as usize;
@@ -249,7 +247,7 @@ pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(
     }
     let picture = films.pop().expect("the picture's slot");
     let images = names.into_iter().zip(films).map(|((name, sums), film)| Component { name, sums, film }).collect();
-    Ok((Components { integrator: scene.render.integrator, picture, images }, stats))
+    Ok((Components { picture, images }, stats))
 }
 
 /// Adds one camera sample's parts to `acc` (slots as [`Slots`] says).
@@ -257,27 +255,20 @@ fn accumulate(scene: &Scene, (x, y, s): (u32, u32, u32), (fx, fy): (f64, f64), s
     let ray = scene.camera.ray(fx, fy, scene.render.width, scene.render.height);
     if scene.render.integrator == IntegratorKind::Path {
         let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-        let mut tally = PathParts { slots, acc };
-        path::trace(scene, &ray, rays, &mut sampler, &mut tally);
-        // The first surface's normal, depth and albedo.
-        if let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) {
-            let material = &scene.materials[scene.objects[hit.object].material];
-            let point = ShadingPoint::new(hit, &ray, material, scene);
-            surface(scene, &point, material.colors_at(&scene.textures, hit.uv, hit.point).kd, slots, acc);
-        }
+        path::trace(scene, &ray, rays, &mut sampler, &mut PathParts { scene, ray: &ray, slots, acc });
         return;
     }
     let (point, material) = match first_hit(scene, &ray, &mut RayCount::default()) {
         FirstHit::Surface(point, material) => (point, material),
         FirstHit::Escaped(c) => {
             rays.camera_and_bounce += 1;
-            acc[slots.terms + 2] += c;
+            acc[BACKGROUND] += c;
             acc[slots.picture] += c;
             return;
         }
     };
-    let shadows = if scene.render.integrator == IntegratorKind::Whitted && scene.render.transmissive_shadows { Shadows::Transmissive } else { Shadows::Opaque };
     let whitted = scene.render.integrator == IntegratorKind::Whitted;
+    let shadows = if whitted && scene.render.transmissive_shadows { Shadows::Transmissive } else { Shadows::Opaque };
     let (mut diffuse, mut specular) = (Color::ZERO, Color::ZERO);
     let mut local_rays = RayCount::default();
     let local = shade(scene, &point, material, shadows, &mut local_rays, |term| {
@@ -295,13 +286,12 @@ fn accumulate(scene: &Scene, (x, y, s): (u32, u32, u32), (fx, fy): (f64, f64), s
         rays.add(local_rays);
         local
     };
-    let t = slots.terms;
-    acc[t] += material.emission;
-    acc[t + 1] += ambient_term(scene, point.colors.ka);
-    acc[t + 3] += diffuse;
-    acc[t + 4] += specular;
+    acc[EMISSION] += material.emission;
+    acc[AMBIENT] += ambient_term(scene, point.colors.ka);
+    acc[DIFFUSE] += diffuse;
+    acc[SPECULAR] += specular;
     if whitted {
-        acc[t + 5] += picture - local;
+        acc[TRANSPORTED] += picture - local;
     }
     acc[slots.picture] += picture;
     surface(scene, &point, point.colors.kd, slots, acc);
@@ -314,22 +304,23 @@ fn surface(scene: &Scene, point: &ShadingPoint, kd: Color, slots: &Slots, acc: &
     acc[slots.albedo] += kd;
 }
 
-/// The path integrator's shares, by term and by source.
+/// The path integrator's shares, by term and by source, and its first surface.
 struct PathParts<'a> {
+    scene: &'a Scene,
+    ray: &'a Ray,
     slots: &'a Slots,
     acc: &'a mut [Color],
 }
 
 impl Tally for PathParts<'_> {
     fn add(&mut self, c: Color, source: Source, bounce: u32, diffuse: Color) {
-        let t = self.slots.terms;
         match bounce {
             0 => match source {
-                Source::Emitter(_) => self.acc[t] += c,
-                Source::Light(_) | Source::Environment => self.acc[t + 1] += c,
+                Source::Emitter(_) => self.acc[EMISSION] += c,
+                Source::Light(_) | Source::Environment => self.acc[SEEN_BACKGROUND] += c,
             },
             _ => {
-                let k = if bounce == 1 { t + 2 } else { t + 4 };
+                let k = if bounce == 1 { DIRECT } else { INDIRECT };
                 self.acc[k] += c * diffuse;
                 self.acc[k + 1] += c * (Color::ONE - diffuse);
             }
@@ -337,7 +328,7 @@ impl Tally for PathParts<'_> {
         let slot = match source {
             Source::Light(i) => self.slots.light[i],
             Source::Emitter(o) => self.slots.emitter[o],
-            Source::Environment => Some(self.slots.environment),
+            Source::Environment => self.slots.environment,
         };
         // Every source has its slot: the layout lists each light and emitting object.
         if let Some(s) = slot {
@@ -345,11 +336,13 @@ impl Tally for PathParts<'_> {
         }
         self.acc[self.slots.picture] += c;
     }
-}
 
-/// The file stem of object `i`'s emission.
-fn emitter_name(scene: &Scene, i: usize) -> String {
-    format!("emitter-{i}-{}", file_safe(&scene.objects[i].name, "object"))
+    fn first_surface(&mut self, hit: &Hit) {
+        let scene = self.scene;
+        let material = &scene.materials[scene.objects[hit.object].material];
+        let point = ShadingPoint::new(*hit, self.ray, material, scene);
+        surface(scene, &point, material.colors_at(&scene.textures, hit.uv, hit.point).kd, self.slots, self.acc);
+    }
 }
 
 /// A light or object name made safe for a file name: ASCII letters, digits

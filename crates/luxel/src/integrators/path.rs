@@ -65,6 +65,9 @@ pub trait Tally {
     /// share of it that the first surface's Lambert lobe reflected (the rest
     /// its glossy and delta lobes; 0 at bounce 0).
     fn add(&mut self, c: Color, source: Source, bounce: u32, diffuse: Color);
+
+    /// The surface the camera ray meets first (called only where `PARTS`).
+    fn first_surface(&mut self, _hit: &Hit) {}
 }
 
 impl Tally for Color {
@@ -109,6 +112,9 @@ pub fn trace<T: Tally>(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng
             }
             break;
         };
+        if T::PARTS && depth == 1 {
+            tally.first_surface(&hit);
+        }
         let material = &scene.materials[scene.objects[hit.object].material];
         let wo = -ray.dir.normalize();
         // Light the surface gives off toward the path.
