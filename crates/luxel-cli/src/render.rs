@@ -3,7 +3,7 @@
 use crate::overrides::Overrides;
 use crate::{load_scene, progress_bar, Failure};
 use clap::{Args, ValueEnum};
-use luxel::film::{write_image, ExrPrecision, ImageFormat, OutputOptions};
+use luxel::film::{write_image, ExrPrecision, Film, ImageFormat, OutputOptions};
 use luxel::inspect::components::render_components;
 use luxel::render::{render, RenderOptions, RenderStats};
 use luxel::scene::Scene;
@@ -73,10 +73,10 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     // an output that cannot be written.
     check_output_path(&args.output)?;
     if let Some(dir) = &args.components {
-        check_components_folder(dir)?;
         if args.time.is_some() {
             return Err(Failure::Input("error: --components takes the scene's sample count (--spp); it cannot be combined with --time".into()));
         }
+        check_components_folder(dir)?;
     }
     args.overrides.check()?;
     let mut scene = load_scene(args.scene.as_deref())?;
@@ -101,40 +101,40 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     if let Some(budget) = args.time {
         let p = luxel::render::render_for(&scene, &options, budget).map_err(|e| Failure::Run(e.to_string()))?;
         bar.finish_and_clear();
-        crate::advice::exposure(&p.film, &args.output, scene.render.exposure);
-        write_image(&p.film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
         scene.render.spp = p.spp;
-        report(&scene, &p.stats, &args.output.display().to_string());
+        write_picture(&scene, &p.film, &p.stats, &args.output, &output)?;
         errln!("reached {} spp in {:.2} s; estimated remaining noise {:.2} % (mean per-pixel standard error / mean luminance)", p.spp, p.stats.seconds, 100.0 * p.noise);
         return Ok(());
     }
     let Some(dir) = &args.components else {
         let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
         bar.finish_and_clear();
-        crate::advice::exposure(&film, &args.output, scene.render.exposure);
-        write_image(&film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
-        report(&scene, &stats, &args.output.display().to_string());
-        return Ok(());
+        return write_picture(&scene, &film, &stats, &args.output, &output);
     };
     // One pass gives the picture and its parts.
     let (components, stats) = render_components(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
     bar.finish_and_clear();
-    let raster = scene.render.integrator == luxel::scene::IntegratorKind::Raster;
-    let film = if raster {
+    if scene.render.integrator == luxel::scene::IntegratorKind::Raster {
         errln!("note: --components with the raster integrator: the parts are the phong integrator's, ray traced at the same samples; they add up to {}/picture, not to the rasterised {}", dir.display(), args.output.display());
-        render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?.0
+        let rasterised = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?.0;
+        write_picture(&scene, &rasterised, &stats, &args.output, &output)?;
     } else {
-        components.picture.clone()
-    };
-    crate::advice::exposure(&film, &args.output, scene.render.exposure);
-    write_image(&film, &args.output, &output).map_err(|e| Failure::Run(e.to_string()))?;
-    report(&scene, &stats, &args.output.display().to_string());
+        write_picture(&scene, &components.picture, &stats, &args.output, &output)?;
+    }
     let ext = match args.components_format {
         ComponentsFormat::Exr => "exr",
         ComponentsFormat::Png => "png",
     };
     let paths = components.write(dir, ext, &output).map_err(|e| Failure::Run(e.to_string()))?;
     errln!("{} component images in {} (the {} integrator's parts; each set — by term, by source — adds up to picture.{ext})", paths.len(), dir.display(), scene.render.integrator.name());
+    Ok(())
+}
+
+/// Warns of an almost black or white PNG, writes the picture and reports the render.
+fn write_picture(scene: &Scene, film: &Film, stats: &RenderStats, path: &Path, output: &OutputOptions) -> Result<(), Failure> {
+    crate::advice::exposure(film, path, scene.render.exposure);
+    write_image(film, path, output).map_err(|e| Failure::Run(e.to_string()))?;
+    report(scene, stats, &path.display().to_string());
     Ok(())
 }
 
@@ -146,13 +146,20 @@ fn check_components_folder(dir: &Path) -> Result<(), Failure> {
     let existed = dir.exists();
     let fail = |e: std::io::Error| Failure::Input(format!("error: --components {}: cannot write there ({e})", dir.display()));
     std::fs::create_dir_all(dir).map_err(fail)?;
-    let probe = dir.join(format!(".luxel-write-check-{}", std::process::id()));
-    let written = std::fs::write(&probe, b"").map_err(fail);
-    let _ = std::fs::remove_file(&probe);
+    let written = writable(dir).map_err(fail);
     if written.is_err() && !existed {
         let _ = std::fs::remove_dir(dir);
     }
     written
+}
+
+/// Whether files can be made in `dir`: a probe file made and removed at
+/// once (outputs themselves are written only once the render succeeded).
+fn writable(dir: &Path) -> std::io::Result<()> {
+    let probe = dir.join(format!(".luxel-write-check-{}", std::process::id()));
+    std::fs::write(&probe, b"")?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// The last line: resolution, samples, seconds, rays per second.
@@ -198,16 +205,7 @@ pub fn check_folder(path: &Path) -> Result<(), Failure> {
     if path.is_dir() {
         return Err(Failure::Input(format!("error: {}: is a folder; give a file name", path.display())));
     }
-    // Writable: a probe file made and removed at once (the output itself is
-    // written only once the render has succeeded).
-    let probe = dir.join(format!(".luxel-write-check-{}", std::process::id()));
-    match std::fs::write(&probe, b"") {
-        Ok(()) => {
-            let _ = std::fs::remove_file(&probe);
-            Ok(())
-        }
-        Err(e) => Err(Failure::Input(format!("error: {}: cannot write in {} ({e})", path.display(), dir.display()))),
-    }
+    writable(dir).map_err(|e| Failure::Input(format!("error: {}: cannot write in {} ({e})", path.display(), dir.display())))
 }
 
 /// "1 thread" or "N threads", as every report words it.

@@ -68,6 +68,10 @@ fn every_output_is_checked_before_the_render() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("/proc/parts"), "{err}");
     assert!(!dir.join("c.png").exists(), "the picture was written before the components failed");
+    // Refused options make no folder either.
+    let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "--components", "timed", "--time", "1s", "-o", "t.png"]));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(!dir.join("timed").exists(), "--components made its folder before --time was refused");
     let (code, _, err) = output(luxel().current_dir(&dir).args(["render", "--width", "8", "--height", "8", "-o", "/proc/c.png"]));
     assert_eq!(code, Some(2), "{err}");
     // With components, one pass: the picture written is the components' picture.
