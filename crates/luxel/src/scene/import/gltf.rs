@@ -56,8 +56,11 @@ pub fn load(path: &Path) -> Result<Model, ImportError> {
 pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
     let fail = |m: String| ImportError::new(path, m);
     check_glb_header(bytes).map_err(&fail)?;
-    check_position_accessors(bytes).map_err(&fail)?;
-    let doc = gltf::Gltf::from_slice(bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    // Read once, checked where the gltf crate's validation would panic, then validated.
+    let invalid = |e: gltf::Error| fail(format!("not a valid glTF file: {e}"));
+    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
+    check_position_accessors(document.as_json()).map_err(&fail)?;
+    let doc = gltf::Gltf { document: gltf::Document::from_json(document.into_json()).map_err(invalid)?, blob };
     let buffers = load_buffers(&doc, path)?;
     let mut model = Model::default();
     for m in doc.materials() {
@@ -142,18 +145,9 @@ fn load_buffers(doc: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, ImportErr
 
 /// Refuses a mesh primitive whose POSITION accessor does not exist: the
 /// `gltf` crate's own validation indexes it before checking it, and panics
-/// (found by fuzzing). Bytes that do not parse are left to that validation.
-fn check_position_accessors(bytes: &[u8]) -> Result<(), String> {
+/// (found by fuzzing).
+fn check_position_accessors(root: &gltf::json::Root) -> Result<(), String> {
     use gltf::json::validation::Checked;
-    let json: std::borrow::Cow<'_, [u8]> = if bytes.starts_with(b"glTF") {
-        match gltf::binary::Glb::from_slice(bytes) {
-            Ok(glb) => glb.json,
-            Err(_) => return Ok(()),
-        }
-    } else {
-        bytes.into()
-    };
-    let Ok(root) = gltf::json::deserialize::from_slice::<gltf::json::Root>(&json) else { return Ok(()) };
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, primitive) in mesh.primitives.iter().enumerate() {
             if let Some(a) = primitive.attributes.get(&Checked::Valid(gltf::Semantic::Positions)) {
