@@ -165,3 +165,20 @@ fn normal_depth_and_albedo_are_the_surface_s() {
         }
     }
 }
+
+#[test]
+fn explain_notes_on_an_escaping_ray_speak_of_no_surface() {
+    // Pixel (0, 0) of the built-in scene sees only the background.
+    let mut scene = small_default(1);
+    assert!(explain(&scene, 0, 0).surface.is_none());
+    for kind in [luxel::scene::IntegratorKind::Phong, luxel::scene::IntegratorKind::Whitted, luxel::scene::IntegratorKind::Raster] {
+        scene.render.integrator = kind;
+        let notes = explain(&scene, 0, 0).notes(&scene);
+        assert!(notes.is_empty(), "{kind:?}: {notes:?}");
+    }
+    // The path integrator counts the ambient light as environment light there.
+    scene.render.integrator = luxel::scene::IntegratorKind::Path;
+    let notes = explain(&scene, 0, 0).notes(&scene);
+    assert!(notes.iter().any(|n| n.contains("ambient lights")), "{notes:?}");
+    assert!(notes.iter().all(|n| !n.contains("surface")), "{notes:?}");
+}

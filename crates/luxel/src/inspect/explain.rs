@@ -174,7 +174,14 @@ impl Explanation {
         let mut notes = Vec::new();
         let material = self.surface.as_ref().map(|s| &scene.materials[scene.objects[s.object].material]);
         let integrator = scene.render.integrator;
+        let ambient_lights = scene.lights.iter().any(|l| matches!(l.kind, crate::lights::LightKind::Ambient(_)) && l.strength() != crate::color::Color::ZERO);
         match integrator {
+            // Where the ray escapes, phong, whitted and the rasteriser show exactly this.
+            _ if self.surface.is_none() => {
+                if integrator == IntegratorKind::Path && ambient_lights {
+                    notes.push("the path integrator also sees the ambient lights here: they are light from the environment, added to what escaping rays see".to_string());
+                }
+            }
             IntegratorKind::Phong => {}
             IntegratorKind::Whitted => match material {
                 Some(m) if m.is_specular() => notes.push(
