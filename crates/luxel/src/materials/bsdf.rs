@@ -111,9 +111,10 @@ impl Bsdf {
         // Every lobe is built as the keys say, then scaled by `scale` as a
         // whole (a GGX lobe's Fresnel reaches 1 at grazing whatever F0 is,
         // so scaling F0 would not do). The selection weights keep their ratios.
-        let scale = Energy::of(m, kd, ks).scale();
+        let energy = Energy::of(m, kd, ks);
+        let scale = energy.scale();
         let mut kd = kd;
-        let mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
+        let mirror = energy.mirror;
         let (glossy, w_diffuse, w_glossy) = match m.model {
             Model::Classic => {
                 let g = match m.specular_model {
