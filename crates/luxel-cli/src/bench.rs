@@ -195,21 +195,27 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
         let scene = luxel::scene::scene_from_model(model, &path.display().to_string());
         let build = build_start.elapsed().as_secs_f64();
         let tris = scene.meshes().triangles.len().max(1);
-        let bytes = scene.meshes().bytes() + scene.bvh().bytes();
-        outln!("mesh: {} ({} triangles, {} BVH nodes), loaded in {load_seconds:.3} s", path.display(), tris, scene.bvh().node_count());
+        let accel = scene.accel();
+        let bytes = scene.meshes().bytes() + accel.bytes();
+        outln!("mesh: {} ({} triangles, {} 8-wide nodes, {} four-triangle leaf blocks), loaded in {load_seconds:.3} s", path.display(), tris, accel.node_count(), accel.block_count());
         outln!("BVH build: {build:.3} s on {}", crate::render::threads(n));
-        outln!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, scene.bvh().bytes() as f64 / tris as f64);
+        let (visits, tests, fill) = accel.expected_work();
+        outln!("layout: 8-wide f32 nodes ({fill:.2} children a node), leaves of four f32 triangles; SAH: {visits:.1} node visits and {tests:.1} leaf tests a ray");
+        outln!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, accel.bytes() as f64 / tris as f64);
         let primary = bench::primary_rays(&scene, 1920, 1080);
         let random = bench::incoherent_rays(&scene, incoherent, 1);
         for (name, set) in [("primary 1920×1080", &primary), ("incoherent", &random)] {
             let c = bench::closest(&scene, set);
             let a = bench::any(&scene, set);
+            let h = bench::hit_records(&scene, set);
             outln!(
-                "{name:>18}: closest-hit {:7.2} Mrays/s ({:.2}/thread), any-hit {:7.2} Mrays/s ({:.2}/thread); {} rays, {:.1}% hit",
+                "{name:>18}: closest-hit {:6.2} Mrays/s ({:.2}/thread), any-hit {:6.2} ({:.2}/thread), with hit records {:6.2} ({:.2}/thread); {} rays, {:.1}% hit",
                 c.mrays(),
                 c.mrays() / n as f64,
                 a.mrays(),
                 a.mrays() / n as f64,
+                h.mrays(),
+                h.mrays() / n as f64,
                 c.rays,
                 100.0 * c.hits as f64 / c.rays.max(1) as f64
             );

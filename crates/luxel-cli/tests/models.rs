@@ -87,7 +87,8 @@ fn bench_rays_and_render_report_their_figures() {
         assert!(out.contains(want), "bench rays lacks {want:?}:\n{out}");
     }
     let bytes: f64 = out.split("memory: ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
-    assert!(bytes < 80.0, "{bytes} bytes per triangle");
+    // Mesh (24) plus 8-wide nodes and leaf-local f32 triangles (about 73 on this mesh).
+    assert!(bytes < 110.0, "{bytes} bytes per triangle");
     let (code, out, err) = output(luxel().args(["bench", "render", "--width", "64", "--height", "36", "--spp", "2"]));
     assert_eq!(code, Some(0), "{err}");
     assert!(out.contains("M samples/s"), "{out}");

@@ -40,7 +40,7 @@ pub fn primary_rays(scene: &Scene, width: u32, height: u32) -> Vec<Ray> {
 /// uniform on the sphere, from a fixed `seed`.
 #[must_use]
 pub fn incoherent_rays(scene: &Scene, n: usize, seed: u64) -> Vec<Ray> {
-    let (lo, hi) = scene.bvh().bounds().corners();
+    let (lo, hi) = scene.accel().bounds().corners();
     let u = |i: u64, k: u64| (mix64(seed ^ mix64(i * 8 + k)) >> 11) as f64 / (1u64 << 53) as f64;
     (0..n as u64)
         .into_par_iter()
@@ -54,19 +54,37 @@ pub fn incoherent_rays(scene: &Scene, n: usize, seed: u64) -> Vec<Ray> {
         .collect()
 }
 
-/// Closest-hit queries (full hit records, as camera rays need) over `rays`
-/// on the current rayon pool.
+/// Closest-hit queries of the ray engine ([`crate::accel::Accel::closest`]:
+/// distance, primitive, barycentrics, what Embree's `rtcIntersect1` gives)
+/// over `rays` on the current rayon pool.
 #[must_use]
 pub fn closest(scene: &Scene, rays: &[Ray]) -> Throughput {
     let start = Instant::now();
-    let hits = rays.par_chunks(1024).map(|c| c.iter().filter(|r| scene.intersect(r, 0.0, f64::INFINITY).is_some()).count()).sum();
+    let hits = rays
+        .par_chunks(1024)
+        .map(|c| c.iter().filter(|r| scene.accel().closest(r, 0.0, f64::INFINITY, |i, t| scene.objects[i as usize].shape_hit(r, 0.0, t).map(|h| h.t)).is_some()).count())
+        .sum();
     Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
 }
 
-/// Any-hit queries (as shadow rays need) over `rays` on the current rayon pool.
+/// Any-hit queries of the ray engine (as shadow rays need) over `rays` on
+/// the current rayon pool.
 #[must_use]
 pub fn any(scene: &Scene, rays: &[Ray]) -> Throughput {
     let start = Instant::now();
-    let hits = rays.par_chunks(1024).map(|c| c.iter().filter(|r| scene.occluder(r.origin, Vec3::ZERO, r.dir, f64::INFINITY).is_some()).count()).sum();
+    let hits = rays
+        .par_chunks(1024)
+        .map(|c| c.iter().filter(|r| scene.accel().any(r, 0.0, f64::INFINITY, |i, t| scene.objects[i as usize].shape_hit(r, 0.0, t).is_some()).is_some()).count())
+        .sum();
+    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+}
+
+/// Closest-hit queries with the full hit records camera rays need
+/// ([`Scene::intersect`]: point, normals, texture coordinates) over `rays`
+/// on the current rayon pool.
+#[must_use]
+pub fn hit_records(scene: &Scene, rays: &[Ray]) -> Throughput {
+    let start = Instant::now();
+    let hits = rays.par_chunks(1024).map(|c| c.iter().filter(|r| scene.intersect(r, 0.0, f64::INFINITY).is_some()).count()).sum();
     Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
 }

@@ -71,6 +71,7 @@
 // index loops over fixed 3- and 4-lane arrays read as the maths does.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+pub mod accel;
 pub mod advice;
 pub mod bench;
 pub mod camera;

@@ -37,15 +37,51 @@ const STACK: usize = 3 * MAX_DEPTH;
 /// Nodes larger than this build their children in parallel.
 const PARALLEL_THRESHOLD: usize = 16 * 1024;
 
-/// A node of the binary tree the build makes (then collapsed to [`Node4`]).
+/// A node of the binary tree the build makes (then collapsed to [`Node4`]
+/// here, to [`crate::accel`]'s 8-wide nodes there).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Node {
-    min: [f32; 3],
-    /// Leaf: first primitive; interior: the second child (depth-first order).
-    offset: u32,
-    max: [f32; 3],
+pub(crate) struct Node {
+    pub(crate) min: [f32; 3],
+    /// Leaf: first primitive (a position in the build's order); interior:
+    /// the second child (depth-first order; the first is the next node).
+    pub(crate) offset: u32,
+    pub(crate) max: [f32; 3],
     /// Leaf: primitive count (≥ 1); interior: 0.
-    count: u32,
+    pub(crate) count: u32,
+}
+
+impl Node {
+    /// The node's box.
+    pub(crate) fn bounds(&self) -> Aabb {
+        Aabb { min: self.min, max: self.max }
+    }
+}
+
+/// The binary tree of a build: nodes depth-first, root first, and the
+/// primitive ids in leaf order.
+pub(crate) struct Binary {
+    pub(crate) nodes: Vec<Node>,
+    pub(crate) order: Vec<u32>,
+}
+
+/// Builds the binary tree over `(id, bounds)` pairs (empty boxes left
+/// out), with the primitives for which `alone(id)` holds in leaves of
+/// their own; `None` when nothing is left.
+pub(crate) fn build_binary(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Option<Binary> {
+    use rayon::prelude::*;
+    let mut items: Vec<Item> = prims
+        .into_par_iter()
+        .filter(|(_, b)| !b.is_empty())
+        .map(|(id, b)| {
+            let bounds = b.padded();
+            Item { bounds, centroid: bounds.centroid(), id, alone: alone(id) }
+        })
+        .collect();
+    if items.is_empty() {
+        return None;
+    }
+    let nodes = build_node(&mut items, 0);
+    Some(Binary { nodes, order: items.par_iter().map(|i| i.id).collect() })
 }
 
 /// Marks an unused child slot.
@@ -191,22 +227,8 @@ impl Bvh {
     /// the ray meets their own box.
     #[must_use]
     pub fn build_weighted(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Self {
-        use rayon::prelude::*;
-        let mut items: Vec<Item> = prims
-            .into_par_iter()
-            .filter(|(_, b)| !b.is_empty())
-            .map(|(id, b)| {
-                let bounds = b.padded();
-                Item { bounds, centroid: bounds.centroid(), id, alone: alone(id) }
-            })
-            .collect();
-        if items.is_empty() {
-            return Self::default();
-        }
-        let binary = build_node(&mut items, 0);
-        let primitives = items.par_iter().map(|i| i.id).collect();
-        let root = binary[0];
-        Self { nodes: collapse(&binary), primitives, bounds: Aabb { min: root.min, max: root.max } }
+        let Some(binary) = build_binary(prims, alone) else { return Self::default() };
+        Self { nodes: collapse(&binary.nodes), bounds: binary.nodes[0].bounds(), primitives: binary.order }
     }
 
     /// Bytes used by nodes and primitive ids.
@@ -422,10 +444,8 @@ fn build_node(items: &mut [Item], depth: usize) -> Vec<Node> {
         return join(items, mid, &bounds, depth);
     }
     let Some(mid) = split(items) else {
-        if items.len() <= 64 {
-            return vec![leaf(items)];
-        }
-        // All centroids coincide: split in the middle of the list.
+        // All centroids coincide: split in the middle of the list, so a
+        // leaf never holds more than MAX_LEAF primitives, or one alone.
         let mid = items.len() / 2;
         return join(items, mid, &bounds, depth);
     };

@@ -62,7 +62,7 @@ impl ShadowMaps {
     /// casts shadows, from the scene's triangles `tris`.
     #[must_use]
     pub fn build(scene: &Scene, tris: &SceneTriangles, size: u32, simd: crate::simd::Build) -> Self {
-        let bounds = scene.bvh().bounds();
+        let bounds = scene.accel().bounds();
         let (lo, hi) = bounds.corners();
         let finite = lo.is_finite() && hi.is_finite() && hi.cmpge(lo).all();
         let (center, radius) = if finite { ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-6)) } else { (Vec3::ZERO, 1.0) };

@@ -24,7 +24,8 @@ pub use reader::{check_image_size, format_of, load, parse, SourceFormat, MAX_PIX
 use crate::camera::Camera;
 use crate::color::Color;
 use crate::film::{PixelFilter, Tonemap};
-use crate::geometry::{Bvh, Hit, Meshes, Object, RayFrame, Shape};
+use crate::accel::{Accel, Found, Prim};
+use crate::geometry::{Hit, Meshes, Object, Shape};
 use crate::lights::{Light, LightKind};
 use crate::materials::Material;
 use crate::math::{surface_epsilon, Ray, Vec3};
@@ -155,9 +156,7 @@ pub struct Scene {
     /// Every mesh object's triangles, world space.
     meshes: Meshes,
     /// The BVH over triangles and bounded objects.
-    bvh: Bvh,
-    /// Objects without bounds (planes), tested one by one.
-    unbounded: Vec<u32>,
+    accel: Accel,
     /// The emitters the `path` integrator samples.
     pub emitters: Vec<crate::lights::AreaLight>,
     /// For each object, its index in `emitters`.
@@ -176,35 +175,13 @@ impl Scene {
         lights: Vec<Light>,
         mut meshes: Meshes,
     ) -> Self {
-        let n_tri = meshes.triangles.len() as u32;
-        let mut unbounded = Vec::new();
-        let mut prims: Vec<(u32, crate::geometry::Aabb)> = Vec::with_capacity(n_tri as usize + objects.len());
-        {
-            use rayon::prelude::*;
-            prims.par_extend((0..n_tri).into_par_iter().map(|t| (t, meshes.triangle_bounds(t))));
-        }
-        for (i, o) in objects.iter().enumerate() {
-            match o.shape {
-                Shape::Mesh(_) => {}
-                _ => match o.shape.bounds(o.transform.as_ref()) {
-                    Some(b) => prims.push((n_tri + i as u32, b)),
-                    None => unbounded.push(i as u32),
-                },
-            }
-        }
-        // Analytic shapes in leaves of their own: their tests cost more than box tests.
-        let mut bvh = Bvh::build_weighted(prims, |id| id >= n_tri);
-        // Triangles (and their vertices) in leaf order: a leaf's data lies together.
-        let mut order = Vec::with_capacity(n_tri as usize);
-        for id in &mut bvh.primitives {
-            if *id < n_tri {
-                order.push(*id);
-                *id = order.len() as u32 - 1;
-            }
-        }
-        if order.len() == n_tri as usize {
-            meshes.reorder(&order);
-        }
+        let shapes: Vec<(u32, Option<crate::geometry::Aabb>)> = objects
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| !matches!(o.shape, Shape::Mesh(_)))
+            .map(|(i, o)| (i as u32, o.shape.bounds(o.transform.as_ref())))
+            .collect();
+        let accel = Accel::new(&mut meshes, &shapes, crate::simd::Build::best());
         let mut emitters = Vec::new();
         let mut emitter_of = vec![None; objects.len()];
         for (i, o) in objects.iter().enumerate() {
@@ -215,7 +192,7 @@ impl Scene {
                 }
             }
         }
-        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, bvh, unbounded, emitters, emitter_of }
+        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, accel, emitters, emitter_of }
     }
 
     /// The scene's triangles.
@@ -224,48 +201,26 @@ impl Scene {
         &self.meshes
     }
 
-    /// The scene's BVH.
+    /// The scene's ray engine.
     #[must_use]
-    pub fn bvh(&self) -> &Bvh {
-        &self.bvh
+    pub fn accel(&self) -> &Accel {
+        &self.accel
     }
 
     /// The nearest surface hit by `ray` with `t_min < t < t_max`.
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        let n_tri = self.meshes.triangles.len() as u32;
-        let frame = RayFrame::new(ray);
-        let mut best_tri = None;
         // The closest object hit so far, as its shape reported it.
         let mut best_obj = None;
-        let mut closest = self.bvh.closest(ray, t_min, t_max, |id, t_max| {
-            if id < n_tri {
-                let [a, b, c] = self.meshes.corners(id);
-                let h = frame.intersect(a, b, c, t_min, t_max)?;
-                best_tri = Some((id, h));
-                best_obj = None;
-                Some(h.t)
-            } else {
-                let i = (id - n_tri) as usize;
-                let h = self.objects[i].shape_hit(ray, t_min, t_max)?;
-                best_obj = Some((i, h));
-                best_tri = None;
-                Some(h.t)
-            }
-        })
-        .unwrap_or(t_max);
-        for &i in &self.unbounded {
-            if let Some(h) = self.objects[i as usize].shape_hit(ray, t_min, closest) {
-                closest = h.t;
-                best_obj = Some((i as usize, h));
-                best_tri = None;
-            }
-        }
-        match (best_obj, best_tri) {
-            (Some((i, h)), _) => Some(self.objects[i].hit(ray, h, i)),
-            (None, Some((t, h))) => Some(self.triangle_hit(ray, t, h)),
-            (None, None) => None,
+        let found = self.accel.closest(ray, t_min, t_max, |i, t_max| {
+            let h = self.objects[i as usize].shape_hit(ray, t_min, t_max)?;
+            best_obj = Some(h);
+            Some(h.t)
+        })?;
+        match found {
+            Found::Triangle(t, h) => Some(self.triangle_hit(ray, t, h)),
+            Found::Object(i, _) => best_obj.map(|h| self.objects[i as usize].hit(ray, h, i as usize)),
         }
     }
 
@@ -314,22 +269,11 @@ impl Scene {
         let origin = leave_surface(from, normal, l);
         let ray = Ray::new(origin, l);
         let t_max = short_of(from, origin, l, distance);
-        let n_tri = self.meshes.triangles.len() as u32;
-        let frame = RayFrame::new(&ray);
-        let hit = self.bvh.any(&ray, 0.0, t_max, |id| {
-            if id < n_tri {
-                let [a, b, c] = self.meshes.corners(id);
-                frame.intersect(a, b, c, 0.0, t_max).is_some()
-            } else {
-                let i = (id - n_tri) as usize;
-                self.objects[i].shape_hit(&ray, 0.0, t_max).is_some()
-            }
-        });
-        match hit {
-            Some(id) if id < n_tri => Some(self.meshes.owner(id) as usize),
-            Some(id) => Some((id - n_tri) as usize),
-            None => self.unbounded.iter().find(|&&i| self.objects[i as usize].shape_hit(&ray, 0.0, t_max).is_some()).map(|&i| i as usize),
-        }
+        let hit = self.accel.any(&ray, 0.0, t_max, |i, t_max| self.objects[i as usize].shape_hit(&ray, 0.0, t_max).is_some())?;
+        Some(match hit {
+            Prim::Triangle(t) => self.meshes.owner(t) as usize,
+            Prim::Object(i) => i as usize,
+        })
     }
 
     /// How much light travelling from `from` (geometric normal `normal`)

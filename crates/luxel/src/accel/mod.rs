@@ -1,0 +1,490 @@
+//! The ray engine: one aggregate over all of a scene's geometry — the
+//! triangles of every mesh, the bounded analytic shapes and the unbounded
+//! planes — answering closest-hit and any-hit queries for single rays
+//! ([`Accel::closest`], [`Accel::any`]).
+//!
+//! - Build: the binned-SAH binary tree of [`crate::geometry::bvh`],
+//!   triangles renumbered into leaf order, collapsed into 8-wide nodes
+//!   ([`node8`]) whose leaves are blocks of four triangles stored in `f32`
+//!   ([`tri4`]) or one analytic shape.
+//! - Traversal: eight boxes a step in `f32` lanes, nearest child first;
+//!   four triangles a step, classified conservatively (sure hit, sure
+//!   miss, in doubt), with the lanes in doubt and the final hit decided by
+//!   the exact, watertight `f64` test: hits are those of the `f64` engine.
+//! - Compiled for AVX2 and FMA as well as the portable baseline, chosen
+//!   per aggregate ([`crate::simd::Build`]).
+//!
+//! Analytic shapes are tested through a closure the caller passes (the
+//! scene's objects hold them), which static dispatch inlines.
+
+pub mod node8;
+mod stack;
+pub mod tri4;
+
+use crate::geometry::bvh::{build_binary, MAX_DEPTH};
+use crate::geometry::{Aabb, Meshes, TriangleHit};
+use crate::math::Ray;
+use crate::simd::Build;
+use stack::Stack;
+use node8::{BoxRay, BoxTest, ChildRef, Node8, INDEX, LEAF, OBJECT, WIDTH};
+use tri4::{Tri4, TriRay};
+
+/// Traversal stack entries: a step defers at most eight children, and an
+/// 8-wide node is never deeper than its binary node.
+const STACK: usize = 8 * MAX_DEPTH;
+
+/// What a ray met: a mesh triangle (its id in the scene's [`Meshes`]) or
+/// an object (its index in the scene).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Prim {
+    /// A triangle of [`Meshes`].
+    Triangle(u32),
+    /// An analytic shape: the object's index.
+    Object(u32),
+}
+
+/// The nearest hit of a closest-hit query.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Found {
+    /// A mesh triangle and the exact test's hit.
+    Triangle(u32, TriangleHit),
+    /// An object and the distance its test gave.
+    Object(u32, f64),
+}
+
+impl Found {
+    /// The hit distance.
+    #[must_use]
+    pub fn t(&self) -> f64 {
+        match self {
+            Found::Triangle(_, h) => h.t,
+            Found::Object(_, t) => *t,
+        }
+    }
+}
+
+/// The aggregate.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Accel {
+    nodes: Vec<Node8>,
+    tris: Vec<Tri4>,
+    /// Objects without bounds (planes), tested after the tree.
+    unbounded: Vec<u32>,
+    bounds: Aabb,
+    build: Build,
+}
+
+/// `t` as an `f32` no smaller than it, widened by the rounding of the slab
+/// distances, so a box that `t` reaches is never pruned.
+#[inline(always)]
+fn reach(t: f64) -> f32 {
+    let f = t as f32;
+    (if f64::from(f) < t { f.next_up() } else { f }) * (1.0 + 2.0 * f32::EPSILON)
+}
+
+/// `t` as an `f32` no larger than it.
+#[inline(always)]
+fn below(t: f64) -> f32 {
+    let f = t as f32;
+    if f64::from(f) > t { f.next_down() } else { f }
+}
+
+/// A single ray prepared for traversal with box test `B`.
+#[derive(Clone, Copy)]
+struct Prepared<B> {
+    boxes: B,
+    /// For the root's box.
+    root: BoxRay,
+    tri: TriRay,
+}
+
+impl<B: BoxTest> Prepared<B> {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Self {
+        let o = [ray.origin.x as f32, ray.origin.y as f32, ray.origin.z as f32];
+        let inv = [(1.0 / ray.dir.x) as f32, (1.0 / ray.dir.y) as f32, (1.0 / ray.dir.z) as f32];
+        Self { boxes: B::new(o, inv), root: BoxRay::new(o, inv), tri: TriRay::new(ray) }
+    }
+}
+
+/// The closest hit found so far: the exact hit, or a sure `f32` hit whose
+/// exact hit is computed at the end.
+#[derive(Clone, Copy)]
+enum Best {
+    None,
+    /// Block and lane.
+    Sure(u32, usize),
+    Exact(Found),
+}
+
+impl Accel {
+    /// Builds the aggregate over every triangle of `meshes` (renumbered
+    /// into leaf order, so a leaf's data lies together) and the objects
+    /// `(index, world bounds)`, where `None` marks an unbounded one.
+    /// Objects are put in leaves of their own: their tests cost more than
+    /// a leaf's.
+    #[must_use]
+    pub fn new(meshes: &mut Meshes, objects: &[(u32, Option<Aabb>)], build: Build) -> Self {
+        use rayon::prelude::*;
+        let n_tri = meshes.triangles.len() as u32;
+        let mut prims: Vec<(u32, Aabb)> = Vec::with_capacity(n_tri as usize + objects.len());
+        prims.par_extend((0..n_tri).into_par_iter().map(|t| (t, meshes.triangle_bounds(t))));
+        let mut unbounded = Vec::new();
+        for &(i, b) in objects {
+            match b {
+                Some(b) => prims.push((n_tri + i, b)),
+                None => unbounded.push(i),
+            }
+        }
+        let Some(mut binary) = build_binary(prims, |id| id >= n_tri) else {
+            return Self { unbounded, build, ..Self::default() };
+        };
+        // Triangles (and their vertices) in leaf order; any left out of the
+        // tree (empty boxes) after them.
+        let mut order = Vec::with_capacity(n_tri as usize);
+        let mut seen = vec![false; n_tri as usize];
+        for id in &mut binary.order {
+            if *id < n_tri {
+                seen[*id as usize] = true;
+                order.push(*id);
+                *id = order.len() as u32 - 1;
+            }
+        }
+        order.extend((0..n_tri).filter(|&t| !seen[t as usize]));
+        meshes.reorder(&order);
+        let mut tris = Vec::new();
+        let nodes = node8::collapse(&binary.nodes, |leaf| {
+            let ids = &binary.order[leaf.offset as usize..(leaf.offset + leaf.count) as usize];
+            // The build gives an object a leaf of its own.
+            if ids[0] >= n_tri {
+                assert_eq!(ids.len(), 1, "an object shares a leaf");
+                return LEAF | OBJECT | (ids[0] - n_tri);
+            }
+            tris.push(Tri4::new(meshes, ids));
+            LEAF | (tris.len() as u32 - 1)
+        });
+        Self { nodes, tris, unbounded, bounds: binary.nodes[0].bounds(), build }
+    }
+
+    /// The bounds of everything bounded.
+    #[must_use]
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// Bytes held by nodes and leaf blocks.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Node8>() + self.tris.len() * std::mem::size_of::<Tri4>() + self.unbounded.len() * 4
+    }
+
+    /// The number of 8-wide nodes.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// The number of four-triangle leaf blocks.
+    #[must_use]
+    pub fn block_count(&self) -> usize {
+        self.tris.len()
+    }
+
+    /// The surface-area heuristic's expected work per ray that enters the
+    /// root's box: 8-wide node visits and leaf tests (four-triangle blocks
+    /// or objects), and the mean children per node.
+    #[must_use]
+    pub fn expected_work(&self) -> (f64, f64, f64) {
+        let root = f64::from(self.bounds.half_area()).max(f64::MIN_POSITIVE);
+        let (mut nodes, mut leaves, mut used) = (1.0, 0.0, 0usize);
+        for n in &self.nodes {
+            for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                used += 1;
+                let p = f64::from(n.slot_bounds(k).half_area()) / root;
+                if n.child[k] & LEAF == 0 { nodes += p } else { leaves += p }
+            }
+        }
+        (nodes, leaves, used as f64 / self.nodes.len().max(1) as f64)
+    }
+
+    /// The SIMD build the queries run.
+    #[must_use]
+    pub fn simd(&self) -> Build {
+        self.build
+    }
+
+    /// The same aggregate, queried with another SIMD build.
+    #[must_use]
+    pub fn with_simd(mut self, build: Build) -> Self {
+        self.build = build;
+        self
+    }
+
+    /// The nearest hit with `t_min < t < t_max`. `object(i, t_max)` tests
+    /// object `i` and returns its hit distance below `t_max`; it is called
+    /// only with a bound below every hit found so far, so its last answer
+    /// is the nearest object hit.
+    #[inline]
+    pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64, object: impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
+        #[cfg(target_arch = "x86_64")]
+        if self.build.avx2() {
+            return self.build.run(|| self.closest_in::<node8::BoxRayAvx2>(ray, t_min, t_max, object));
+        }
+        self.closest_in::<BoxRay>(ray, t_min, t_max, object)
+    }
+
+    /// Whether anything lies along `ray` with `t_min < t < t_max`, and the
+    /// first primitive found. `object(i, t_max)` tests object `i`.
+    #[inline]
+    pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64, object: impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+        #[cfg(target_arch = "x86_64")]
+        if self.build.avx2() {
+            return self.build.run(|| self.any_in::<node8::BoxRayAvx2>(ray, t_min, t_max, object));
+        }
+        self.any_in::<BoxRay>(ray, t_min, t_max, object)
+    }
+
+    #[inline(always)]
+    fn closest_in<B: BoxTest>(&self, ray: &Ray, t_min: f64, t_max: f64, mut object: impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
+        let r = Prepared::<B>::new(ray);
+        let mut found = match self.traverse_closest(&r, t_min, t_max, &mut object, false) {
+            Best::None => None,
+            Best::Exact(f) => Some(f),
+            Best::Sure(b, l) => match self.tris[b as usize].exact(l, &r.tri, t_min, t_max) {
+                Some(h) => Some(Found::Triangle(self.tris[b as usize].ids[l], h)),
+                // Cannot happen while the error bounds hold; if it did, the
+                // exact traversal would decide.
+                None => match self.traverse_closest(&r, t_min, t_max, &mut object, true) {
+                    Best::Exact(f) => Some(f),
+                    _ => None,
+                },
+            },
+        };
+        for &i in &self.unbounded {
+            if let Some(t) = object(i, found.map_or(t_max, |f| f.t())) {
+                found = Some(Found::Object(i, t));
+            }
+        }
+        found
+    }
+
+    /// The tree part of a closest-hit query; `exact` sends every lane the
+    /// `f32` test does not rule out to the exact test.
+    #[inline(always)]
+    fn traverse_closest<B: BoxTest>(&self, r: &Prepared<B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) -> Best {
+        let mut best = Best::None;
+        if self.nodes.is_empty() {
+            return best;
+        }
+        let lo = below(t_min);
+        // The distance of the best hit (exact, or the f32 estimate of a sure
+        // one) and an upper bound on its exact distance, for pruning.
+        let mut best_t = t_max;
+        let mut prune = reach(t_max);
+        if !r.root.enters(&self.bounds, lo, prune) {
+            return best;
+        }
+        let mut stack = Stack::<(ChildRef, f32), STACK>::new();
+        let mut node: ChildRef = 0;
+        loop {
+            if node & LEAF == 0 {
+                let n = &self.nodes[node as usize];
+                let (mut mask, enter) = r.boxes.enter(n, lo, prune);
+                if mask == 0 {
+                    // Fall through to the pop below.
+                } else if mask & (mask - 1) == 0 {
+                    node = n.child[mask.trailing_zeros() as usize];
+                    continue;
+                } else {
+                    // The hit children sorted far to near, so the nearest is popped first.
+                    let floor = stack.len();
+                    while mask != 0 {
+                        let k = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        stack.insert(floor, (n.child[k], enter[k]), |lower, upper| lower.1 >= upper.1);
+                    }
+                    if let Some((c, _)) = stack.pop() {
+                        node = c;
+                        continue;
+                    }
+                }
+            } else if node & OBJECT != 0 {
+                let i = node & INDEX;
+                if let Some(t) = object(i, best_t) {
+                    best_t = t;
+                    prune = prune.min(reach(t));
+                    best = Best::Exact(Found::Object(i, t));
+                }
+            } else {
+                let block = node & INDEX;
+                let b = &self.tris[block as usize];
+                let v = tri4::test(b, &r.tri, lo, prune);
+                let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
+                while sure != 0 {
+                    let l = sure.trailing_zeros() as usize;
+                    sure &= sure - 1;
+                    if f64::from(v.t[l]) < best_t {
+                        best_t = f64::from(v.t[l]);
+                        prune = prune.min(v.t_hi[l]);
+                        best = Best::Sure(block, l);
+                    }
+                }
+                while doubt != 0 {
+                    let l = doubt.trailing_zeros() as usize;
+                    doubt &= doubt - 1;
+                    if let Some(h) = b.exact(l, &r.tri, t_min, best_t) {
+                        best_t = h.t;
+                        prune = prune.min(reach(h.t));
+                        best = Best::Exact(Found::Triangle(b.ids[l], h));
+                    }
+                }
+            }
+            // Pop the nearest deferred child still within reach.
+            loop {
+                let Some((c, t)) = stack.pop() else { return best };
+                if t <= prune {
+                    node = c;
+                    break;
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn any_in<B: BoxTest>(&self, ray: &Ray, t_min: f64, t_max: f64, mut object: impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+        let r = Prepared::<B>::new(ray);
+        if let Some(p) = self.traverse_any(&r, t_min, t_max, &mut object) {
+            return Some(p);
+        }
+        self.unbounded.iter().find(|&&i| object(i, t_max)).map(|&i| Prim::Object(i))
+    }
+
+    #[inline(always)]
+    fn traverse_any<B: BoxTest>(&self, r: &Prepared<B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let (lo, hi) = (below(t_min), reach(t_max));
+        if !r.root.enters(&self.bounds, lo, hi) {
+            return None;
+        }
+        let mut stack = Stack::<ChildRef, STACK>::new();
+        let mut node: ChildRef = 0;
+        loop {
+            if node & LEAF == 0 {
+                let n = &self.nodes[node as usize];
+                let (mut mask, _) = r.boxes.enter(n, lo, hi);
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    stack.push(n.child[k]);
+                }
+            } else if node & OBJECT != 0 {
+                let i = node & INDEX;
+                if object(i, t_max) {
+                    return Some(Prim::Object(i));
+                }
+            } else {
+                let b = &self.tris[(node & INDEX) as usize];
+                let v = tri4::test(b, &r.tri, lo, hi);
+                if v.sure != 0 {
+                    return Some(Prim::Triangle(b.ids[v.sure.trailing_zeros() as usize]));
+                }
+                let mut doubt = v.doubt;
+                while doubt != 0 {
+                    let l = doubt.trailing_zeros() as usize;
+                    doubt &= doubt - 1;
+                    if b.exact(l, &r.tri, t_min, t_max).is_some() {
+                        return Some(Prim::Triangle(b.ids[l]));
+                    }
+                }
+            }
+            node = stack.pop()?;
+        }
+    }
+}
+
+const _: () = assert!(WIDTH == 8);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Sphere, TriangleMesh};
+    use crate::math::Vec3;
+
+    /// A deterministic number in [0, 1).
+    fn rnd(i: u64) -> f64 {
+        (crate::sampling::mix64(i) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Random triangles (some tiny, some large) and spheres in a 10 m cube.
+    fn soup(n_tri: usize, n_sph: usize) -> (Meshes, Vec<Sphere>) {
+        let mut mesh = TriangleMesh::default();
+        for t in 0..n_tri as u64 {
+            let c = Vec3::new(rnd(t * 16), rnd(t * 16 + 1), rnd(t * 16 + 2)) * 10.0;
+            let size = if t % 7 == 0 { 3.0 } else { 0.3 * rnd(t * 16 + 3) + 1e-4 };
+            for k in 0..3 {
+                let p = c + (Vec3::new(rnd(t * 16 + 4 + k), rnd(t * 16 + 8 + k), rnd(t * 16 + 12 + k)) - 0.5) * size;
+                mesh.positions.push([p.x as f32, p.y as f32, p.z as f32]);
+            }
+            let b = 3 * t as u32;
+            mesh.triangles.push([b, b + 1, b + 2]);
+        }
+        // Twelve copies of one triangle: centroids that coincide.
+        for _ in 0..12 {
+            mesh.triangles.push([0, 1, 2]);
+        }
+        let mut meshes = Meshes::default();
+        meshes.add(&mesh, 0).unwrap();
+        // The last two spheres share a centre.
+        let spheres = (0..n_sph as u64)
+            .map(|s| Sphere { center: Vec3::new(rnd(s.min(n_sph as u64 - 2) * 5 + 900), rnd(s.min(n_sph as u64 - 2) * 5 + 901), rnd(s.min(n_sph as u64 - 2) * 5 + 902)) * 10.0, radius: 0.1 + 0.5 * rnd(s * 5 + 903) })
+            .collect();
+        (meshes, spheres)
+    }
+
+    fn ray(i: u64) -> Ray {
+        let o = Vec3::new(rnd(i * 7 + 5000), rnd(i * 7 + 5001), rnd(i * 7 + 5002)) * 14.0 - 2.0;
+        let target = Vec3::new(rnd(i * 7 + 5003), rnd(i * 7 + 5004), rnd(i * 7 + 5005)) * 10.0;
+        Ray::new(o, (target - o).normalize())
+    }
+
+    /// Every build of the aggregate agrees with testing every primitive.
+    #[test]
+    fn single_rays_match_brute_force() {
+        let (meshes, spheres) = soup(3000, 40);
+        // Object 0 owns the mesh; spheres are objects 1.., and object 41 is a plane (unbounded).
+        let mut objects: Vec<(u32, Option<Aabb>)> = spheres.iter().enumerate().map(|(i, s)| (i as u32 + 1, crate::geometry::Shape::Sphere(*s).bounds(None))).collect();
+        objects.push((41, None));
+        let plane = crate::geometry::Plane { point: Vec3::new(0.0, -1.0, 0.0), normal: Vec3::Y };
+        let shape = |i: u32, r: &Ray, t0: f64, t1: f64| if i == 41 { plane.intersect(r, t0, t1).map(|h| h.t) } else { spheres[i as usize - 1].intersect(r, t0, t1).map(|h| h.t) };
+        for build in [Build::PORTABLE, Build::best()] {
+            // `m`: the triangles renumbered into the aggregate's leaf order.
+            let mut m = meshes.clone();
+            let accel = Accel::new(&mut m, &objects, build);
+            for i in 0..4000 {
+                let r = ray(i);
+                let t_max = if i % 3 == 0 { 8.0 } else { f64::INFINITY };
+                let frame = crate::geometry::RayFrame::new(&r);
+                let mut brute = (0..m.triangles.len() as u32).filter_map(|t| { let [a, b, c] = m.corners(t); frame.intersect(a, b, c, 0.0, t_max).map(|h| (h.t, Prim::Triangle(t))) }).fold((t_max, None), |acc, (t, p)| if t < acc.0 { (t, Some(p)) } else { acc });
+                for o in 1..=41 {
+                    if let Some(t) = shape(o, &r, 0.0, brute.0) {
+                        brute = (t, Some(Prim::Object(o)));
+                    }
+                }
+                let got = accel.closest(&r, 0.0, t_max, |o, t| shape(o, &r, 0.0, t));
+                // The same distance; the same primitive unless copies tie.
+                assert_eq!(got.is_some(), brute.1.is_some(), "ray {i} ({build:?}): {got:?}, brute force {brute:?}");
+                if let Some(f) = got {
+                    assert_eq!(f.t(), brute.0, "ray {i} ({build:?}): {got:?}, brute force {brute:?}");
+                    if let Found::Triangle(t, h) = f {
+                        let [a, b, c] = m.corners(t);
+                        assert_eq!(frame.intersect(a, b, c, 0.0, t_max), Some(h), "ray {i}: triangle {t}'s own hit");
+                    }
+                }
+                let any = accel.any(&r, 0.0, t_max, |o, t| shape(o, &r, 0.0, t).is_some());
+                assert_eq!(any.is_some(), brute.1.is_some(), "ray {i} ({build:?}): any-hit {any:?}, brute force {brute:?}");
+            }
+        }
+    }
+}

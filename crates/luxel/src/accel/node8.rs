@@ -1,0 +1,227 @@
+//! The 8-wide node: eight children's boxes in structure-of-arrays `f32`,
+//! so one AVX2 instruction sequence tests a ray against all eight, and the
+//! collapse of the binary build tree into such nodes.
+
+use crate::geometry::bvh::Node;
+use crate::geometry::Aabb;
+
+/// Children per node.
+pub const WIDTH: usize = 8;
+
+/// A child reference: an interior node's index, or a leaf (bit 31) holding
+/// a block of triangles ([`super::tri4::Tri4`], bit 30 clear) or one object
+/// (bit 30 set), its index in the low 30 bits.
+pub type ChildRef = u32;
+/// Marks a leaf reference.
+pub const LEAF: u32 = 1 << 31;
+/// Marks a leaf that holds an object rather than triangles.
+pub const OBJECT: u32 = 1 << 30;
+/// The index bits of a leaf reference.
+pub const INDEX: u32 = OBJECT - 1;
+
+/// Eight children: their boxes as rows `[min x, max x, min y, max y, min z,
+/// max z]` of eight lanes, and their references. An unused slot has an
+/// empty box (min = +∞, max = −∞), which no ray enters. 224 bytes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+pub struct Node8 {
+    /// Rows of bounds, lane `k` for child `k`.
+    pub bounds: [[f32; WIDTH]; 6],
+    /// Child references, lane `k` for child `k`.
+    pub child: [ChildRef; WIDTH],
+}
+
+impl Node8 {
+    const EMPTY: Node8 = Node8 {
+        bounds: [[f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH], [f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH], [f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH]],
+        child: [LEAF; WIDTH],
+    };
+
+    fn set(&mut self, k: usize, b: &Aabb, child: ChildRef) {
+        for a in 0..3 {
+            self.bounds[2 * a][k] = b.min[a];
+            self.bounds[2 * a + 1][k] = b.max[a];
+        }
+        self.child[k] = child;
+    }
+
+    /// Whether slot `k` holds a child.
+    #[must_use]
+    pub fn used(&self, k: usize) -> bool {
+        self.bounds[0][k] <= self.bounds[1][k]
+    }
+
+    /// The box of slot `k`.
+    #[must_use]
+    pub fn slot_bounds(&self, k: usize) -> Aabb {
+        Aabb { min: [self.bounds[0][k], self.bounds[2][k], self.bounds[4][k]], max: [self.bounds[1][k], self.bounds[3][k], self.bounds[5][k]] }
+    }
+}
+
+/// A ray prepared for box tests in `f32` against a node's eight children,
+/// one implementation per SIMD build.
+pub trait BoxTest: Copy {
+    /// Prepares a ray with `f32` origin and reciprocal direction.
+    fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self;
+
+    /// Which children the ray enters within `[t_min, t_max]` (bit `k` for
+    /// child `k`) and their entry distances. Conservative: the far side is
+    /// widened by 2γ₃ (pbrt), so rounding never drops a box the ray meets;
+    /// a NaN (0 · ∞ on a face plane) leaves the interval as it was.
+    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]);
+}
+
+/// The far side's widening.
+const WIDEN: f32 = 1.0 + 3.0 * f32::EPSILON;
+
+/// The box test as lane loops (the portable build).
+#[derive(Clone, Copy, Debug)]
+pub struct BoxRay {
+    origin: [f32; 3],
+    inv_dir: [f32; 3],
+    /// Per axis, the bounds row of the near side.
+    near: [usize; 3],
+}
+
+impl BoxTest for BoxRay {
+    #[inline(always)]
+    fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self {
+        Self { origin, inv_dir, near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)) }
+    }
+
+    #[inline(always)]
+    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let mut lo = [t_min; WIDTH];
+        let mut hi = [t_max; WIDTH];
+        for a in 0..3 {
+            let near = &n.bounds[self.near[a]];
+            let far = &n.bounds[self.near[a] ^ 1];
+            let (o, inv) = (self.origin[a], self.inv_dir[a]);
+            for k in 0..WIDTH {
+                let t0 = (near[k] - o) * inv;
+                let t1 = (far[k] - o) * inv * WIDEN;
+                lo[k] = if t0 > lo[k] { t0 } else { lo[k] };
+                hi[k] = if t1 < hi[k] { t1 } else { hi[k] };
+            }
+        }
+        let mut mask = 0u32;
+        for k in 0..WIDTH {
+            mask |= u32::from(lo[k] <= hi[k]) << k;
+        }
+        (mask, lo)
+    }
+}
+
+impl BoxRay {
+    /// Whether the ray enters box `b` within `[t_min, t_max]`.
+    #[inline]
+    #[must_use]
+    pub fn enters(&self, b: &Aabb, t_min: f32, t_max: f32) -> bool {
+        let (mut lo, mut hi) = (t_min, t_max);
+        for a in 0..3 {
+            let neg = self.near[a] & 1 == 1;
+            let (near, far) = if neg { (b.max[a], b.min[a]) } else { (b.min[a], b.max[a]) };
+            let t0 = (near - self.origin[a]) * self.inv_dir[a];
+            let t1 = (far - self.origin[a]) * self.inv_dir[a] * WIDEN;
+            lo = if t0 > lo { t0 } else { lo };
+            hi = if t1 < hi { t1 } else { hi };
+        }
+        lo <= hi
+    }
+}
+
+/// The box test in AVX2 registers: all eight children in one pass.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub struct BoxRayAvx2 {
+    origin: [std::arch::x86_64::__m256; 3],
+    inv_dir: [std::arch::x86_64::__m256; 3],
+    near: [usize; 3],
+}
+
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+impl BoxTest for BoxRayAvx2 {
+    #[inline(always)]
+    fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self {
+        use std::arch::x86_64::_mm256_set1_ps;
+        // SAFETY: this type is made only in the AVX2 build, where the processor has AVX2.
+        unsafe { Self { origin: origin.map(|o| _mm256_set1_ps(o)), inv_dir: inv_dir.map(|i| _mm256_set1_ps(i)), near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)) } }
+    }
+
+    #[inline(always)]
+    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]) {
+        // SAFETY: as in `new`.
+        unsafe { enter_avx2(self, n, t_min, t_max) }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+#[allow(unsafe_code)]
+fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]) {
+    use std::arch::x86_64::*;
+    let mut lo = _mm256_set1_ps(t_min);
+    let mut hi = _mm256_set1_ps(t_max);
+    let widen = _mm256_set1_ps(WIDEN);
+    for a in 0..3 {
+        // SAFETY: the rows are 32-byte aligned (`Node8` is), eight f32 each.
+        let (near, far) = unsafe { (_mm256_load_ps(n.bounds[r.near[a]].as_ptr()), _mm256_load_ps(n.bounds[r.near[a] ^ 1].as_ptr())) };
+        let t0 = _mm256_mul_ps(_mm256_sub_ps(near, r.origin[a]), r.inv_dir[a]);
+        let t1 = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(far, r.origin[a]), r.inv_dir[a]), widen);
+        // max/min return their second operand when the first is NaN.
+        lo = _mm256_max_ps(t0, lo);
+        hi = _mm256_min_ps(t1, hi);
+    }
+    let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, hi)) as u32;
+    let mut out = [0f32; WIDTH];
+    // SAFETY: `out` holds eight f32.
+    unsafe { _mm256_storeu_ps(out.as_mut_ptr(), lo) };
+    (mask, out)
+}
+
+/// Collapses the depth-first binary tree `df` into 8-wide nodes, root
+/// first: each node takes its binary node's two children and keeps
+/// opening the interior child of largest surface area until it has eight.
+/// `leaf(node)` gives a binary leaf's reference.
+pub(crate) fn collapse(df: &[Node], mut leaf: impl FnMut(&Node) -> ChildRef) -> Vec<Node8> {
+    let root = df[0];
+    let mut nodes = vec![Node8::EMPTY];
+    if root.count > 0 {
+        nodes[0].set(0, &root.bounds(), leaf(&root));
+        return nodes;
+    }
+    let children = |i: usize| [i + 1, df[i].offset as usize];
+    let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node8)
+    let mut slots: Vec<usize> = Vec::with_capacity(WIDTH);
+    while let Some((i, at)) = work.pop() {
+        slots.clear();
+        slots.extend(children(i));
+        while slots.len() < WIDTH {
+            let best = slots
+                .iter()
+                .enumerate()
+                .filter(|(_, &c)| df[c].count == 0)
+                .max_by(|a, b| df[*a.1].bounds().half_area().total_cmp(&df[*b.1].bounds().half_area()))
+                .map(|(k, _)| k);
+            let Some(k) = best else { break };
+            let c = slots.swap_remove(k);
+            slots.extend(children(c));
+        }
+        let mut n8 = Node8::EMPTY;
+        for (k, &c) in slots.iter().enumerate() {
+            let child = if df[c].count == 0 {
+                nodes.push(Node8::EMPTY);
+                let idx = nodes.len() - 1;
+                work.push((c, idx));
+                idx as u32
+            } else {
+                leaf(&df[c])
+            };
+            n8.set(k, &df[c].bounds(), child);
+        }
+        nodes[at] = n8;
+    }
+    nodes
+}
