@@ -26,7 +26,7 @@ use crate::geometry::{Aabb, Meshes, TriangleHit};
 use crate::math::Ray;
 use crate::simd::Build;
 use stack::Stack;
-use node8::{BoxRay, BoxTest, ChildRef, Node8, INDEX, LEAF, OBJECT, WIDTH};
+use node8::{BoxRay, BoxTest, Node8, INDEX, LEAF, OBJECT, WIDTH};
 use tri4::{Tri4, TriRay};
 
 /// Traversal stack entries: a step defers at most eight children, and an
@@ -284,39 +284,30 @@ impl Accel {
         if !r.root.enters(&self.bounds, lo, prune) {
             return best;
         }
-        let mut stack = Stack::<(ChildRef, f32), STACK>::new();
-        let mut node: ChildRef = 0;
+        let mut stack = Stack::<(u32, f32), STACK>::new();
+        let mut node = 0u32;
         loop {
-            if node & LEAF == 0 {
-                let n = &self.nodes[node as usize];
-                let (mut mask, enter) = r.boxes.enter(n, lo, prune);
-                if mask == 0 {
-                    // Fall through to the pop below.
-                } else if mask & (mask - 1) == 0 {
-                    node = n.child[mask.trailing_zeros() as usize];
+            let n = &self.nodes[node as usize];
+            let (mask, enter) = r.boxes.enter(n, lo, prune);
+            // Leaves first, nearest first, each only while it is within reach.
+            let leaves = mask & n.leaf_mask();
+            let mut order = [(0u32, 0f32); WIDTH];
+            let count = sorted(leaves, &enter, &mut order);
+            for &(k, t) in &order[..count] {
+                if t > prune {
+                    break;
+                }
+                let c = n.child[k as usize];
+                if c & OBJECT != 0 {
+                    let i = c & INDEX;
+                    if let Some(t) = object(i, best_t) {
+                        best_t = t;
+                        prune = prune.min(reach(t));
+                        best = Best::Exact(Found::Object(i, t));
+                    }
                     continue;
-                } else {
-                    // The hit children sorted far to near, so the nearest is popped first.
-                    let floor = stack.len();
-                    while mask != 0 {
-                        let k = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        stack.insert(floor, (n.child[k], enter[k]), |lower, upper| lower.1 >= upper.1);
-                    }
-                    if let Some((c, _)) = stack.pop() {
-                        node = c;
-                        continue;
-                    }
                 }
-            } else if node & OBJECT != 0 {
-                let i = node & INDEX;
-                if let Some(t) = object(i, best_t) {
-                    best_t = t;
-                    prune = prune.min(reach(t));
-                    best = Best::Exact(Found::Object(i, t));
-                }
-            } else {
-                let block = node & INDEX;
+                let block = c & INDEX;
                 let b = &self.tris[block as usize];
                 let v = tri4::test(b, &r.tri, lo, prune);
                 let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
@@ -339,7 +330,26 @@ impl Accel {
                     }
                 }
             }
-            // Pop the nearest deferred child still within reach.
+            // Then the interior children still within reach: the nearest
+            // next, the others deferred far to near.
+            let mut inner = 0u32;
+            let mut m = mask & !leaves;
+            while m != 0 {
+                let k = m.trailing_zeros() as usize;
+                m &= m - 1;
+                inner |= u32::from(enter[k] <= prune) << k;
+            }
+            if inner != 0 && inner & (inner - 1) == 0 {
+                node = n.child[inner.trailing_zeros() as usize];
+                continue;
+            }
+            let floor = stack.len();
+            while inner != 0 {
+                let k = inner.trailing_zeros() as usize;
+                inner &= inner - 1;
+                stack.insert(floor, (n.child[k], enter[k]), |lower, upper| lower.1 >= upper.1);
+            }
+            // Pop the nearest deferred node still within reach.
             loop {
                 let Some((c, t)) = stack.pop() else { return best };
                 if t <= prune {
@@ -368,24 +378,23 @@ impl Accel {
         if !r.root.enters(&self.bounds, lo, hi) {
             return None;
         }
-        let mut stack = Stack::<ChildRef, STACK>::new();
-        let mut node: ChildRef = 0;
+        let mut stack = Stack::<u32, STACK>::new();
+        let mut node = 0u32;
         loop {
-            if node & LEAF == 0 {
-                let n = &self.nodes[node as usize];
-                let (mut mask, _) = r.boxes.enter(n, lo, hi);
-                while mask != 0 {
-                    let k = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    stack.push(n.child[k]);
+            let n = &self.nodes[node as usize];
+            let (mask, _) = r.boxes.enter(n, lo, hi);
+            let leaves = mask & n.leaf_mask();
+            let mut m = leaves;
+            while m != 0 {
+                let c = n.child[m.trailing_zeros() as usize];
+                m &= m - 1;
+                if c & OBJECT != 0 {
+                    if object(c & INDEX, t_max) {
+                        return Some(Prim::Object(c & INDEX));
+                    }
+                    continue;
                 }
-            } else if node & OBJECT != 0 {
-                let i = node & INDEX;
-                if object(i, t_max) {
-                    return Some(Prim::Object(i));
-                }
-            } else {
-                let b = &self.tris[(node & INDEX) as usize];
+                let b = &self.tris[(c & INDEX) as usize];
                 let v = tri4::test(b, &r.tri, lo, hi);
                 if v.sure != 0 {
                     return Some(Prim::Triangle(b.ids[v.sure.trailing_zeros() as usize]));
@@ -399,9 +408,34 @@ impl Accel {
                     }
                 }
             }
+            let mut inner = mask & !leaves;
+            while inner != 0 {
+                stack.push(n.child[inner.trailing_zeros() as usize]);
+                inner &= inner - 1;
+            }
             node = stack.pop()?;
         }
     }
+}
+
+/// The children in `mask` by entry distance, nearest first, into `out`;
+/// returns how many.
+#[inline(always)]
+fn sorted(mut mask: u32, enter: &[f32; WIDTH], out: &mut [(u32, f32); WIDTH]) -> usize {
+    let mut n = 0;
+    while mask != 0 {
+        let k = mask.trailing_zeros();
+        mask &= mask - 1;
+        let e = (k, enter[k as usize]);
+        let mut j = n;
+        while j > 0 && out[j - 1].1 > e.1 {
+            out[j] = out[j - 1];
+            j -= 1;
+        }
+        out[j] = e;
+        n += 1;
+    }
+    n
 }
 
 const _: () = assert!(WIDTH == 8);

@@ -59,21 +59,20 @@ impl Tri4 {
     #[inline]
     #[must_use]
     pub fn exact(&self, l: usize, r: &TriRay, t_min: f64, t_max: f64) -> Option<TriangleHit> {
-        r.frame.intersect(self.corner(0, l), self.corner(1, l), self.corner(2, l), t_min, t_max)
+        RayFrame::new(&r.ray).intersect(self.corner(0, l), self.corner(1, l), self.corner(2, l), t_min, t_max)
     }
 }
 
 /// A ray prepared for the `f32` test: origin and direction rounded to
-/// `f32`, their sizes (L1 norms, for the error bounds), and the `f64`
-/// frame of the exact test.
+/// `f32`, their sizes (L1 norms, for the error bounds), and the ray itself
+/// for the exact test (whose frame is made only when a lane needs it).
 #[derive(Clone, Copy, Debug)]
 pub struct TriRay {
     o: [f32; 3],
     d: [f32; 3],
     size_o: f32,
     size_d: f32,
-    /// The exact test's frame.
-    pub frame: RayFrame,
+    ray: Ray,
 }
 
 /// The bound on each quantity's rounding error, per unit of the product of
@@ -92,7 +91,7 @@ impl TriRay {
         let d = [ray.dir.x as f32, ray.dir.y as f32, ray.dir.z as f32];
         let size_o = o[0].abs() + o[1].abs() + o[2].abs();
         let size_d = d[0].abs() + d[1].abs() + d[2].abs();
-        Self { o, d, size_o, size_d, frame: RayFrame::new(ray) }
+        Self { o, d, size_o, size_d, ray: *ray }
     }
 }
 
