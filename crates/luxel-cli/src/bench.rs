@@ -32,6 +32,14 @@ enum BenchCommand {
         /// Number of incoherent rays.
         #[arg(long, default_value_t = 2_000_000)]
         incoherent: usize,
+        /// How rays reach the engine: `single` (one a query), `8` (packets
+        /// of eight consecutive rays) or `stream` (1,024 a call).
+        #[arg(long, default_value = "single", value_parser = ["single", "8", "stream"])]
+        width: String,
+        /// The layout traced: `bvh8` (the ray engine) or `bvh4-f64` (the
+        /// 4-wide, one-triangle-at-a-time `f64` BVH it replaced, the reference).
+        #[arg(long, default_value = "bvh8", value_parser = ["bvh8", "bvh4-f64"])]
+        layout: String,
     },
     /// Write a benchmark mesh: a displaced geodesic sphere of about N
     /// triangles, or with --uv-sphere the UV sphere of ../shared/reference/gl.
@@ -113,7 +121,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             errln!("{}: {} triangles, {} vertices → {}", mesh.name, mesh.triangles.len(), mesh.positions.len(), output.display());
             Ok(())
         }
-        BenchCommand::Rays { mesh, threads, incoherent } => rays(mesh, *threads, *incoherent),
+        BenchCommand::Rays { mesh, threads, incoherent, width, layout } => rays(mesh, *threads, *incoherent, width, layout),
         BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => raster(mesh, *res, (*frames, *runs), *threads, luxel::simd::Build::chosen(*portable)),
         BenchCommand::Render { scene, overrides, reference, time, portable } => {
             let mut scene = load_scene(scene.as_deref())?;
@@ -181,7 +189,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     }
 }
 
-fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Result<(), Failure> {
+fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width: &str, layout: &str) -> Result<(), Failure> {
     if threads == Some(0) {
         return Err(Failure::Input("error: --threads must be at least 1".into()));
     }
@@ -196,29 +204,38 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize) -> Re
         let build = build_start.elapsed().as_secs_f64();
         let tris = scene.meshes().triangles.len().max(1);
         let accel = scene.accel();
-        let bytes = scene.meshes().bytes() + accel.bytes();
+        let mesh_bytes = scene.meshes().bytes() as f64 / tris as f64;
+        let primary = bench::primary_rays(&scene, 1920, 1080);
+        let random = bench::incoherent_rays(&scene, incoherent, 1);
+        let per = |t: &bench::Throughput| format!("{:6.2} Mrays/s ({:.2}/thread)", t.mrays(), t.mrays() / n as f64);
+        if layout == "bvh4-f64" {
+            let start = Instant::now();
+            let reference = bench::Reference::new(&scene);
+            let build = start.elapsed().as_secs_f64();
+            outln!("mesh: {} ({tris} triangles), loaded in {load_seconds:.3} s", path.display());
+            outln!("BVH build: {build:.3} s on {} (the reference layout alone)", crate::render::threads(n));
+            outln!("layout: bvh4-f64 (4-wide f32 boxes, each triangle tested alone in f64; the reference), single rays");
+            outln!("memory: {:.1} bytes/triangle (mesh {mesh_bytes:.1} + BVH {:.1})", mesh_bytes + reference.bytes() as f64 / tris as f64, reference.bytes() as f64 / tris as f64);
+            for (name, set) in [("primary 1920×1080", &primary), ("incoherent", &random)] {
+                let (c, a) = (reference.closest(&scene, set), reference.any(&scene, set));
+                outln!("{name:>18}: closest-hit {}, any-hit {}; {} rays, {:.1}% hit", per(&c), per(&a), c.rays, 100.0 * c.hits as f64 / c.rays.max(1) as f64);
+            }
+            return;
+        }
+        let w = match width {
+            "8" => bench::Width::Packet,
+            "stream" => bench::Width::Stream,
+            _ => bench::Width::Single,
+        };
         outln!("mesh: {} ({} triangles, {} 8-wide nodes, {} four-triangle leaf blocks), loaded in {load_seconds:.3} s", path.display(), tris, accel.node_count(), accel.block_count());
         outln!("BVH build: {build:.3} s on {}", crate::render::threads(n));
         let (visits, tests, fill) = accel.expected_work();
-        outln!("layout: 8-wide f32 nodes ({fill:.2} children a node), leaves of four f32 triangles; SAH: {visits:.1} node visits and {tests:.1} leaf tests a ray");
-        outln!("memory: {:.1} bytes/triangle (mesh {:.1} + BVH {:.1})", bytes as f64 / tris as f64, scene.meshes().bytes() as f64 / tris as f64, accel.bytes() as f64 / tris as f64);
-        let primary = bench::primary_rays(&scene, 1920, 1080);
-        let random = bench::incoherent_rays(&scene, incoherent, 1);
+        outln!("layout: bvh8 (8-wide f32 nodes, {fill:.2} children a node; leaves of four f32 triangles; SAH: {visits:.1} node visits and {tests:.1} leaf tests a ray), {} rays a query", match w { bench::Width::Single => "single", bench::Width::Packet => "packets of 8", bench::Width::Stream => "streams of 1,024" });
+        outln!("memory: {:.1} bytes/triangle (mesh {mesh_bytes:.1} + BVH {:.1})", mesh_bytes + accel.bytes() as f64 / tris as f64, accel.bytes() as f64 / tris as f64);
         for (name, set) in [("primary 1920×1080", &primary), ("incoherent", &random)] {
-            let c = bench::closest(&scene, set);
-            let a = bench::any(&scene, set);
+            let (c, a) = (bench::closest(&scene, set, w), bench::any(&scene, set, w));
             let h = bench::hit_records(&scene, set);
-            outln!(
-                "{name:>18}: closest-hit {:6.2} Mrays/s ({:.2}/thread), any-hit {:6.2} ({:.2}/thread), with hit records {:6.2} ({:.2}/thread); {} rays, {:.1}% hit",
-                c.mrays(),
-                c.mrays() / n as f64,
-                a.mrays(),
-                a.mrays() / n as f64,
-                h.mrays(),
-                h.mrays() / n as f64,
-                c.rays,
-                100.0 * c.hits as f64 / c.rays.max(1) as f64
-            );
+            outln!("{name:>18}: closest-hit {}, any-hit {}, with hit records {}; {} rays, {:.1}% hit", per(&c), per(&a), per(&h), c.rays, 100.0 * c.hits as f64 / c.rays.max(1) as f64);
         }
     });
     Ok(())

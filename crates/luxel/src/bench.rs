@@ -54,27 +54,73 @@ pub fn incoherent_rays(scene: &Scene, n: usize, seed: u64) -> Vec<Ray> {
         .collect()
 }
 
-/// Closest-hit queries of the ray engine ([`crate::accel::Accel::closest`]:
-/// distance, primitive, barycentrics, what Embree's `rtcIntersect1` gives)
-/// over `rays` on the current rayon pool.
+/// How a benchmark hands its rays to the engine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Width {
+    /// One ray a query ([`crate::accel::Accel::closest`]).
+    Single,
+    /// Packets of eight consecutive rays ([`crate::accel::Accel::closest8`]).
+    Packet,
+    /// Streams of 1,024 ([`crate::accel::Accel::closest_stream`]).
+    Stream,
+}
+
+/// Rays a chunk: the unit of parallel work, and a stream's length.
+const CHUNK: usize = 1024;
+
+/// Closest-hit queries of the ray engine (distance, primitive,
+/// barycentrics: what Embree's `rtcIntersect1` gives) over `rays` on the
+/// current rayon pool, `width` rays a query.
 #[must_use]
-pub fn closest(scene: &Scene, rays: &[Ray]) -> Throughput {
+pub fn closest(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
+    let accel = scene.accel();
+    let object = |r: &Ray, i: u32, t: f64| scene.objects[i as usize].shape_hit(r, 0.0, t).map(|h| h.t);
     let start = Instant::now();
     let hits = rays
-        .par_chunks(1024)
-        .map(|c| c.iter().filter(|r| scene.accel().closest(r, 0.0, f64::INFINITY, |i, t| scene.objects[i as usize].shape_hit(r, 0.0, t).map(|h| h.t)).is_some()).count())
+        .par_chunks(CHUNK)
+        .map(|c| match width {
+            Width::Single => c.iter().filter(|r| accel.closest(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
+            Width::Packet => c
+                .chunks(8)
+                .map(|p| match <&[Ray; 8]>::try_from(p) {
+                    Ok(p) => accel.closest8(p, 0xff, 0.0, &[f64::INFINITY; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
+                    Err(_) => p.iter().filter(|r| accel.closest(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
+                })
+                .sum(),
+            Width::Stream => {
+                let mut out = vec![None; c.len()];
+                accel.closest_stream(c, 0.0, f64::INFINITY, |k, i, t| object(&c[k], i, t), &mut out);
+                out.iter().filter(|f| f.is_some()).count()
+            }
+        })
         .sum();
     Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
 }
 
 /// Any-hit queries of the ray engine (as shadow rays need) over `rays` on
-/// the current rayon pool.
+/// the current rayon pool, `width` rays a query.
 #[must_use]
-pub fn any(scene: &Scene, rays: &[Ray]) -> Throughput {
+pub fn any(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
+    let accel = scene.accel();
+    let object = |r: &Ray, i: u32, t: f64| scene.objects[i as usize].shape_hit(r, 0.0, t).is_some();
     let start = Instant::now();
     let hits = rays
-        .par_chunks(1024)
-        .map(|c| c.iter().filter(|r| scene.accel().any(r, 0.0, f64::INFINITY, |i, t| scene.objects[i as usize].shape_hit(r, 0.0, t).is_some()).is_some()).count())
+        .par_chunks(CHUNK)
+        .map(|c| match width {
+            Width::Single => c.iter().filter(|r| accel.any(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
+            Width::Packet => c
+                .chunks(8)
+                .map(|p| match <&[Ray; 8]>::try_from(p) {
+                    Ok(p) => accel.any8(p, 0xff, 0.0, &[f64::INFINITY; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
+                    Err(_) => p.iter().filter(|r| accel.any(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
+                })
+                .sum(),
+            Width::Stream => {
+                let mut out = vec![None; c.len()];
+                accel.any_stream(c, 0.0, f64::INFINITY, |k, i, t| object(&c[k], i, t), &mut out);
+                out.iter().filter(|f| f.is_some()).count()
+            }
+        })
         .sum();
     Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
 }
@@ -85,6 +131,76 @@ pub fn any(scene: &Scene, rays: &[Ray]) -> Throughput {
 #[must_use]
 pub fn hit_records(scene: &Scene, rays: &[Ray]) -> Throughput {
     let start = Instant::now();
-    let hits = rays.par_chunks(1024).map(|c| c.iter().filter(|r| scene.intersect(r, 0.0, f64::INFINITY).is_some()).count()).sum();
+    let hits = rays.par_chunks(CHUNK).map(|c| c.iter().filter(|r| scene.intersect(r, 0.0, f64::INFINITY).is_some()).count()).sum();
     Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+}
+
+/// The layout the ray engine replaced, kept as the benchmarks' reference:
+/// 4-wide nodes ([`crate::geometry::Bvh`]) over a scene's triangles, each
+/// tested alone in `f64` by the watertight test.
+pub struct Reference {
+    bvh: crate::geometry::Bvh,
+}
+
+impl Reference {
+    /// Builds it over `scene`'s triangles (its analytic shapes are left out).
+    #[must_use]
+    pub fn new(scene: &Scene) -> Self {
+        let m = scene.meshes();
+        Self { bvh: crate::geometry::Bvh::build((0..m.triangles.len() as u32).map(|t| (t, m.triangle_bounds(t))).collect()) }
+    }
+
+    /// Bytes of nodes and primitive ids.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.bvh.bytes()
+    }
+
+    /// Closest-hit throughput on `rays`, as [`closest`] measures it.
+    #[must_use]
+    pub fn closest(&self, scene: &Scene, rays: &[Ray]) -> Throughput {
+        let m = scene.meshes();
+        let start = Instant::now();
+        let hits = rays
+            .par_chunks(CHUNK)
+            .map(|c| {
+                c.iter()
+                    .filter(|r| {
+                        let frame = crate::geometry::RayFrame::new(r);
+                        self.bvh
+                            .closest(r, 0.0, f64::INFINITY, |id, t_max| {
+                                let [a, b, c] = m.corners(id);
+                                frame.intersect(a, b, c, 0.0, t_max).map(|h| h.t)
+                            })
+                            .is_some()
+                    })
+                    .count()
+            })
+            .sum();
+        Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+    }
+
+    /// Any-hit throughput on `rays`, as [`any`] measures it.
+    #[must_use]
+    pub fn any(&self, scene: &Scene, rays: &[Ray]) -> Throughput {
+        let m = scene.meshes();
+        let start = Instant::now();
+        let hits = rays
+            .par_chunks(CHUNK)
+            .map(|c| {
+                c.iter()
+                    .filter(|r| {
+                        let frame = crate::geometry::RayFrame::new(r);
+                        self.bvh
+                            .any(r, 0.0, f64::INFINITY, |id| {
+                                let [a, b, c] = m.corners(id);
+                                frame.intersect(a, b, c, 0.0, f64::INFINITY).is_some()
+                            })
+                            .is_some()
+                    })
+                    .count()
+            })
+            .sum();
+        Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+    }
 }

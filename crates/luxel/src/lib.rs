@@ -29,7 +29,8 @@
 //! | the lecture's GLSL shader, rasterised exactly as OpenGL does | [`raster::gl_exact`] |
 //! | shapes: sphere, plane, quad, triangle, box; transforms | [`geometry`] |
 //! | triangle meshes, the watertight ray–triangle test | [`geometry::TriangleMesh`], [`geometry::RayFrame`] |
-//! | the bounding volume hierarchy (SAH) | [`geometry::bvh`] |
+//! | the bounding volume hierarchy: the SAH build | [`geometry::bvh`] |
+//! | the ray engine: 8-wide `f32` nodes, four-triangle `f32` leaves with exact `f64` hits, packets and streams | [`accel`] |
 //! | OBJ/MTL, PLY and glTF (with KHR_lights_punctual) import | [`scene::import`] |
 //! | warnings for what a black or odd image hides (an unlit scene, an empty one, dimmed materials, exposure) | [`advice`] |
 //! | ray-throughput benchmarks | [`bench`](mod@bench) |

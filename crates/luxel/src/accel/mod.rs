@@ -1,7 +1,10 @@
 //! The ray engine: one aggregate over all of a scene's geometry — the
 //! triangles of every mesh, the bounded analytic shapes and the unbounded
 //! planes — answering closest-hit and any-hit queries for single rays
-//! ([`Accel::closest`], [`Accel::any`]).
+//! ([`Accel::closest`], [`Accel::any`]), for packets of eight
+//! ([`Accel::closest8`], [`Accel::any8`]) and for streams
+//! ([`Accel::closest_stream`], [`Accel::any_stream`]); every width returns
+//! the same hits.
 //!
 //! - Build: the binned-SAH binary tree of [`crate::geometry::bvh`],
 //!   triangles renumbered into leaf order, collapsed into 8-wide nodes
@@ -18,6 +21,7 @@
 //! scene's objects hold them), which static dispatch inlines.
 
 pub mod node8;
+pub mod packet;
 mod stack;
 pub mod tri4;
 
@@ -247,19 +251,32 @@ impl Accel {
     #[inline(always)]
     fn closest_in<B: BoxTest>(&self, ray: &Ray, t_min: f64, t_max: f64, mut object: impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
         let r = Prepared::<B>::new(ray);
-        let mut found = match self.traverse_closest(&r, t_min, t_max, &mut object, false) {
+        let near = self.traverse_closest(&r, t_min, t_max, &mut object, false);
+        let found = self.finish(near, &r.tri, t_max, || self.traverse_closest(&r, t_min, t_max, &mut object, true));
+        self.unbounded_closest(found, t_max, &mut object)
+    }
+
+    /// The exact hit of a query's nearest, re-tracing exactly (`retrace`)
+    /// in the case the error bounds rule out: a sure hit the exact test
+    /// misses.
+    #[inline(always)]
+    fn finish(&self, near: Nearest, tri: &TriRay, t_max: f64, retrace: impl FnOnce() -> Nearest) -> Option<Found> {
+        match near.best {
             Best::None => None,
             Best::Exact(f) => Some(f),
-            Best::Sure(b, l) => match self.tris[b as usize].exact(l, &r.tri, t_min, t_max) {
+            Best::Sure(b, l) => match self.tris[b as usize].exact(l, tri, near.t_min, t_max) {
                 Some(h) => Some(Found::Triangle(self.tris[b as usize].ids[l], h)),
-                // Cannot happen while the error bounds hold; if it did, the
-                // exact traversal would decide.
-                None => match self.traverse_closest(&r, t_min, t_max, &mut object, true) {
+                None => match retrace().best {
                     Best::Exact(f) => Some(f),
                     _ => None,
                 },
             },
-        };
+        }
+    }
+
+    /// `found`, or a nearer hit on an unbounded object.
+    #[inline(always)]
+    fn unbounded_closest(&self, mut found: Option<Found>, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
         for &i in &self.unbounded {
             if let Some(t) = object(i, found.map_or(t_max, |f| f.t())) {
                 found = Some(Found::Object(i, t));
@@ -271,64 +288,25 @@ impl Accel {
     /// The tree part of a closest-hit query; `exact` sends every lane the
     /// `f32` test does not rule out to the exact test.
     #[inline(always)]
-    fn traverse_closest<B: BoxTest>(&self, r: &Prepared<B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) -> Best {
-        let mut best = Best::None;
-        if self.nodes.is_empty() {
-            return best;
-        }
-        let lo = below(t_min);
-        // The distance of the best hit (exact, or the f32 estimate of a sure
-        // one) and an upper bound on its exact distance, for pruning.
-        let mut best_t = t_max;
-        let mut prune = reach(t_max);
-        if !r.root.enters(&self.bounds, lo, prune) {
-            return best;
+    fn traverse_closest<B: BoxTest>(&self, r: &Prepared<B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) -> Nearest {
+        let mut near = Nearest::new(t_min, t_max);
+        if self.nodes.is_empty() || !r.root.enters(&self.bounds, near.lo, near.prune) {
+            return near;
         }
         let mut stack = Stack::<(u32, f32), STACK>::new();
         let mut node = 0u32;
         loop {
             let n = &self.nodes[node as usize];
-            let (mask, enter) = r.boxes.enter(n, lo, prune);
+            let (mask, enter) = r.boxes.enter(n, near.lo, near.prune);
             // Leaves first, nearest first, each only while it is within reach.
             let leaves = mask & n.leaf_mask();
             let mut order = [(0u32, 0f32); WIDTH];
             let count = sorted(leaves, &enter, &mut order);
             for &(k, t) in &order[..count] {
-                if t > prune {
+                if t > near.prune {
                     break;
                 }
-                let c = n.child[k as usize];
-                if c & OBJECT != 0 {
-                    let i = c & INDEX;
-                    if let Some(t) = object(i, best_t) {
-                        best_t = t;
-                        prune = prune.min(reach(t));
-                        best = Best::Exact(Found::Object(i, t));
-                    }
-                    continue;
-                }
-                let block = c & INDEX;
-                let b = &self.tris[block as usize];
-                let v = tri4::test(b, &r.tri, lo, prune);
-                let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
-                while sure != 0 {
-                    let l = sure.trailing_zeros() as usize;
-                    sure &= sure - 1;
-                    if f64::from(v.t[l]) < best_t {
-                        best_t = f64::from(v.t[l]);
-                        prune = prune.min(v.t_hi[l]);
-                        best = Best::Sure(block, l);
-                    }
-                }
-                while doubt != 0 {
-                    let l = doubt.trailing_zeros() as usize;
-                    doubt &= doubt - 1;
-                    if let Some(h) = b.exact(l, &r.tri, t_min, best_t) {
-                        best_t = h.t;
-                        prune = prune.min(reach(h.t));
-                        best = Best::Exact(Found::Triangle(b.ids[l], h));
-                    }
-                }
+                near.leaf(self, n.child[k as usize], &r.tri, object, exact);
             }
             // Then the interior children still within reach: the nearest
             // next, the others deferred far to near.
@@ -337,7 +315,7 @@ impl Accel {
             while m != 0 {
                 let k = m.trailing_zeros() as usize;
                 m &= m - 1;
-                inner |= u32::from(enter[k] <= prune) << k;
+                inner |= u32::from(enter[k] <= near.prune) << k;
             }
             if inner != 0 && inner & (inner - 1) == 0 {
                 node = n.child[inner.trailing_zeros() as usize];
@@ -351,8 +329,8 @@ impl Accel {
             }
             // Pop the nearest deferred node still within reach.
             loop {
-                let Some((c, t)) = stack.pop() else { return best };
-                if t <= prune {
+                let Some((c, t)) = stack.pop() else { return near };
+                if t <= near.prune {
                     node = c;
                     break;
                 }
@@ -388,24 +366,8 @@ impl Accel {
             while m != 0 {
                 let c = n.child[m.trailing_zeros() as usize];
                 m &= m - 1;
-                if c & OBJECT != 0 {
-                    if object(c & INDEX, t_max) {
-                        return Some(Prim::Object(c & INDEX));
-                    }
-                    continue;
-                }
-                let b = &self.tris[(c & INDEX) as usize];
-                let v = tri4::test(b, &r.tri, lo, hi);
-                if v.sure != 0 {
-                    return Some(Prim::Triangle(b.ids[v.sure.trailing_zeros() as usize]));
-                }
-                let mut doubt = v.doubt;
-                while doubt != 0 {
-                    let l = doubt.trailing_zeros() as usize;
-                    doubt &= doubt - 1;
-                    if b.exact(l, &r.tri, t_min, t_max).is_some() {
-                        return Some(Prim::Triangle(b.ids[l]));
-                    }
+                if let Some(p) = self.leaf_any(c, &r.tri, t_min, t_max, object) {
+                    return Some(p);
                 }
             }
             let mut inner = mask & !leaves;
@@ -414,6 +376,86 @@ impl Accel {
                 inner &= inner - 1;
             }
             node = stack.pop()?;
+        }
+    }
+}
+
+impl Accel {
+    /// The first hit in leaf `c` of a ray in `(t_min, t_max)`, if any.
+    #[inline(always)]
+    fn leaf_any(&self, c: u32, r: &TriRay, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+        if c & OBJECT != 0 {
+            return object(c & INDEX, t_max).then_some(Prim::Object(c & INDEX));
+        }
+        let b = &self.tris[(c & INDEX) as usize];
+        let v = tri4::test(b, r, below(t_min), reach(t_max));
+        if v.sure != 0 {
+            return Some(Prim::Triangle(b.ids[v.sure.trailing_zeros() as usize]));
+        }
+        let mut doubt = v.doubt;
+        while doubt != 0 {
+            let l = doubt.trailing_zeros() as usize;
+            doubt &= doubt - 1;
+            if b.exact(l, r, t_min, t_max).is_some() {
+                return Some(Prim::Triangle(b.ids[l]));
+            }
+        }
+        None
+    }
+}
+
+/// A closest-hit query's state: the nearest hit so far, its distance (exact,
+/// or the `f32` estimate of a sure hit), and an upper bound on its exact
+/// distance for pruning boxes.
+#[derive(Clone, Copy)]
+struct Nearest {
+    best: Best,
+    best_t: f64,
+    prune: f32,
+    t_min: f64,
+    lo: f32,
+}
+
+impl Nearest {
+    #[inline(always)]
+    fn new(t_min: f64, t_max: f64) -> Self {
+        Self { best: Best::None, best_t: t_max, prune: reach(t_max), t_min, lo: below(t_min) }
+    }
+
+    /// Tests leaf `c`; `exact` sends every lane the `f32` test does not rule
+    /// out to the exact test.
+    #[inline(always)]
+    fn leaf(&mut self, accel: &Accel, c: u32, r: &TriRay, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
+        if c & OBJECT != 0 {
+            let i = c & INDEX;
+            if let Some(t) = object(i, self.best_t) {
+                self.best_t = t;
+                self.prune = self.prune.min(reach(t));
+                self.best = Best::Exact(Found::Object(i, t));
+            }
+            return;
+        }
+        let block = c & INDEX;
+        let b = &accel.tris[block as usize];
+        let v = tri4::test(b, r, self.lo, self.prune);
+        let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
+        while sure != 0 {
+            let l = sure.trailing_zeros() as usize;
+            sure &= sure - 1;
+            if f64::from(v.t[l]) < self.best_t {
+                self.best_t = f64::from(v.t[l]);
+                self.prune = self.prune.min(v.t_hi[l]);
+                self.best = Best::Sure(block, l);
+            }
+        }
+        while doubt != 0 {
+            let l = doubt.trailing_zeros() as usize;
+            doubt &= doubt - 1;
+            if let Some(h) = b.exact(l, r, self.t_min, self.best_t) {
+                self.best_t = h.t;
+                self.prune = self.prune.min(reach(h.t));
+                self.best = Best::Exact(Found::Triangle(b.ids[l], h));
+            }
         }
     }
 }
@@ -519,6 +561,57 @@ mod tests {
                 let any = accel.any(&r, 0.0, t_max, |o, t| shape(o, &r, 0.0, t).is_some());
                 assert_eq!(any.is_some(), brute.1.is_some(), "ray {i} ({build:?}): any-hit {any:?}, brute force {brute:?}");
             }
+        }
+    }
+
+    /// Packets (with partial masks) and streams give each ray exactly the
+    /// single-ray answer, on coherent bundles and on scattered rays.
+    #[test]
+    fn packets_and_streams_match_single_rays() {
+        let (mut m, spheres) = soup(3000, 40);
+        let mut objects: Vec<(u32, Option<Aabb>)> = spheres.iter().enumerate().map(|(i, s)| (i as u32 + 1, crate::geometry::Shape::Sphere(*s).bounds(None))).collect();
+        objects.push((41, None));
+        let plane = crate::geometry::Plane { point: Vec3::new(0.0, -1.0, 0.0), normal: Vec3::Y };
+        let shape = |i: u32, r: &Ray, t1: f64| if i == 41 { plane.intersect(r, 0.0, t1).map(|h| h.t) } else { spheres[i as usize - 1].intersect(r, 0.0, t1).map(|h| h.t) };
+        let accel0 = Accel::new(&mut m, &objects, Build::PORTABLE);
+        // Bundles of eight from one origin within a few degrees, then scattered rays.
+        let mut rays: Vec<Ray> = Vec::new();
+        for b in 0..300u64 {
+            let base = ray(b);
+            for j in 0..8 {
+                let jitter = Vec3::new(rnd(b * 64 + j * 3), rnd(b * 64 + j * 3 + 1), rnd(b * 64 + j * 3 + 2)) - 0.5;
+                rays.push(Ray::new(base.origin, (base.dir + jitter * 0.05).normalize()));
+            }
+        }
+        rays.extend((0..1000).map(|i| ray(i + 10_000)));
+        for build in [Build::PORTABLE, Build::best()] {
+            let accel = accel0.clone().with_simd(build);
+            let single: Vec<Option<Found>> = rays.iter().map(|r| accel.closest(r, 0.0, 9.0, |o, t| shape(o, r, t))).collect();
+            let single_any: Vec<bool> = rays.iter().map(|r| accel.any(r, 0.0, 9.0, |o, t| shape(o, r, t).is_some()).is_some()).collect();
+            let same = |a: &Option<Found>, b: &Option<Found>| a.map(|f| f.t()) == b.map(|f| f.t());
+            for (g, chunk) in rays.chunks_exact(8).enumerate() {
+                let p: &[Ray; 8] = chunk.try_into().unwrap();
+                let active = if g % 3 == 0 { 0b1011_0110 } else { 0xff };
+                let t_max = [9.0; 8];
+                let got = accel.closest8(p, active, 0.0, &t_max, |j, o, t| shape(o, &p[j], t));
+                let any = accel.any8(p, active, 0.0, &t_max, |j, o, t| shape(o, &p[j], t).is_some());
+                for j in 0..8 {
+                    let i = g * 8 + j;
+                    if active & (1 << j) == 0 {
+                        assert!(got[j].is_none() && any[j].is_none(), "inactive lane {j} of packet {g} answered");
+                        continue;
+                    }
+                    assert!(same(&got[j], &single[i]), "ray {i} ({build:?}): packet {:?}, single {:?}", got[j], single[i]);
+                    assert_eq!(any[j].is_some(), single_any[i], "ray {i} ({build:?}): packet any-hit");
+                }
+            }
+            let mut stream = vec![None; rays.len()];
+            accel.closest_stream(&rays, 0.0, 9.0, |r, o, t| shape(o, &rays[r], t), &mut stream);
+            assert!(stream.iter().zip(&single).all(|(a, b)| same(a, b)), "{build:?}: stream closest-hit");
+            let mut stream_any = vec![None; rays.len()];
+            accel.any_stream(&rays, 0.0, 9.0, |r, o, t| shape(o, &rays[r], t).is_some(), &mut stream_any);
+            assert!(stream_any.iter().zip(&single_any).all(|(a, &b)| a.is_some() == b), "{build:?}: stream any-hit");
+            assert!(single.iter().filter(|f| f.is_some()).count() > 1000, "the rays hit things");
         }
     }
 }

@@ -1,0 +1,253 @@
+//! Packets of eight rays ([`Accel::closest8`], [`Accel::any8`]) and
+//! streams of many ([`Accel::closest_stream`], [`Accel::any_stream`]).
+//!
+//! A packet walks the tree once for all its rays: each step tests a node's
+//! eight boxes against the eight rays in lanes (one ray a lane), so the
+//! node is fetched and the stack handled once for rays that go the same
+//! way, as coherent camera rays do. Leaves are tested ray by ray with the
+//! single-ray leaf test, so a packet returns exactly the hits of its rays
+//! traced alone. A stream is traced in packets of eight consecutive rays
+//! where that pays — when they are coherent — and ray by ray otherwise.
+
+use super::node8::WIDTH;
+use super::tri4::TriRay;
+use super::{reach, Accel, Found, Nearest, Prim, Stack, LEAF, STACK};
+use crate::math::Ray;
+
+/// Rays in a packet.
+pub const PACKET: usize = 8;
+
+/// Eight rays prepared for box tests, one a lane.
+struct Lanes {
+    origin: [[f32; PACKET]; 3],
+    inv_dir: [[f32; PACKET]; 3],
+    negative: [[bool; PACKET]; 3],
+}
+
+impl Lanes {
+    #[inline(always)]
+    fn new(rays: &[Ray; PACKET]) -> Self {
+        let mut l = Lanes { origin: [[0.0; PACKET]; 3], inv_dir: [[0.0; PACKET]; 3], negative: [[false; PACKET]; 3] };
+        for (j, r) in rays.iter().enumerate() {
+            for a in 0..3 {
+                l.origin[a][j] = r.origin[a] as f32;
+                l.inv_dir[a][j] = (1.0 / r.dir[a]) as f32;
+                l.negative[a][j] = l.inv_dir[a][j] < 0.0;
+            }
+        }
+        l
+    }
+
+    /// Which of the rays in `rays` enter child `k` of `n` within
+    /// `[t_min, t_max[j]]`, and the least entry distance among them.
+    /// Conservative as the single-ray test is.
+    #[inline(always)]
+    fn enter(&self, n: &super::Node8, k: usize, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> (u32, f32) {
+        let mut lo = [t_min; PACKET];
+        let mut hi = *t_max;
+        for a in 0..3 {
+            let (bmin, bmax) = (n.bounds[2 * a][k], n.bounds[2 * a + 1][k]);
+            for j in 0..PACKET {
+                let t_lo = (bmin - self.origin[a][j]) * self.inv_dir[a][j];
+                let t_hi = (bmax - self.origin[a][j]) * self.inv_dir[a][j];
+                let (t0, t1) = if self.negative[a][j] { (t_hi, t_lo) } else { (t_lo, t_hi) };
+                let t1 = t1 * (1.0 + 3.0 * f32::EPSILON);
+                lo[j] = if t0 > lo[j] { t0 } else { lo[j] };
+                hi[j] = if t1 < hi[j] { t1 } else { hi[j] };
+            }
+        }
+        let mut mask = 0u32;
+        let mut nearest = f32::INFINITY;
+        for j in 0..PACKET {
+            let hit = lo[j] <= hi[j] && rays & (1 << j) != 0;
+            mask |= u32::from(hit) << j;
+            nearest = if hit && lo[j] < nearest { lo[j] } else { nearest };
+        }
+        (mask, nearest)
+    }
+}
+
+impl Accel {
+    /// The nearest hits of up to eight rays: those whose bit is set in
+    /// `active`, each within `(t_min, t_max[j])`. `object(j, i, t_max)`
+    /// tests object `i` against ray `j` (see [`Accel::closest`]). The
+    /// same hits as [`Accel::closest`] gives each ray.
+    pub fn closest8(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+        self.build.run(|| {
+            let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
+            let near = self.packet_closest(rays, u32::from(active), t_min, t_max, &tri, &mut object, false);
+            std::array::from_fn(|j| {
+                if active & (1 << j) == 0 {
+                    return None;
+                }
+                let found = self.finish(near[j], &tri[j], t_max[j], || {
+                    let retraced = self.packet_closest(rays, 1 << j, t_min, t_max, &tri, &mut object, true);
+                    retraced[j]
+                });
+                self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
+            })
+        })
+    }
+
+    /// Whether anything lies along each of up to eight rays (those in
+    /// `active`) within `(t_min, t_max[j])`, and the first primitive found.
+    /// `object(j, i, t_max)` tests object `i` against ray `j`.
+    pub fn any8(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+        self.build.run(|| {
+            let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
+            let mut out = [None; PACKET];
+            let mut open = u32::from(active);
+            if !self.nodes.is_empty() {
+                let lanes = Lanes::new(rays);
+                let hi: [f32; PACKET] = std::array::from_fn(|j| reach(t_max[j]));
+                let lo = super::below(t_min);
+                let mut stack = Stack::<(u32, u32), STACK>::new();
+                let (mut node, mut rays_in) = (0u32, open);
+                'walk: loop {
+                    let n = &self.nodes[node as usize];
+                    for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                        let (mut m, _) = lanes.enter(n, k, rays_in & open, lo, &hi);
+                        if m == 0 {
+                            continue;
+                        }
+                        let c = n.child[k];
+                        if c & LEAF == 0 {
+                            stack.push((c, m));
+                            continue;
+                        }
+                        while m != 0 {
+                            let j = m.trailing_zeros() as usize;
+                            m &= m - 1;
+                            if let Some(p) = self.leaf_any(c, &tri[j], t_min, t_max[j], &mut |i, t| object(j, i, t)) {
+                                out[j] = Some(p);
+                                open &= !(1 << j);
+                            }
+                        }
+                        if open == 0 {
+                            break 'walk;
+                        }
+                    }
+                    loop {
+                        let Some((c, m)) = stack.pop() else { break 'walk };
+                        if m & open != 0 {
+                            (node, rays_in) = (c, m);
+                            break;
+                        }
+                    }
+                }
+            }
+            for j in 0..PACKET {
+                if open & (1 << j) != 0 {
+                    out[j] = self.unbounded.iter().find(|&&i| object(j, i, t_max[j])).map(|&i| Prim::Object(i));
+                }
+            }
+            out
+        })
+    }
+
+    /// The tree part of a packet's closest-hit query, for the rays in `active`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn packet_closest(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], tri: &[TriRay; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
+        let mut near: [Nearest; PACKET] = std::array::from_fn(|j| Nearest::new(t_min, t_max[j]));
+        if self.nodes.is_empty() || active == 0 {
+            return near;
+        }
+        let lanes = Lanes::new(rays);
+        let lo = near[0].lo;
+        let mut stack = Stack::<(u32, u32, f32), STACK>::new();
+        let (mut node, mut rays_in) = (0u32, active);
+        loop {
+            let n = &self.nodes[node as usize];
+            let mut prune: [f32; PACKET] = std::array::from_fn(|j| near[j].prune);
+            // Children by their nearest entry over the packet.
+            let mut hits = [(0u32, 0u32, 0f32); WIDTH];
+            let mut count = 0;
+            for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                let (m, t) = lanes.enter(n, k, rays_in, lo, &prune);
+                if m != 0 {
+                    let mut i = count;
+                    while i > 0 && hits[i - 1].2 > t {
+                        hits[i] = hits[i - 1];
+                        i -= 1;
+                    }
+                    hits[i] = (k as u32, m, t);
+                    count += 1;
+                }
+            }
+            // Leaves now, nearest first; interior children deferred far to near.
+            let floor = stack.len();
+            for &(k, mut m, t) in &hits[..count] {
+                let c = n.child[k as usize];
+                if c & LEAF == 0 {
+                    stack.insert(floor, (c, m, t), |lower, upper| lower.2 >= upper.2);
+                    continue;
+                }
+                while m != 0 {
+                    let j = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    near[j].leaf(self, c, &tri[j], &mut |i, t| object(j, i, t), exact);
+                    prune[j] = near[j].prune;
+                }
+            }
+            // The next node some ray still reaches.
+            loop {
+                let Some((c, m, t)) = stack.pop() else { return near };
+                // The rays that entered it and have found nothing nearer.
+                let reached = (0..PACKET).fold(0u32, |acc, j| acc | (u32::from(m & (1 << j) != 0 && t <= near[j].prune) << j));
+                if reached != 0 {
+                    (node, rays_in) = (c, reached);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// The nearest hits of a stream of rays, each within `(t_min, t_max)`:
+    /// the same as [`Accel::closest`] on each. Consecutive rays are traced
+    /// eight at a time as packets when they are coherent (their directions
+    /// within about 8° of their mean), one at a time otherwise.
+    /// `object(r, i, t_max)` tests object `i` against ray `r` of the stream.
+    pub fn closest_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
+        assert_eq!(rays.len(), out.len(), "one result a ray");
+        let mut at = 0;
+        while at < rays.len() {
+            if let Some(p) = coherent(&rays[at..]) {
+                let found = self.closest8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t));
+                out[at..at + PACKET].copy_from_slice(&found);
+                at += PACKET;
+            } else {
+                out[at] = self.closest(&rays[at], t_min, t_max, |i, t| object(at, i, t));
+                at += 1;
+            }
+        }
+    }
+
+    /// Whether anything lies along each ray of a stream within
+    /// `(t_min, t_max)` (as [`Accel::any`] on each), traced as
+    /// [`Accel::closest_stream`] traces.
+    pub fn any_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
+        assert_eq!(rays.len(), out.len(), "one result a ray");
+        let mut at = 0;
+        while at < rays.len() {
+            if let Some(p) = coherent(&rays[at..]) {
+                let found = self.any8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t));
+                out[at..at + PACKET].copy_from_slice(&found);
+                at += PACKET;
+            } else {
+                out[at] = self.any(&rays[at], t_min, t_max, |i, t| object(at, i, t));
+                at += 1;
+            }
+        }
+    }
+}
+
+/// The first eight rays of `rays` as a packet, if they are coherent: every
+/// direction within about 8° (cosine 0.99) of the first, all going the same
+/// way along each axis.
+fn coherent(rays: &[Ray]) -> Option<&[Ray; PACKET]> {
+    let p: &[Ray; PACKET] = rays.get(..PACKET)?.try_into().ok()?;
+    let d0 = p[0].dir.normalize();
+    let signs = |r: &Ray| [r.dir.x < 0.0, r.dir.y < 0.0, r.dir.z < 0.0];
+    p.iter().all(|r| r.dir.normalize().dot(d0) > 0.99 && signs(r) == signs(&p[0])).then_some(p)
+}
