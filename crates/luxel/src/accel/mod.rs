@@ -95,19 +95,17 @@ fn below(t: f64) -> f32 {
 
 /// A single ray prepared for traversal with box test `B`.
 #[derive(Clone, Copy)]
-struct Prepared<B> {
+struct Prepared<'a, B> {
     boxes: B,
-    /// For the root's box.
-    root: BoxRay,
-    tri: TriRay,
+    tri: TriRay<'a>,
 }
 
-impl<B: BoxTest> Prepared<B> {
+impl<'a, B: BoxTest> Prepared<'a, B> {
     #[inline(always)]
-    fn new(ray: &Ray) -> Self {
+    fn new(ray: &'a Ray) -> Self {
         let o = [ray.origin.x as f32, ray.origin.y as f32, ray.origin.z as f32];
         let inv = [(1.0 / ray.dir.x) as f32, (1.0 / ray.dir.y) as f32, (1.0 / ray.dir.z) as f32];
-        Self { boxes: B::new(o, inv), root: BoxRay::new(o, inv), tri: TriRay::new(ray) }
+        Self { boxes: B::new(o, inv), tri: TriRay::new(ray) }
     }
 }
 
@@ -260,7 +258,7 @@ impl Accel {
     /// in the case the error bounds rule out: a sure hit the exact test
     /// misses.
     #[inline(always)]
-    fn finish(&self, near: Nearest, tri: &TriRay, t_max: f64, retrace: impl FnOnce() -> Nearest) -> Option<Found> {
+    fn finish(&self, near: Nearest, tri: &TriRay<'_>, t_max: f64, retrace: impl FnOnce() -> Nearest) -> Option<Found> {
         match near.best {
             Best::None => None,
             Best::Exact(f) => Some(f),
@@ -288,9 +286,9 @@ impl Accel {
     /// The tree part of a closest-hit query; `exact` sends every lane the
     /// `f32` test does not rule out to the exact test.
     #[inline(always)]
-    fn traverse_closest<B: BoxTest>(&self, r: &Prepared<B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) -> Nearest {
+    fn traverse_closest<B: BoxTest>(&self, r: &Prepared<'_, B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) -> Nearest {
         let mut near = Nearest::new(t_min, t_max);
-        if self.nodes.is_empty() || !r.root.enters(&self.bounds, near.lo, near.prune) {
+        if self.nodes.is_empty() {
             return near;
         }
         let mut stack = Stack::<(u32, f32), STACK>::new();
@@ -348,14 +346,11 @@ impl Accel {
     }
 
     #[inline(always)]
-    fn traverse_any<B: BoxTest>(&self, r: &Prepared<B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+    fn traverse_any<B: BoxTest>(&self, r: &Prepared<'_, B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         if self.nodes.is_empty() {
             return None;
         }
         let (lo, hi) = (below(t_min), reach(t_max));
-        if !r.root.enters(&self.bounds, lo, hi) {
-            return None;
-        }
         let mut stack = Stack::<u32, STACK>::new();
         let mut node = 0u32;
         loop {
@@ -383,7 +378,7 @@ impl Accel {
 impl Accel {
     /// The first hit in leaf `c` of a ray in `(t_min, t_max)`, if any.
     #[inline(always)]
-    fn leaf_any(&self, c: u32, r: &TriRay, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+    fn leaf_any(&self, c: u32, r: &TriRay<'_>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         if c & OBJECT != 0 {
             return object(c & INDEX, t_max).then_some(Prim::Object(c & INDEX));
         }
@@ -425,7 +420,7 @@ impl Nearest {
     /// Tests leaf `c`; `exact` sends every lane the `f32` test does not rule
     /// out to the exact test.
     #[inline(always)]
-    fn leaf(&mut self, accel: &Accel, c: u32, r: &TriRay, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
+    fn leaf(&mut self, accel: &Accel, c: u32, r: &TriRay<'_>, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
         if c & OBJECT != 0 {
             let i = c & INDEX;
             if let Some(t) = object(i, self.best_t) {

@@ -123,24 +123,6 @@ impl BoxTest for BoxRay {
     }
 }
 
-impl BoxRay {
-    /// Whether the ray enters box `b` within `[t_min, t_max]`.
-    #[inline]
-    #[must_use]
-    pub fn enters(&self, b: &Aabb, t_min: f32, t_max: f32) -> bool {
-        let (mut lo, mut hi) = (t_min, t_max);
-        for a in 0..3 {
-            let neg = self.near[a] & 1 == 1;
-            let (near, far) = if neg { (b.max[a], b.min[a]) } else { (b.min[a], b.max[a]) };
-            let t0 = (near - self.origin[a]) * self.inv_dir[a];
-            let t1 = (far - self.origin[a]) * self.inv_dir[a] * WIDEN;
-            lo = if t0 > lo { t0 } else { lo };
-            hi = if t1 < hi { t1 } else { hi };
-        }
-        lo <= hi
-    }
-}
-
 /// The box test in AVX2 registers: all eight children in one pass.
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug)]

@@ -148,7 +148,7 @@ impl Accel {
     /// The tree part of a packet's closest-hit query, for the rays in `active`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn packet_closest(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], tri: &[TriRay; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
+    fn packet_closest(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], tri: &[TriRay<'_>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
         let mut near: [Nearest; PACKET] = std::array::from_fn(|j| Nearest::new(t_min, t_max[j]));
         if self.nodes.is_empty() || active == 0 {
             return near;

@@ -59,7 +59,7 @@ impl Tri4 {
     #[inline]
     #[must_use]
     pub fn exact(&self, l: usize, r: &TriRay, t_min: f64, t_max: f64) -> Option<TriangleHit> {
-        RayFrame::new(&r.ray).intersect(self.corner(0, l), self.corner(1, l), self.corner(2, l), t_min, t_max)
+        RayFrame::new(r.ray).intersect(self.corner(0, l), self.corner(1, l), self.corner(2, l), t_min, t_max)
     }
 }
 
@@ -67,12 +67,12 @@ impl Tri4 {
 /// `f32`, their sizes (L1 norms, for the error bounds), and the ray itself
 /// for the exact test (whose frame is made only when a lane needs it).
 #[derive(Clone, Copy, Debug)]
-pub struct TriRay {
+pub struct TriRay<'a> {
     o: [f32; 3],
     d: [f32; 3],
     size_o: f32,
     size_d: f32,
-    ray: Ray,
+    ray: &'a Ray,
 }
 
 /// The bound on each quantity's rounding error, per unit of the product of
@@ -82,16 +82,16 @@ pub struct TriRay {
 /// edges, the cross product, the dot product), so 16 is twice the bound.
 const K: f32 = 16.0 * (f32::EPSILON / 2.0);
 
-impl TriRay {
+impl<'a> TriRay<'a> {
     /// Prepares `ray`.
     #[inline(always)]
     #[must_use]
-    pub fn new(ray: &Ray) -> Self {
+    pub fn new(ray: &'a Ray) -> Self {
         let o = [ray.origin.x as f32, ray.origin.y as f32, ray.origin.z as f32];
         let d = [ray.dir.x as f32, ray.dir.y as f32, ray.dir.z as f32];
         let size_o = o[0].abs() + o[1].abs() + o[2].abs();
         let size_d = d[0].abs() + d[1].abs() + d[2].abs();
-        Self { o, d, size_o, size_d, ray: *ray }
+        Self { o, d, size_o, size_d, ray }
     }
 }
 
