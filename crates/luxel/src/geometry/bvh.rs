@@ -57,8 +57,10 @@ impl Node {
     }
 }
 
-/// The binary tree of a build: nodes depth-first, root first, and the
-/// primitive ids in leaf order.
+/// The binary tree of a build: nodes depth-first, root first (the first
+/// child of interior node `i` is `i + 1`, the second `offset`; slots no
+/// node is reached through are unused), and the primitive ids in leaf
+/// order.
 pub(crate) struct Binary {
     pub(crate) nodes: Vec<Node>,
     pub(crate) order: Vec<u32>,
@@ -80,7 +82,9 @@ pub(crate) fn build_binary(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool 
     if items.is_empty() {
         return None;
     }
-    let nodes = build_node(&mut items, 0);
+    let e = items.par_chunks(4096).map(Extent::of).reduce(|| Extent::EMPTY, |a, b| a.union(&b));
+    let mut nodes = vec![Node { min: [0.0; 3], offset: 0, max: [0.0; 3], count: 0 }; 2 * items.len() - 1];
+    build_node(&mut items, e, 0, Place { out: &mut nodes, base: 0, first: 0 });
     Some(Binary { nodes, order: items.par_iter().map(|i| i.id).collect() })
 }
 
@@ -425,75 +429,92 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
     nodes
 }
 
-/// Builds the subtree over `items` (reordered in place), nodes in
-/// depth-first order with offsets relative to the subtree's first node and
-/// primitive offsets relative to `items`' start.
-/// `depth` is the node's depth (the root's is 0).
-fn build_node(items: &mut [Item], depth: usize) -> Vec<Node> {
-    let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(&i.bounds));
-    let leaf = |items: &[Item]| Node { min: bounds.min, max: bounds.max, offset: 0, count: items.len() as u32 };
+/// The boxes of a set of items: of their bounds and of their centroids.
+#[derive(Clone, Copy)]
+struct Extent {
+    bounds: Aabb,
+    centroids: Aabb,
+}
+
+impl Extent {
+    const EMPTY: Extent = Extent { bounds: Aabb::EMPTY, centroids: Aabb::EMPTY };
+
+    fn of(items: &[Item]) -> Self {
+        items.iter().fold(Extent::EMPTY, |e, i| e.with(i))
+    }
+
+    #[inline]
+    fn with(self, i: &Item) -> Self {
+        Extent { bounds: self.bounds.union(&i.bounds), centroids: self.centroids.with_point(i.centroid) }
+    }
+
+    #[inline]
+    fn union(self, o: &Extent) -> Self {
+        Extent { bounds: self.bounds.union(&o.bounds), centroids: self.centroids.union(&o.centroids) }
+    }
+}
+
+/// Where the subtree over `items` goes: `out[0]` is its root, the whole
+/// subtree fits in `out` (a subtree over n items has at most 2n − 1 nodes;
+/// the left one takes `out[1..2·mid]`, the right one starts at `2·mid`, so
+/// unused slots may follow a subtree), `base` is `out[0]`'s index and
+/// `first` the position of `items[0]` in the whole build.
+struct Place<'a> {
+    out: &'a mut [Node],
+    base: u32,
+    first: u32,
+}
+
+/// Builds the subtree over `items` (reordered in place), whose bounds and
+/// centroid bounds are `e`, at `at`. `depth` is the node's depth (the
+/// root's is 0). Every node's bounds come from its parent's bins, so each
+/// level reads the items twice: to bin them and to partition them.
+fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
     if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(|i| i.alone)) {
-        return vec![leaf(items)];
+        at.out[0] = Node { min: e.bounds.min, max: e.bounds.max, offset: at.first, count: items.len() as u32 };
+        return;
     }
+    if depth < MEDIAN_DEPTH {
+        if let Some((mid, l, r)) = split(items, &e.centroids) {
+            return join(items, mid, (e, l, r), depth, at);
+        }
+    }
+    // Past MEDIAN_DEPTH (a degenerate spread, SAH peeling off a few
+    // primitives at a time) halve by the median centroid, so the depth
+    // stays below MAX_DEPTH; where all centroids coincide, the list.
+    let mid = items.len() / 2;
     if depth >= MEDIAN_DEPTH {
-        // A degenerate spread (SAH peeling off a few primitives at a time):
-        // halve by the median centroid, so the depth stays below MAX_DEPTH.
-        let axis = widest_axis(items);
-        let mid = items.len() / 2;
+        let c = &e.centroids;
+        let extent = [c.max[0] - c.min[0], c.max[1] - c.min[1], c.max[2] - c.min[2]];
+        let axis = (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0);
         items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
-        return join(items, mid, &bounds, depth);
     }
-    let Some(mid) = split(items) else {
-        // All centroids coincide: split in the middle of the list, so a
-        // leaf never holds more than MAX_LEAF primitives, or one alone.
-        let mid = items.len() / 2;
-        return join(items, mid, &bounds, depth);
-    };
-    join(items, mid, &bounds, depth)
+    let (l, r) = (Extent::of(&items[..mid]), Extent::of(&items[mid..]));
+    join(items, mid, (e, l, r), depth, at)
 }
 
-/// The axis along which `items`' centroids spread most.
-fn widest_axis(items: &[Item]) -> usize {
-    let cb = items.iter().fold(Aabb::EMPTY, |b, i| b.with_point(i.centroid));
-    let extent = [cb.max[0] - cb.min[0], cb.max[1] - cb.min[1], cb.max[2] - cb.min[2]];
-    (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0)
-}
-
-/// Builds the two halves (in parallel when large) and joins them under a node.
-fn join(items: &mut [Item], mid: usize, bounds: &Aabb, depth: usize) -> Vec<Node> {
+/// Builds the two halves (in parallel when large) under a node.
+fn join(items: &mut [Item], mid: usize, (e, l, r): (Extent, Extent, Extent), depth: usize, at: Place<'_>) {
     let len = items.len();
-    let (left, right) = items.split_at_mut(mid);
-    let (mut l, r) = if len > PARALLEL_THRESHOLD {
-        rayon::join(|| build_node(left, depth + 1), || build_node(right, depth + 1))
+    let right = 2 * mid;
+    let (head, rest) = at.out.split_at_mut(1);
+    let (l_out, r_out) = rest.split_at_mut(right - 1);
+    head[0] = Node { min: e.bounds.min, max: e.bounds.max, offset: at.base + right as u32, count: 0 };
+    let (li, ri) = items.split_at_mut(mid);
+    let lp = Place { out: l_out, base: at.base + 1, first: at.first };
+    let rp = Place { out: r_out, base: at.base + right as u32, first: at.first + mid as u32 };
+    if len > PARALLEL_THRESHOLD {
+        rayon::join(|| build_node(li, l, depth + 1, lp), || build_node(ri, r, depth + 1, rp));
     } else {
-        (build_node(left, depth + 1), build_node(right, depth + 1))
-    };
-    let right_base = 1 + l.len() as u32;
-    let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
-    nodes.push(Node { min: bounds.min, max: bounds.max, offset: right_base, count: 0 });
-    // Shift the children's offsets: interior offsets by their node base,
-    // leaf offsets by their primitive base.
-    for n in &mut l {
-        if n.count == 0 {
-            n.offset += 1;
-        }
+        build_node(li, l, depth + 1, lp);
+        build_node(ri, r, depth + 1, rp);
     }
-    nodes.append(&mut l);
-    for mut n in r {
-        if n.count == 0 {
-            n.offset += right_base;
-        } else {
-            n.offset += mid as u32;
-        }
-        nodes.push(n);
-    }
-    nodes
 }
 
-/// The best binned-SAH split: the count on the left after
-/// partitioning `items`, or `None` when the centroids do not spread.
-fn split(items: &mut [Item]) -> Option<usize> {
-    let cb = items.iter().fold(Aabb::EMPTY, |b, i| b.with_point(i.centroid));
+/// The best binned-SAH split of `items` (centroid bounds `cb`): the count
+/// on the left after partitioning, and the two sides' extents; `None` when
+/// the centroids do not spread.
+fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     let extent = [cb.max[0] - cb.min[0], cb.max[1] - cb.min[1], cb.max[2] - cb.min[2]];
     let axis = (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0);
     if !(extent[axis] > 0.0) {
@@ -502,40 +523,39 @@ fn split(items: &mut [Item]) -> Option<usize> {
     let scale = BINS as f32 / extent[axis];
     let bin_of = |c: &[f32; 3]| (((c[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
     let mut counts = [0usize; BINS];
-    let mut boxes = [Aabb::EMPTY; BINS];
+    let mut bins = [Extent::EMPTY; BINS];
     for it in items.iter() {
         let b = bin_of(&it.centroid);
         counts[b] += 1;
-        boxes[b] = boxes[b].union(&it.bounds);
+        bins[b] = bins[b].with(it);
     }
     // Sweep from the right, then from the left, for the cost of each split.
-    let mut right_area = [0f32; BINS];
-    let mut acc = Aabb::EMPTY;
+    let mut right = [Extent::EMPTY; BINS];
+    let mut acc = Extent::EMPTY;
     for b in (1..BINS).rev() {
-        acc = acc.union(&boxes[b]);
-        right_area[b] = acc.half_area();
+        acc = acc.union(&bins[b]);
+        right[b] = acc;
     }
-    let (mut best, mut best_cost) = (0, f32::INFINITY);
-    let (mut left_box, mut left_count) = (Aabb::EMPTY, 0usize);
+    let (mut best, mut best_cost, mut best_left) = (0, f32::INFINITY, Extent::EMPTY);
+    let (mut left, mut left_count) = (Extent::EMPTY, 0usize);
     let mut right_count = items.len();
     for b in 1..BINS {
-        left_box = left_box.union(&boxes[b - 1]);
+        left = left.union(&bins[b - 1]);
         left_count += counts[b - 1];
         right_count -= counts[b - 1];
         if left_count == 0 || right_count == 0 {
             continue;
         }
-        let cost = left_box.half_area() * left_count as f32 + right_area[b] * right_count as f32;
+        let cost = left.bounds.half_area() * left_count as f32 + right[b].bounds.half_area() * right_count as f32;
         if cost < best_cost {
-            best_cost = cost;
-            best = b;
+            (best, best_cost, best_left) = (b, cost, left);
         }
     }
     if best == 0 {
         return None;
     }
     let mid = partition(items, |it| bin_of(&it.centroid) < best);
-    (mid > 0 && mid < items.len()).then_some(mid)
+    (mid > 0 && mid < items.len()).then_some((mid, best_left, right[best]))
 }
 
 fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
