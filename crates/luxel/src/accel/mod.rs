@@ -609,4 +609,70 @@ mod tests {
             assert!(single.iter().filter(|f| f.is_some()).count() > 1000, "the rays hit things");
         }
     }
+
+    /// The closest and any hit of `r` against every triangle of `m`, by brute force.
+    fn brute(m: &Meshes, r: &Ray) -> Option<f64> {
+        let frame = crate::geometry::RayFrame::new(r);
+        (0..m.triangles.len() as u32)
+            .filter_map(|t| {
+                let [a, b, c] = m.corners(t);
+                frame.intersect(a, b, c, 0.0, f64::INFINITY).map(|h| h.t)
+            })
+            .reduce(f64::min)
+    }
+
+    /// Checks `rays` against brute force on `mesh`, with both SIMD builds.
+    fn agrees(mesh: &TriangleMesh, rays: &[Ray], what: &str) -> usize {
+        let mut m = Meshes::default();
+        m.add(mesh, 0).unwrap();
+        let accel = Accel::new(&mut m, &[], Build::PORTABLE);
+        let mut hits = 0;
+        for build in [Build::PORTABLE, Build::best()] {
+            let accel = accel.clone().with_simd(build);
+            for (i, r) in rays.iter().enumerate() {
+                let want = brute(&m, r);
+                let got = accel.closest(r, 0.0, f64::INFINITY, |_, _| None).map(|f| f.t());
+                assert_eq!(got, want, "{what}, ray {i} ({build:?})");
+                assert_eq!(accel.any(r, 0.0, f64::INFINITY, |_, _| false).is_some(), want.is_some(), "{what}, ray {i} ({build:?}): any-hit");
+                hits += usize::from(want.is_some());
+            }
+        }
+        hits
+    }
+
+    /// Degenerate meshes build and trace without missed hits: thousands of
+    /// triangles at one point, a 100k-triangle strip, and the random soup
+    /// scaled to huge and to tiny coordinates.
+    #[test]
+    fn degenerate_meshes_lose_no_hits() {
+        // 5,000 triangles collapsed to one point, beside one real triangle.
+        let mut point = TriangleMesh { positions: vec![[0.5, 0.5, 0.5]; 3], ..Default::default() };
+        point.triangles = vec![[0, 1, 2]; 5000];
+        point.positions.extend([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+        point.triangles.push([3, 4, 5]);
+        let rays: Vec<Ray> = (0..300).map(|i| Ray::new(Vec3::new(rnd(i) * 1.2 - 0.1, rnd(i + 999) * 1.2 - 0.1, 2.0), Vec3::new(0.0, 0.0, -1.0))).collect();
+        assert!(agrees(&point, &rays, "triangles at one point") > 100);
+        // A strip of 100,000 thin triangles along x, 1 mm wide, 100 m long.
+        let mut strip = TriangleMesh::default();
+        for k in 0..=50_000u32 {
+            let x = k as f32 * 2e-3;
+            strip.positions.extend([[x, 0.0, 0.0], [x, 1e-3, 0.0]]);
+            if k > 0 {
+                let b = 2 * (k - 1);
+                strip.triangles.extend([[b, b + 2, b + 1], [b + 1, b + 2, b + 3]]);
+            }
+        }
+        let rays: Vec<Ray> = (0..400).map(|i| Ray::new(Vec3::new(rnd(i + 5) * 100.0, rnd(i + 7) * 1.2e-3 - 1e-4, 1.0), Vec3::new(rnd(i + 11) * 0.2 - 0.1, 0.0, -1.0).normalize())).collect();
+        assert!(agrees(&strip, &rays, "a 100k-triangle strip") > 300);
+        // The soup far from the origin and at a micrometre scale.
+        let (soup_m, _) = soup(2000, 2);
+        for (scale, offset, what) in [(1.0f64, 1.0e6f64, "huge coordinates"), (1e-6, 0.0, "tiny coordinates")] {
+            let mut mesh = TriangleMesh::default();
+            mesh.positions = soup_m.positions.iter().map(|p| p.map(|c| (f64::from(c) * scale + offset) as f32)).collect();
+            mesh.triangles = soup_m.triangles.clone();
+            let rays: Vec<Ray> = (0..500).map(|i| { let r = ray(i); Ray::new(r.origin * scale + Vec3::splat(offset), r.dir) }).collect();
+            assert!(agrees(&mesh, &rays, what) > 200, "{what}: too few hits to mean anything");
+        }
+    }
+
 }
