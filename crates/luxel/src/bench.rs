@@ -68,6 +68,27 @@ pub enum Width {
 /// Rays a chunk: the unit of parallel work, and a stream's length.
 const CHUNK: usize = 1024;
 
+/// Times `rays` traced on the current rayon pool `width` rays a query and
+/// counts the hits: `one` answers a ray, `eight` a packet, `stream` a run.
+fn count(
+    rays: &[Ray],
+    width: Width,
+    one: impl Fn(&Ray) -> bool + Sync,
+    eight: impl Fn(&[Ray; 8]) -> usize + Sync,
+    stream: impl Fn(&[Ray]) -> usize + Sync,
+) -> Throughput {
+    let start = Instant::now();
+    let hits = rays
+        .par_chunks(CHUNK)
+        .map(|c| match width {
+            Width::Single => c.iter().filter(|r| one(r)).count(),
+            Width::Packet => c.chunks(8).map(|p| <&[Ray; 8]>::try_from(p).map_or_else(|_| p.iter().filter(|r| one(r)).count(), &eight)).sum(),
+            Width::Stream => stream(c),
+        })
+        .sum();
+    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+}
+
 /// Closest-hit queries of the ray engine (distance, primitive,
 /// barycentrics: what Embree's `rtcIntersect1` gives) over `rays` on the
 /// current rayon pool, `width` rays a query.
@@ -75,26 +96,18 @@ const CHUNK: usize = 1024;
 pub fn closest(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
     let accel = scene.accel();
     let object = |r: &Ray, i: u32, t: f64| scene.objects[i as usize].shape_hit(r, 0.0, t).map(|h| h.t);
-    let start = Instant::now();
-    let hits = rays
-        .par_chunks(CHUNK)
-        .map(|c| match width {
-            Width::Single => c.iter().filter(|r| accel.closest(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
-            Width::Packet => c
-                .chunks(8)
-                .map(|p| match <&[Ray; 8]>::try_from(p) {
-                    Ok(p) => accel.closest8(p, 0xff, 0.0, &[f64::INFINITY; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
-                    Err(_) => p.iter().filter(|r| accel.closest(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
-                })
-                .sum(),
-            Width::Stream => {
-                let mut out = vec![None; c.len()];
-                accel.closest_stream(c, 0.0, f64::INFINITY, |k, i, t| object(&c[k], i, t), &mut out);
-                out.iter().filter(|f| f.is_some()).count()
-            }
-        })
-        .sum();
-    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+    let inf = f64::INFINITY;
+    count(
+        rays,
+        width,
+        |r| accel.closest(r, 0.0, inf, |i, t| object(r, i, t)).is_some(),
+        |p| accel.closest8(p, 0xff, 0.0, &[inf; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
+        |c| {
+            let mut out = vec![None; c.len()];
+            accel.closest_stream(c, 0.0, inf, |k, i, t| object(&c[k], i, t), &mut out);
+            out.iter().filter(|f| f.is_some()).count()
+        },
+    )
 }
 
 /// Any-hit queries of the ray engine (as shadow rays need) over `rays` on
@@ -103,26 +116,18 @@ pub fn closest(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
 pub fn any(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
     let accel = scene.accel();
     let object = |r: &Ray, i: u32, t: f64| scene.objects[i as usize].shape_hit(r, 0.0, t).is_some();
-    let start = Instant::now();
-    let hits = rays
-        .par_chunks(CHUNK)
-        .map(|c| match width {
-            Width::Single => c.iter().filter(|r| accel.any(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
-            Width::Packet => c
-                .chunks(8)
-                .map(|p| match <&[Ray; 8]>::try_from(p) {
-                    Ok(p) => accel.any8(p, 0xff, 0.0, &[f64::INFINITY; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
-                    Err(_) => p.iter().filter(|r| accel.any(r, 0.0, f64::INFINITY, |i, t| object(r, i, t)).is_some()).count(),
-                })
-                .sum(),
-            Width::Stream => {
-                let mut out = vec![None; c.len()];
-                accel.any_stream(c, 0.0, f64::INFINITY, |k, i, t| object(&c[k], i, t), &mut out);
-                out.iter().filter(|f| f.is_some()).count()
-            }
-        })
-        .sum();
-    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+    let inf = f64::INFINITY;
+    count(
+        rays,
+        width,
+        |r| accel.any(r, 0.0, inf, |i, t| object(r, i, t)).is_some(),
+        |p| accel.any8(p, 0xff, 0.0, &[inf; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
+        |c| {
+            let mut out = vec![None; c.len()];
+            accel.any_stream(c, 0.0, inf, |k, i, t| object(&c[k], i, t), &mut out);
+            out.iter().filter(|f| f.is_some()).count()
+        },
+    )
 }
 
 /// Closest-hit queries with the full hit records camera rays need
@@ -130,9 +135,8 @@ pub fn any(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
 /// on the current rayon pool.
 #[must_use]
 pub fn hit_records(scene: &Scene, rays: &[Ray]) -> Throughput {
-    let start = Instant::now();
-    let hits = rays.par_chunks(CHUNK).map(|c| c.iter().filter(|r| scene.intersect(r, 0.0, f64::INFINITY).is_some()).count()).sum();
-    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+    let one = |r: &Ray| scene.intersect(r, 0.0, f64::INFINITY).is_some();
+    count(rays, Width::Single, one, |_| 0, |_| 0)
 }
 
 /// The layout the ray engine replaced, kept as the benchmarks' reference:
@@ -160,47 +164,31 @@ impl Reference {
     #[must_use]
     pub fn closest(&self, scene: &Scene, rays: &[Ray]) -> Throughput {
         let m = scene.meshes();
-        let start = Instant::now();
-        let hits = rays
-            .par_chunks(CHUNK)
-            .map(|c| {
-                c.iter()
-                    .filter(|r| {
-                        let frame = crate::geometry::RayFrame::new(r);
-                        self.bvh
-                            .closest(r, 0.0, f64::INFINITY, |id, t_max| {
-                                let [a, b, c] = m.corners(id);
-                                frame.intersect(a, b, c, 0.0, t_max).map(|h| h.t)
-                            })
-                            .is_some()
-                    })
-                    .count()
-            })
-            .sum();
-        Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+        let one = |r: &Ray| {
+            let frame = crate::geometry::RayFrame::new(r);
+            self.bvh
+                .closest(r, 0.0, f64::INFINITY, |id, t_max| {
+                    let [a, b, c] = m.corners(id);
+                    frame.intersect(a, b, c, 0.0, t_max).map(|h| h.t)
+                })
+                .is_some()
+        };
+        count(rays, Width::Single, one, |_| 0, |_| 0)
     }
 
     /// Any-hit throughput on `rays`, as [`any`] measures it.
     #[must_use]
     pub fn any(&self, scene: &Scene, rays: &[Ray]) -> Throughput {
         let m = scene.meshes();
-        let start = Instant::now();
-        let hits = rays
-            .par_chunks(CHUNK)
-            .map(|c| {
-                c.iter()
-                    .filter(|r| {
-                        let frame = crate::geometry::RayFrame::new(r);
-                        self.bvh
-                            .any(r, 0.0, f64::INFINITY, |id| {
-                                let [a, b, c] = m.corners(id);
-                                frame.intersect(a, b, c, 0.0, f64::INFINITY).is_some()
-                            })
-                            .is_some()
-                    })
-                    .count()
-            })
-            .sum();
-        Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+        let one = |r: &Ray| {
+            let frame = crate::geometry::RayFrame::new(r);
+            self.bvh
+                .any(r, 0.0, f64::INFINITY, |id| {
+                    let [a, b, c] = m.corners(id);
+                    frame.intersect(a, b, c, 0.0, f64::INFINITY).is_some()
+                })
+                .is_some()
+        };
+        count(rays, Width::Single, one, |_| 0, |_| 0)
     }
 }

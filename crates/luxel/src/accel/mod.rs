@@ -667,9 +667,11 @@ mod tests {
         // The soup far from the origin and at a micrometre scale.
         let (soup_m, _) = soup(2000, 2);
         for (scale, offset, what) in [(1.0f64, 1.0e6f64, "huge coordinates"), (1e-6, 0.0, "tiny coordinates")] {
-            let mut mesh = TriangleMesh::default();
-            mesh.positions = soup_m.positions.iter().map(|p| p.map(|c| (f64::from(c) * scale + offset) as f32)).collect();
-            mesh.triangles = soup_m.triangles.clone();
+            let mesh = TriangleMesh {
+                positions: soup_m.positions.iter().map(|p| p.map(|c| (f64::from(c) * scale + offset) as f32)).collect(),
+                triangles: soup_m.triangles.clone(),
+                ..Default::default()
+            };
             let rays: Vec<Ray> = (0..500).map(|i| { let r = ray(i); Ray::new(r.origin * scale + Vec3::splat(offset), r.dir) }).collect();
             assert!(agrees(&mesh, &rays, what) > 200, "{what}: too few hits to mean anything");
         }

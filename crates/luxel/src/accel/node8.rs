@@ -2,7 +2,7 @@
 //! so one AVX2 instruction sequence tests a ray against all eight, and the
 //! collapse of the binary build tree into such nodes.
 
-use crate::geometry::bvh::Node;
+use crate::geometry::bvh::{wide_slots, Node};
 use crate::geometry::Aabb;
 
 /// Children per node.
@@ -190,23 +190,10 @@ pub(crate) fn collapse(df: &[Node], mut leaf: impl FnMut(&Node) -> ChildRef) -> 
         nodes[0].set(0, &root.bounds(), leaf(&root));
         return nodes;
     }
-    let children = |i: usize| [i + 1, df[i].offset as usize];
     let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node8)
     let mut slots: Vec<usize> = Vec::with_capacity(WIDTH);
     while let Some((i, at)) = work.pop() {
-        slots.clear();
-        slots.extend(children(i));
-        while slots.len() < WIDTH {
-            let best = slots
-                .iter()
-                .enumerate()
-                .filter(|(_, &c)| df[c].count == 0)
-                .max_by(|a, b| df[*a.1].bounds().half_area().total_cmp(&df[*b.1].bounds().half_area()))
-                .map(|(k, _)| k);
-            let Some(k) = best else { break };
-            let c = slots.swap_remove(k);
-            slots.extend(children(c));
-        }
+        wide_slots(df, i, WIDTH, &mut slots);
         let mut n8 = Node8::EMPTY;
         for (k, &c) in slots.iter().enumerate() {
             let child = if df[c].count == 0 {

@@ -209,35 +209,42 @@ impl Accel {
     /// within about 8° of their mean), one at a time otherwise.
     /// `object(r, i, t_max)` tests object `i` against ray `r` of the stream.
     pub fn closest_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
-        assert_eq!(rays.len(), out.len(), "one result a ray");
-        let mut at = 0;
-        while at < rays.len() {
-            if let Some(p) = coherent(&rays[at..]) {
-                let found = self.closest8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t));
-                out[at..at + PACKET].copy_from_slice(&found);
-                at += PACKET;
-            } else {
-                out[at] = self.closest(&rays[at], t_min, t_max, |i, t| object(at, i, t));
-                at += 1;
-            }
-        }
+        stream(
+            rays,
+            out,
+            &mut object,
+            |object, at, p| self.closest8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t)),
+            |object, at, r| self.closest(r, t_min, t_max, |i, t| object(at, i, t)),
+        );
     }
 
     /// Whether anything lies along each ray of a stream within
     /// `(t_min, t_max)` (as [`Accel::any`] on each), traced as
     /// [`Accel::closest_stream`] traces.
     pub fn any_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
-        assert_eq!(rays.len(), out.len(), "one result a ray");
-        let mut at = 0;
-        while at < rays.len() {
-            if let Some(p) = coherent(&rays[at..]) {
-                let found = self.any8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t));
-                out[at..at + PACKET].copy_from_slice(&found);
-                at += PACKET;
-            } else {
-                out[at] = self.any(&rays[at], t_min, t_max, |i, t| object(at, i, t));
-                at += 1;
-            }
+        stream(
+            rays,
+            out,
+            &mut object,
+            |object, at, p| self.any8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t)),
+            |object, at, r| self.any(r, t_min, t_max, |i, t| object(at, i, t)),
+        );
+    }
+}
+
+/// Answers every ray of a stream into `out`: `eight(state, at, packet)`
+/// for each run of eight coherent rays from `at`, `one(state, at, ray)`
+/// for the others.
+fn stream<S, T: Copy>(rays: &[Ray], out: &mut [T], state: &mut S, mut eight: impl FnMut(&mut S, usize, &[Ray; PACKET]) -> [T; PACKET], mut one: impl FnMut(&mut S, usize, &Ray) -> T) {
+    assert_eq!(rays.len(), out.len(), "one result a ray");
+    let mut at = 0;
+    while at < rays.len() {
+        if let Some(p) = coherent(&rays[at..]) {
+            out[at..at + PACKET].copy_from_slice(&eight(state, at, p));
+            at += PACKET;
+        } else {
+            out[at] = one(state, at, &rays[at]);
+            at += 1;
         }
     }
 }

@@ -397,21 +397,10 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
         nodes[0].set(0, &root, root.offset);
         return nodes;
     }
-    let children = |i: usize| [i + 1, df[i].offset as usize];
     let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node4)
+    let mut slots = Vec::with_capacity(4);
     while let Some((i, at)) = work.pop() {
-        let mut slots: Vec<usize> = children(i).to_vec();
-        while slots.len() < 4 {
-            let best = slots
-                .iter()
-                .enumerate()
-                .filter(|(_, &c)| df[c].count == 0)
-                .max_by(|a, b| Aabb { min: df[*a.1].min, max: df[*a.1].max }.half_area().total_cmp(&Aabb { min: df[*b.1].min, max: df[*b.1].max }.half_area()))
-                .map(|(k, _)| k);
-            let Some(k) = best else { break };
-            let c = slots.swap_remove(k);
-            slots.extend(children(c));
-        }
+        wide_slots(df, i, 4, &mut slots);
         let mut n4 = Node4::EMPTY;
         for (k, &c) in slots.iter().enumerate() {
             let child = if df[c].count == 0 {
@@ -463,6 +452,27 @@ struct Place<'a> {
     out: &'a mut [Node],
     base: u32,
     first: u32,
+}
+
+/// The children of a `width`-wide node made from binary interior node `i`
+/// of the depth-first tree `df`, into `slots`: its two children, then the
+/// interior child of largest surface area opened, and again, until there
+/// are `width` or only leaves.
+pub(crate) fn wide_slots(df: &[Node], i: usize, width: usize, slots: &mut Vec<usize>) {
+    let children = |i: usize| [i + 1, df[i].offset as usize];
+    slots.clear();
+    slots.extend(children(i));
+    while slots.len() < width {
+        let best = slots
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| df[c].count == 0)
+            .max_by(|a, b| df[*a.1].bounds().half_area().total_cmp(&df[*b.1].bounds().half_area()))
+            .map(|(k, _)| k);
+        let Some(k) = best else { break };
+        let c = slots.swap_remove(k);
+        slots.extend(children(c));
+    }
 }
 
 /// Builds the subtree over `items` (reordered in place), whose bounds and
