@@ -154,7 +154,9 @@ impl Accel {
         }
         order.extend((0..n_tri).filter(|&t| !seen[t as usize]));
         meshes.reorder(&order);
-        let mut tris = Vec::new();
+        // The collapse numbers the triangle leaves; their blocks are then
+        // filled in parallel.
+        let mut leaves = Vec::new();
         let nodes = node8::collapse(&binary.nodes, |leaf| {
             let ids = &binary.order[leaf.offset as usize..(leaf.offset + leaf.count) as usize];
             // The build gives an object a leaf of its own.
@@ -162,9 +164,11 @@ impl Accel {
                 assert_eq!(ids.len(), 1, "an object shares a leaf");
                 return LEAF | OBJECT | (ids[0] - n_tri);
             }
-            tris.push(Tri4::new(meshes, ids));
-            LEAF | (tris.len() as u32 - 1)
+            leaves.push(ids);
+            LEAF | (leaves.len() as u32 - 1)
         });
+        let meshes = &*meshes;
+        let tris = leaves.par_iter().map(|ids| Tri4::new(meshes, ids)).collect();
         Self { nodes, tris, unbounded, bounds: binary.nodes[0].bounds(), build }
     }
 
