@@ -193,6 +193,9 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
     if threads == Some(0) {
         return Err(Failure::Input("error: --threads must be at least 1".into()));
     }
+    if layout == "bvh4-f64" && width != "single" {
+        return Err(Failure::Input(format!("error: --width {width} needs --layout bvh8: the reference layout traces single rays only")));
+    }
     let load_start = Instant::now();
     let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();

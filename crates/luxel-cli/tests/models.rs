@@ -92,7 +92,7 @@ fn bench_rays_and_render_report_their_figures() {
     let (code, out, err) = output(luxel().args(["bench", "render", "--width", "64", "--height", "36", "--spp", "2"]));
     assert_eq!(code, Some(0), "{err}");
     assert!(out.contains("M samples/s"), "{out}");
-    for args in [vec!["bench", "mesh", "--triangles", "0", "-o", "z.ply"], vec!["bench", "mesh", "--triangles", "10", "-o", "z.obj"], vec!["bench", "rays", "nope.ply"]] {
+    for args in [vec!["bench", "mesh", "--triangles", "0", "-o", "z.ply"], vec!["bench", "mesh", "--triangles", "10", "-o", "z.obj"], vec!["bench", "rays", "nope.ply"], vec!["bench", "rays", "m.ply", "--layout", "bvh4-f64", "--width", "8"]] {
         assert_eq!(output(luxel().current_dir(&dir).args(&args)).0, Some(2), "{args:?}");
     }
 }

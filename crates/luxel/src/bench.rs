@@ -68,8 +68,16 @@ pub enum Width {
 /// Rays a chunk: the unit of parallel work, and a stream's length.
 const CHUNK: usize = 1024;
 
-/// Times `rays` traced on the current rayon pool `width` rays a query and
-/// counts the hits: `one` answers a ray, `eight` a packet, `stream` a run.
+/// Times `rays` traced on the current rayon pool, `CHUNK` rays a task;
+/// `hits(chunk)` traces a chunk and counts its hits.
+fn timed(rays: &[Ray], hits: impl Fn(&[Ray]) -> usize + Sync) -> Throughput {
+    let start = Instant::now();
+    let hits = rays.par_chunks(CHUNK).map(&hits).sum();
+    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+}
+
+/// [`timed`], `width` rays a query: `one` answers a ray, `eight` a packet,
+/// `stream` a run.
 fn count(
     rays: &[Ray],
     width: Width,
@@ -77,16 +85,11 @@ fn count(
     eight: impl Fn(&[Ray; 8]) -> usize + Sync,
     stream: impl Fn(&[Ray]) -> usize + Sync,
 ) -> Throughput {
-    let start = Instant::now();
-    let hits = rays
-        .par_chunks(CHUNK)
-        .map(|c| match width {
-            Width::Single => c.iter().filter(|r| one(r)).count(),
-            Width::Packet => c.chunks(8).map(|p| <&[Ray; 8]>::try_from(p).map_or_else(|_| p.iter().filter(|r| one(r)).count(), &eight)).sum(),
-            Width::Stream => stream(c),
-        })
-        .sum();
-    Throughput { rays: rays.len(), hits, seconds: start.elapsed().as_secs_f64() }
+    timed(rays, |c| match width {
+        Width::Single => c.iter().filter(|r| one(r)).count(),
+        Width::Packet => c.chunks(8).map(|p| <&[Ray; 8]>::try_from(p).map_or_else(|_| p.iter().filter(|r| one(r)).count(), &eight)).sum(),
+        Width::Stream => stream(c),
+    })
 }
 
 /// Closest-hit queries of the ray engine (distance, primitive,
@@ -135,8 +138,7 @@ pub fn any(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
 /// on the current rayon pool.
 #[must_use]
 pub fn hit_records(scene: &Scene, rays: &[Ray]) -> Throughput {
-    let one = |r: &Ray| scene.intersect(r, 0.0, f64::INFINITY).is_some();
-    count(rays, Width::Single, one, |_| 0, |_| 0)
+    timed(rays, |c| c.iter().filter(|r| scene.intersect(r, 0.0, f64::INFINITY).is_some()).count())
 }
 
 /// The layout the ray engine replaced, kept as the benchmarks' reference:
@@ -173,7 +175,7 @@ impl Reference {
                 })
                 .is_some()
         };
-        count(rays, Width::Single, one, |_| 0, |_| 0)
+        timed(rays, |c| c.iter().filter(|r| one(r)).count())
     }
 
     /// Any-hit throughput on `rays`, as [`any`] measures it.
@@ -189,6 +191,6 @@ impl Reference {
                 })
                 .is_some()
         };
-        count(rays, Width::Single, one, |_| 0, |_| 0)
+        timed(rays, |c| c.iter().filter(|r| one(r)).count())
     }
 }

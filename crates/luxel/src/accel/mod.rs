@@ -25,7 +25,7 @@ pub mod packet;
 mod stack;
 pub mod tri4;
 
-use crate::geometry::bvh::{build_binary, MAX_DEPTH};
+use crate::geometry::bvh::{below, build_binary, reach, MAX_DEPTH};
 use crate::geometry::{Aabb, Meshes, TriangleHit};
 use crate::math::Ray;
 use crate::simd::Build;
@@ -76,21 +76,6 @@ pub struct Accel {
     unbounded: Vec<u32>,
     bounds: Aabb,
     build: Build,
-}
-
-/// `t` as an `f32` no smaller than it, widened by the rounding of the slab
-/// distances, so a box that `t` reaches is never pruned.
-#[inline(always)]
-fn reach(t: f64) -> f32 {
-    let f = t as f32;
-    (if f64::from(f) < t { f.next_up() } else { f }) * (1.0 + 2.0 * f32::EPSILON)
-}
-
-/// `t` as an `f32` no larger than it.
-#[inline(always)]
-fn below(t: f64) -> f32 {
-    let f = t as f32;
-    if f64::from(f) > t { f.next_down() } else { f }
 }
 
 /// A single ray prepared for traversal with box test `B`.
@@ -343,9 +328,12 @@ impl Accel {
     #[inline(always)]
     fn any_in<B: BoxTest>(&self, ray: &Ray, t_min: f64, t_max: f64, mut object: impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         let r = Prepared::<B>::new(ray);
-        if let Some(p) = self.traverse_any(&r, t_min, t_max, &mut object) {
-            return Some(p);
-        }
+        self.traverse_any(&r, t_min, t_max, &mut object).or_else(|| self.unbounded_any(t_max, &mut object))
+    }
+
+    /// The first unbounded object along a ray, if any.
+    #[inline(always)]
+    fn unbounded_any(&self, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         self.unbounded.iter().find(|&&i| object(i, t_max)).map(|&i| Prim::Object(i))
     }
 
@@ -365,7 +353,7 @@ impl Accel {
             while m != 0 {
                 let c = n.child[m.trailing_zeros() as usize];
                 m &= m - 1;
-                if let Some(p) = self.leaf_any(c, &r.tri, t_min, t_max, object) {
+                if let Some(p) = self.leaf_any(c, &r.tri, (t_min, t_max), (lo, hi), object) {
                     return Some(p);
                 }
             }
@@ -377,17 +365,16 @@ impl Accel {
             node = stack.pop()?;
         }
     }
-}
 
-impl Accel {
-    /// The first hit in leaf `c` of a ray in `(t_min, t_max)`, if any.
+    /// The first hit in leaf `c` of a ray in `(t_min, t_max)`, if any;
+    /// `(lo, hi)` is that range in `f32`, rounded outward.
     #[inline(always)]
-    fn leaf_any(&self, c: u32, r: &TriRay<'_>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+    fn leaf_any(&self, c: u32, r: &TriRay<'_>, (t_min, t_max): (f64, f64), (lo, hi): (f32, f32), object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         if c & OBJECT != 0 {
             return object(c & INDEX, t_max).then_some(Prim::Object(c & INDEX));
         }
         let b = &self.tris[(c & INDEX) as usize];
-        let v = tri4::test(b, r, below(t_min), reach(t_max));
+        let v = tri4::test(b, r, lo, hi);
         if v.sure != 0 {
             return Some(Prim::Triangle(b.ids[v.sure.trailing_zeros() as usize]));
         }

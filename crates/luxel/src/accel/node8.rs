@@ -83,7 +83,7 @@ pub trait BoxTest: Copy {
 }
 
 /// The far side's widening.
-const WIDEN: f32 = 1.0 + 3.0 * f32::EPSILON;
+pub(crate) const WIDEN: f32 = 1.0 + 3.0 * f32::EPSILON;
 
 /// The box test as lane loops (the portable build).
 #[derive(Clone, Copy, Debug)]

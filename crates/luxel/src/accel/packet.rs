@@ -9,9 +9,9 @@
 //! traced alone. A stream is traced in packets of eight consecutive rays
 //! where that pays — when they are coherent — and ray by ray otherwise.
 
-use super::node8::WIDTH;
+use super::node8::{WIDEN, WIDTH};
 use super::tri4::TriRay;
-use super::{reach, Accel, Found, Nearest, Prim, Stack, LEAF, STACK};
+use super::{below, reach, sorted, Accel, Found, Nearest, Prim, Stack, LEAF, STACK};
 use crate::math::Ray;
 
 /// Rays in a packet.
@@ -51,7 +51,7 @@ impl Lanes {
                 let t_lo = (bmin - self.origin[a][j]) * self.inv_dir[a][j];
                 let t_hi = (bmax - self.origin[a][j]) * self.inv_dir[a][j];
                 let (t0, t1) = if self.negative[a][j] { (t_hi, t_lo) } else { (t_lo, t_hi) };
-                let t1 = t1 * (1.0 + 3.0 * f32::EPSILON);
+                let t1 = t1 * WIDEN;
                 lo[j] = if t0 > lo[j] { t0 } else { lo[j] };
                 hi[j] = if t1 < hi[j] { t1 } else { hi[j] };
             }
@@ -100,7 +100,7 @@ impl Accel {
             if !self.nodes.is_empty() {
                 let lanes = Lanes::new(rays);
                 let hi: [f32; PACKET] = std::array::from_fn(|j| reach(t_max[j]));
-                let lo = super::below(t_min);
+                let lo = below(t_min);
                 let mut stack = Stack::<(u32, u32), STACK>::new();
                 let (mut node, mut rays_in) = (0u32, open);
                 'walk: loop {
@@ -118,7 +118,7 @@ impl Accel {
                         while m != 0 {
                             let j = m.trailing_zeros() as usize;
                             m &= m - 1;
-                            if let Some(p) = self.leaf_any(c, &tri[j], t_min, t_max[j], &mut |i, t| object(j, i, t)) {
+                            if let Some(p) = self.leaf_any(c, &tri[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
                                 out[j] = Some(p);
                                 open &= !(1 << j);
                             }
@@ -138,7 +138,7 @@ impl Accel {
             }
             for j in 0..PACKET {
                 if open & (1 << j) != 0 {
-                    out[j] = self.unbounded.iter().find(|&&i| object(j, i, t_max[j])).map(|&i| Prim::Object(i));
+                    out[j] = self.unbounded_any(t_max[j], &mut |i, t| object(j, i, t));
                 }
             }
             out
@@ -159,26 +159,19 @@ impl Accel {
         let (mut node, mut rays_in) = (0u32, active);
         loop {
             let n = &self.nodes[node as usize];
-            let mut prune: [f32; PACKET] = std::array::from_fn(|j| near[j].prune);
-            // Children by their nearest entry over the packet.
-            let mut hits = [(0u32, 0u32, 0f32); WIDTH];
-            let mut count = 0;
+            let prune: [f32; PACKET] = std::array::from_fn(|j| near[j].prune);
+            // Each child's rays and nearest entry over the packet.
+            let (mut hit, mut rays_k, mut enter) = (0u32, [0u32; WIDTH], [f32::INFINITY; WIDTH]);
             for k in (0..WIDTH).filter(|&k| n.used(k)) {
-                let (m, t) = lanes.enter(n, k, rays_in, lo, &prune);
-                if m != 0 {
-                    let mut i = count;
-                    while i > 0 && hits[i - 1].2 > t {
-                        hits[i] = hits[i - 1];
-                        i -= 1;
-                    }
-                    hits[i] = (k as u32, m, t);
-                    count += 1;
-                }
+                (rays_k[k], enter[k]) = lanes.enter(n, k, rays_in, lo, &prune);
+                hit |= u32::from(rays_k[k] != 0) << k;
             }
             // Leaves now, nearest first; interior children deferred far to near.
+            let mut order = [(0u32, 0f32); WIDTH];
+            let count = sorted(hit, &enter, &mut order);
             let floor = stack.len();
-            for &(k, mut m, t) in &hits[..count] {
-                let c = n.child[k as usize];
+            for &(k, t) in &order[..count] {
+                let (c, mut m) = (n.child[k as usize], rays_k[k as usize]);
                 if c & LEAF == 0 {
                     stack.insert(floor, (c, m, t), |lower, upper| lower.2 >= upper.2);
                     continue;
@@ -187,7 +180,6 @@ impl Accel {
                     let j = m.trailing_zeros() as usize;
                     m &= m - 1;
                     near[j].leaf(self, c, &tri[j], &mut |i, t| object(j, i, t), exact);
-                    prune[j] = near[j].prune;
                 }
             }
             // The next node some ray still reaches.
@@ -206,7 +198,7 @@ impl Accel {
     /// The nearest hits of a stream of rays, each within `(t_min, t_max)`:
     /// the same as [`Accel::closest`] on each. Consecutive rays are traced
     /// eight at a time as packets when they are coherent (their directions
-    /// within about 8° of their mean), one at a time otherwise.
+    /// within about 8° of the first's), one at a time otherwise.
     /// `object(r, i, t_max)` tests object `i` against ray `r` of the stream.
     pub fn closest_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
         stream(

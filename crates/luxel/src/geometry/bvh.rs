@@ -157,15 +157,15 @@ struct BoxRay {
 
 /// `t` as an `f32` no smaller than it, widened by the rounding of the slab
 /// distances, so a box that `t` reaches is never pruned.
-#[inline]
-fn reach(t: f64) -> f32 {
+#[inline(always)]
+pub(crate) fn reach(t: f64) -> f32 {
     let f = t as f32;
     (if f64::from(f) < t { f.next_up() } else { f }) * (1.0 + 2.0 * f32::EPSILON)
 }
 
 /// `t` as an `f32` no larger than it.
-#[inline]
-fn from(t: f64) -> f32 {
+#[inline(always)]
+pub(crate) fn below(t: f64) -> f32 {
     let f = t as f32;
     if f64::from(f) > t { f.next_down() } else { f }
 }
@@ -279,7 +279,7 @@ impl Bvh {
             return None;
         }
         let br = BoxRay::new(ray);
-        let lo = from(t_min);
+        let lo = below(t_min);
         if !br.enter_box(&self.bounds, lo, reach(t_max)) {
             return None;
         }
@@ -348,7 +348,7 @@ impl Bvh {
             return None;
         }
         let br = BoxRay::new(ray);
-        let (lo, hi) = (from(t_min), reach(t_max));
+        let (lo, hi) = (below(t_min), reach(t_max));
         if !br.enter_box(&self.bounds, lo, hi) {
             return None;
         }
@@ -494,13 +494,18 @@ fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
     // stays below MAX_DEPTH; where all centroids coincide, the list.
     let mid = items.len() / 2;
     if depth >= MEDIAN_DEPTH {
-        let c = &e.centroids;
-        let extent = [c.max[0] - c.min[0], c.max[1] - c.min[1], c.max[2] - c.min[2]];
-        let axis = (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0);
+        let (axis, _) = widest(&e.centroids);
         items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
     }
     let (l, r) = (Extent::of(&items[..mid]), Extent::of(&items[mid..]));
     join(items, mid, (e, l, r), depth, at)
+}
+
+/// The axis along which box `b` is longest, and its length along it.
+fn widest(b: &Aabb) -> (usize, f32) {
+    let extent = [b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]];
+    let axis = (0..3).max_by(|&a, &c| extent[a].total_cmp(&extent[c])).unwrap_or(0);
+    (axis, extent[axis])
 }
 
 /// Builds the two halves (in parallel when large) under a node.
@@ -525,12 +530,11 @@ fn join(items: &mut [Item], mid: usize, (e, l, r): (Extent, Extent, Extent), dep
 /// on the left after partitioning, and the two sides' extents; `None` when
 /// the centroids do not spread.
 fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
-    let extent = [cb.max[0] - cb.min[0], cb.max[1] - cb.min[1], cb.max[2] - cb.min[2]];
-    let axis = (0..3).max_by(|&a, &b| extent[a].total_cmp(&extent[b])).unwrap_or(0);
-    if !(extent[axis] > 0.0) {
+    let (axis, extent) = widest(cb);
+    if !(extent > 0.0) {
         return None;
     }
-    let scale = BINS as f32 / extent[axis];
+    let scale = BINS as f32 / extent;
     let bin_of = |c: &[f32; 3]| (((c[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
     let mut counts = [0usize; BINS];
     let mut bins = [Extent::EMPTY; BINS];

@@ -155,7 +155,7 @@ pub struct Scene {
     pub textures: Vec<crate::textures::Texture>,
     /// Every mesh object's triangles, world space.
     meshes: Meshes,
-    /// The BVH over triangles and bounded objects.
+    /// The ray engine over all of the scene's geometry.
     accel: Accel,
     /// The emitters the `path` integrator samples.
     pub emitters: Vec<crate::lights::AreaLight>,
