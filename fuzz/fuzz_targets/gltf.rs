@@ -3,5 +3,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let _ = luxel::scene::import::gltf::parse(data, std::path::Path::new("fuzz.glb"));
+    let _ = luxel::scene::import::gltf::parse(data, std::path::Path::new("fuzz.glb"), &luxel::scene::files::InMemory::new());
 });

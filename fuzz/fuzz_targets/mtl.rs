@@ -6,5 +6,5 @@ fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
     let mut library = luxel::scene::import::mtl::Library::default();
     let mut warnings = Vec::new();
-    library.parse(&text, std::path::Path::new("fuzz.mtl"), &mut warnings);
+    library.parse(&luxel::scene::files::InMemory::new(), &text, std::path::Path::new("fuzz.mtl"), &mut warnings);
 });

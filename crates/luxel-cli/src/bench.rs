@@ -134,7 +134,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 }
                 None => None,
             };
-            let options = RenderOptions { threads: overrides.threads, progress: None, portable: *portable };
+            let options = RenderOptions { threads: overrides.threads, portable: *portable, ..RenderOptions::default() };
             let (film, stats) = match time {
                 Some(budget) => {
                     let p = luxel::render::render_for(&scene, &options, *budget).map_err(|e| Failure::Run(e.to_string()))?;
@@ -199,7 +199,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
     let load_start = Instant::now();
     let model = import::load(path).map_err(|e| Failure::Input(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();
-    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None, portable: false }).map_err(|e| Failure::Run(e.to_string()))?;
+    let pool = luxel::render::thread_pool(threads).map_err(|e| Failure::Run(e.to_string()))?;
     let n = pool.current_num_threads();
     pool.install(|| {
         let build_start = Instant::now();
@@ -290,7 +290,7 @@ fn raster(path: &std::path::Path, (w, h): (u32, u32), (frames, runs): (u32, u32)
     let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
     let lights = [LectureLight::Point { position: light, color: [1.0; 3] }];
     let frame = Frame { positions: &positions, normals: &normals, indices: &indices, m, v, mvp: mul(&p, &v), lights: &lights, materials: &[LectureMaterial::LECTURE], triangle_material: &[], width: w, height: h, build };
-    let pool = luxel::render::thread_pool(&luxel::render::RenderOptions { threads, progress: None, portable: false }).map_err(|e| Failure::Run(e.to_string()))?;
+    let pool = luxel::render::thread_pool(threads).map_err(|e| Failure::Run(e.to_string()))?;
     let (mut rates, covered) = pool.install(|| {
         let mut pipeline = GlExact::new();
         let mut image = vec![[0u8; 4]; w as usize * h as usize];

@@ -96,8 +96,11 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     };
 
     let bar = progress_bar(u64::from(scene.render.height), "rendering");
-    let progress = |done: u32, _total: u32| bar.set_position(u64::from(done));
-    let options = RenderOptions { threads: args.overrides.threads, progress: Some(&progress), portable: false };
+    let progress = |done: u32, _total: u32| {
+        bar.set_position(u64::from(done));
+        std::ops::ControlFlow::Continue(())
+    };
+    let options = RenderOptions { threads: args.overrides.threads, progress: Some(&progress), ..RenderOptions::default() };
     if let Some(budget) = args.time {
         let p = luxel::render::render_for(&scene, &options, budget).map_err(|e| Failure::Run(e.to_string()))?;
         bar.finish_and_clear();

@@ -50,7 +50,9 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let columns = args.columns.unwrap_or(args.sets[0].values.len()).max(1);
     let bar = progress_bar(list.len() as u64, "sweep");
     let start = std::time::Instant::now();
-    let options = RenderOptions { threads: args.overrides.threads, progress: None, portable: false };
+    // One pool for every render of the sweep.
+    let pool = luxel::render::thread_pool(args.overrides.threads).map_err(|e| Failure::Run(e.to_string()))?;
+    let options = RenderOptions { pool: Some(&pool), ..RenderOptions::default() };
     let (w, h, rgb) = contact_sheet(&list, columns, &options, |n| bar.set_position(n as u64)).map_err(|e| Failure::Run(e.to_string()))?;
     bar.finish_and_clear();
     write_png_rgb8(&args.output, w, h, &rgb).map_err(|e| Failure::Run(e.to_string()))?;

@@ -5,17 +5,23 @@
 //! of them.
 
 use crate::film::FilmAllocError;
+pub use std::ops::ControlFlow;
 
-/// Called with (rows finished, total rows) as rows complete.
-pub type Progress<'a> = &'a (dyn Fn(u32, u32) + Sync);
+/// Called with (rows finished, total rows) as rows complete; returning
+/// [`ControlFlow::Break`] cancels the render, which then ends with
+/// [`RenderError::Cancelled`] as soon as the rows in flight are done.
+pub type Progress<'a> = &'a (dyn Fn(u32, u32) -> ControlFlow<()> + Sync);
 
 /// How to run a render (what the scene does not say).
 #[derive(Clone, Copy, Default)]
 pub struct RenderOptions<'a> {
     /// Worker threads; `None` uses every core.
     pub threads: Option<usize>,
-    /// Progress callback.
+    /// Progress callback, which can cancel the render.
     pub progress: Option<Progress<'a>>,
+    /// The caller's thread pool to render in (`threads` is then ignored);
+    /// `None` starts one for the render.
+    pub pool: Option<&'a rayon::ThreadPool>,
     /// Run the portable build of the lane loops even where the processor
     /// has AVX2 (both draw the same images; see [`crate::simd`]).
     pub portable: bool,
@@ -57,6 +63,8 @@ pub enum RenderError {
     Film(FilmAllocError),
     /// The thread pool could not start.
     Threads(String),
+    /// The progress callback cancelled the render.
+    Cancelled,
 }
 
 impl std::fmt::Display for RenderError {
@@ -64,6 +72,7 @@ impl std::fmt::Display for RenderError {
         match self {
             RenderError::Film(e) => e.fmt(f),
             RenderError::Threads(e) => write!(f, "cannot start the render threads: {e}"),
+            RenderError::Cancelled => write!(f, "the render was cancelled"),
         }
     }
 }
@@ -97,15 +106,34 @@ impl RayCount {
     }
 }
 
-/// The render's thread pool: `options.threads` workers, or every core.
+/// A thread pool of `threads` workers, or of every core.
 ///
 /// # Errors
 /// [`RenderError::Threads`] when the pool cannot start.
-pub fn thread_pool(options: &RenderOptions<'_>) -> Result<rayon::ThreadPool, RenderError> {
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, RenderError> {
     let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = options.threads {
+    if let Some(n) = threads {
         builder = builder.num_threads(n.max(1));
     }
     builder.build().map_err(|e| RenderError::Threads(e.to_string()))
+}
+
+/// Runs `work` in the render's pool: the caller's (`options.pool`), else a
+/// new one of `options.threads` workers.
+///
+/// # Errors
+/// [`RenderError::Threads`] when a new pool cannot start.
+pub fn in_pool<R>(options: &RenderOptions<'_>, work: impl FnOnce(&rayon::ThreadPool) -> R) -> Result<R, RenderError> {
+    match options.pool {
+        Some(pool) => Ok(work(pool)),
+        None => Ok(work(&thread_pool(options.threads)?)),
+    }
+}
+
+/// Tells `options`' progress callback (if any) that `done` of `total`
+/// rows are finished; whether the render goes on.
+#[must_use]
+pub fn report(options: &RenderOptions<'_>, done: u32, total: u32) -> ControlFlow<()> {
+    options.progress.map_or(ControlFlow::Continue(()), |p| p(done, total))
 }
 

@@ -12,10 +12,10 @@ use crate::integrators::{radiance, RayCount};
 use crate::sampling::{pixel_pattern, Cmj, Sampler};
 use crate::scene::Scene;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU64, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::time::Instant;
 
-pub use crate::job::{thread_pool, Progress, RenderError, RenderOptions, RenderStats};
+pub use crate::job::{in_pool, thread_pool, ControlFlow, Progress, RenderError, RenderOptions, RenderStats};
 
 /// The film coordinates of sample `s` of pixel (x, y): the exact pixel
 /// centre when there is one sample, else stratified (correlated
@@ -127,11 +127,13 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
 }
 
 /// Runs `work(y, row, rays)` for every image row of `buffer` (rows of
-/// `row_len` elements, one per image row) on the render's thread pool,
+/// `row_len` elements, one per image row) in the render's thread pool,
 /// reporting progress, and returns the statistics.
 ///
 /// # Errors
-/// [`RenderError::Threads`] when the pool cannot start.
+/// [`RenderError::Threads`] when the pool cannot start;
+/// [`RenderError::Cancelled`] when the progress callback stopped the work
+/// (rows not yet started are then left as they were).
 pub fn for_each_row<T: Send>(
     scene: &Scene,
     buffer: &mut [T],
@@ -140,30 +142,39 @@ pub fn for_each_row<T: Send>(
     work: impl Fn(u32, &mut [T], &mut RayCount) + Sync,
 ) -> Result<RenderStats, RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
-    let pool = thread_pool(options)?;
     let start = Instant::now();
     let primary = AtomicU64::new(0);
     let shadow = AtomicU64::new(0);
     let discarded = AtomicU64::new(0);
     let rows_done = AtomicU32::new(0);
-    pool.install(|| {
-        buffer.par_chunks_mut(row_len).enumerate().for_each(|(y, row)| {
-            let mut rays = RayCount::default();
-            work(y as u32, row, &mut rays);
-            primary.fetch_add(rays.camera_and_bounce, Ordering::Relaxed);
-            shadow.fetch_add(rays.shadow, Ordering::Relaxed);
-            discarded.fetch_add(rays.discarded, Ordering::Relaxed);
-            let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
-            if let Some(progress) = options.progress {
-                progress(done, h);
-            }
+    let cancelled = AtomicBool::new(false);
+    let threads = in_pool(options, |pool| {
+        pool.install(|| {
+            buffer.par_chunks_mut(row_len).enumerate().for_each(|(y, row)| {
+                if cancelled.load(Ordering::Relaxed) {
+                    return;
+                }
+                let mut rays = RayCount::default();
+                work(y as u32, row, &mut rays);
+                primary.fetch_add(rays.camera_and_bounce, Ordering::Relaxed);
+                shadow.fetch_add(rays.shadow, Ordering::Relaxed);
+                discarded.fetch_add(rays.discarded, Ordering::Relaxed);
+                let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
+                if crate::job::report(options, done, h).is_break() {
+                    cancelled.store(true, Ordering::Relaxed);
+                }
+            });
         });
-    });
+        pool.current_num_threads()
+    })?;
+    if cancelled.into_inner() {
+        return Err(RenderError::Cancelled);
+    }
     Ok(RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: u64::from(w) * u64::from(h) * u64::from(scene.render.spp.max(1)),
         rays: RayCount { camera_and_bounce: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
-        threads: pool.current_num_threads(),
+        threads,
     })
 }
 
@@ -193,8 +204,6 @@ pub struct Progressive {
 /// # Errors
 /// [`RenderError`] when memory or threads cannot be had.
 pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time::Duration) -> Result<Progressive, RenderError> {
-    use crate::color::luminance;
-    use crate::sampling::sobol_pair;
     if scene.render.integrator == crate::scene::IntegratorKind::Raster {
         // The rasteriser draws one frame; there are no samples to add.
         let (film, stats) = render(scene, options)?;
@@ -206,16 +215,38 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
     acc.try_reserve_exact(n).map_err(|_| RenderError::Film(FilmAllocError { bytes: n as u64 * 40 }))?;
     acc.resize(n, [0.0; 5]);
     let start = Instant::now();
-    let mut total = RenderStats { seconds: 0.0, samples: 0, rays: RayCount::default(), threads: 0 };
-    let mut spp = 0u32;
     // Progress is the share of the budget spent, told as rows finish.
     let spent = || ((start.elapsed().as_secs_f64() / budget.as_secs_f64().max(1e-9)) * f64::from(h)).min(f64::from(h)) as u32;
-    let timed = |_: u32, _: u32| {
-        if let Some(p) = options.progress {
-            p(spent(), h);
-        }
-    };
-    let quiet = RenderOptions { threads: options.threads, progress: Some(&timed), portable: options.portable };
+    let timed = |_: u32, _: u32| crate::job::report(options, spent(), h);
+    let (mut total, spp) = in_pool(options, |pool| {
+        // Every pass runs in the one pool.
+        let passes = RenderOptions { progress: Some(&timed), pool: Some(pool), ..*options };
+        sample_passes(scene, &passes, &mut acc, start, budget)
+    })??;
+    let mut film = Film::new(w, h).map_err(RenderError::Film)?;
+    let k = f64::from(spp);
+    let (mut err_sum, mut mean_sum) = (0.0, 0.0);
+    for (px, a) in film.pixels_mut().iter_mut().zip(&acc) {
+        *px = [(a[0] / k) as f32, (a[1] / k) as f32, (a[2] / k) as f32];
+        let mean = a[3] / k;
+        let var = (a[4] / k - mean * mean).max(0.0) * k / (k - 1.0).max(1.0);
+        err_sum += (var / k).sqrt();
+        mean_sum += mean;
+    }
+    total.seconds = start.elapsed().as_secs_f64();
+    total.samples = n as u64 * u64::from(spp);
+    let noise = if mean_sum > 0.0 { err_sum / mean_sum } else { 0.0 };
+    Ok(Progressive { film, spp, stats: total, noise })
+}
+
+/// [`render_for`]'s passes, adding each sample's (r, g, b, luminance,
+/// luminance²) to `acc`: the statistics and the samples per pixel reached.
+fn sample_passes(scene: &Scene, options: &RenderOptions<'_>, acc: &mut [[f64; 5]], start: Instant, budget: std::time::Duration) -> Result<(RenderStats, u32), RenderError> {
+    use crate::color::luminance;
+    use crate::sampling::sobol_pair;
+    let w = scene.render.width;
+    let mut total = RenderStats { seconds: 0.0, samples: 0, rays: RayCount::default(), threads: 0 };
+    let mut spp = 0u32;
     let packets = packets_for(scene, options.build());
     // Eight samples of a pixel in packets cost what one does, so passes
     // take them eight at a time.
@@ -236,7 +267,7 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
             break;
         }
         let first = spp;
-        let stats = for_each_row(scene, &mut acc, w as usize, &quiet, |y, row, rays| {
+        let stats = for_each_row(scene, acc, w as usize, options, |y, row, rays| {
             for (x, a) in row.iter_mut().enumerate() {
                 let x = x as u32;
                 let pattern = pixel_pattern(scene.render.seed, x, y);
@@ -255,18 +286,5 @@ pub fn render_for(scene: &Scene, options: &RenderOptions<'_>, budget: std::time:
         total.threads = stats.threads;
         spp += k;
     }
-    let mut film = Film::new(w, h).map_err(RenderError::Film)?;
-    let k = f64::from(spp);
-    let (mut err_sum, mut mean_sum) = (0.0, 0.0);
-    for (px, a) in film.pixels_mut().iter_mut().zip(&acc) {
-        *px = [(a[0] / k) as f32, (a[1] / k) as f32, (a[2] / k) as f32];
-        let mean = a[3] / k;
-        let var = (a[4] / k - mean * mean).max(0.0) * k / (k - 1.0).max(1.0);
-        err_sum += (var / k).sqrt();
-        mean_sum += mean;
-    }
-    total.seconds = start.elapsed().as_secs_f64();
-    total.samples = n as u64 * u64::from(spp);
-    let noise = if mean_sum > 0.0 { err_sum / mean_sum } else { 0.0 };
-    Ok(Progressive { film, spp, stats: total, noise })
+    Ok((total, spp))
 }

@@ -11,7 +11,7 @@ mod tonemap;
 
 pub use compare::{check_size, compare, Comparison};
 pub use filter::PixelFilter;
-pub use output::{to_srgb8, write_atomically, write_image, write_png_rgb8, ExrPrecision, ImageFormat, OutputError, OutputOptions};
+pub use output::{encode, encode_png, to_srgb8, write_atomically, write_image, write_png_rgb8, ExrPrecision, ImageFormat, OutputError, OutputOptions};
 pub use tonemap::Tonemap;
 
 use crate::color::Color;

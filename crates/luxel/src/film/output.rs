@@ -6,7 +6,6 @@
 
 use super::{Film, Tonemap};
 use crate::color::linear_to_srgb;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The file formats Luxel writes, chosen by the output's extension.
@@ -115,11 +114,20 @@ fn encode8(v: f64) -> u8 {
 /// left at `path` (nor a temporary one beside it) in either case.
 pub fn write_image(film: &Film, path: &Path, options: &OutputOptions) -> Result<(), OutputError> {
     let format = ImageFormat::from_path(path).ok_or_else(|| OutputError::UnknownFormat(path.into()))?;
-    write_atomically(path, |tmp| match format {
-        ImageFormat::Png => write_png(film, tmp, options),
-        ImageFormat::Exr => write_exr(film, tmp, options.exr_precision),
-        ImageFormat::Pfm => write_pfm(film, tmp),
-    })
+    write_atomically(path, |tmp| std::fs::write(tmp, encode(film, format, options)?).map_err(|e| e.to_string()))
+}
+
+/// The bytes of `film` as a file of `format` holds them, exactly what
+/// [`write_image`] writes.
+///
+/// # Errors
+/// The encoder's message.
+pub fn encode(film: &Film, format: ImageFormat, options: &OutputOptions) -> Result<Vec<u8>, String> {
+    match format {
+        ImageFormat::Png => encode_png(film.width(), film.height(), &to_srgb8(film, options)),
+        ImageFormat::Exr => encode_exr(film, options.exr_precision),
+        ImageFormat::Pfm => Ok(encode_pfm(film)),
+    }
 }
 
 /// Runs `write` on a temporary file beside `path`, then renames it to
@@ -141,17 +149,18 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<(), Str
 /// # Errors
 /// [`OutputError::Io`] when the file cannot be written.
 pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), OutputError> {
-    write_atomically(path, |tmp| encode_png(tmp, width, height, rgb))
+    write_atomically(path, |tmp| std::fs::write(tmp, encode_png(width, height, rgb)?).map_err(|e| e.to_string()))
 }
 
-fn encode_png(tmp: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
+/// 8-bit RGB pixels (top row first) as PNG bytes.
+///
+/// # Errors
+/// The encoder's message.
+pub fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, String> {
     use image::ImageEncoder;
-    let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-    let mut out = std::io::BufWriter::new(file);
-    image::codecs::png::PngEncoder::new(&mut out)
-        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
-        .map_err(|e| e.to_string())?;
-    out.flush().map_err(|e| e.to_string())
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out).write_image(rgb, width, height, image::ExtendedColorType::Rgb8).map_err(|e| e.to_string())?;
+    Ok(out)
 }
 
 /// `dir/.name.luxel-<pid>.tmp`, beside the target so the rename is atomic.
@@ -160,28 +169,30 @@ fn temporary_name(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.luxel-{}.tmp", std::process::id()))
 }
 
-fn write_png(film: &Film, tmp: &Path, options: &OutputOptions) -> Result<(), String> {
-    encode_png(tmp, film.width(), film.height(), &to_srgb8(film, options))
-}
-
-fn write_exr(film: &Film, tmp: &Path, precision: ExrPrecision) -> Result<(), String> {
-    use exr::prelude::f16;
+fn encode_exr(film: &Film, precision: ExrPrecision) -> Result<Vec<u8>, String> {
+    use exr::prelude::{f16, Image, SpecificChannels, Vec2, WritableImage};
     let (w, h) = (film.width() as usize, film.height() as usize);
     let px = film.pixels();
+    let mut out = std::io::Cursor::new(Vec::new());
     let result = match precision {
-        ExrPrecision::Float => exr::prelude::write_rgb_file(tmp, w, h, |x, y| {
-            let [r, g, b] = px[y * w + x];
+        ExrPrecision::Float => Image::from_channels(Vec2(w, h), SpecificChannels::rgb(|p: Vec2<usize>| {
+            let [r, g, b] = px[p.y() * w + p.x()];
             (r, g, b)
-        }),
-        ExrPrecision::Half => exr::prelude::write_rgb_file(tmp, w, h, |x, y| {
-            let [r, g, b] = px[y * w + x];
+        }))
+        .write()
+        .to_buffered(&mut out),
+        ExrPrecision::Half => Image::from_channels(Vec2(w, h), SpecificChannels::rgb(|p: Vec2<usize>| {
+            let [r, g, b] = px[p.y() * w + p.x()];
             (f16::from_f32(r), f16::from_f32(g), f16::from_f32(b))
-        }),
+        }))
+        .write()
+        .to_buffered(&mut out),
     };
-    result.map_err(|e| e.to_string())
+    result.map_err(|e| e.to_string())?;
+    Ok(out.into_inner())
 }
 
-fn write_pfm(film: &Film, tmp: &Path) -> Result<(), String> {
+fn encode_pfm(film: &Film) -> Vec<u8> {
     let (w, h) = (film.width() as usize, film.height() as usize);
     let mut bytes = format!("PF\n{w} {h}\n-1.0\n").into_bytes();
     bytes.reserve(w * h * 12);
@@ -193,7 +204,7 @@ fn write_pfm(film: &Film, tmp: &Path) -> Result<(), String> {
             }
         }
     }
-    std::fs::write(tmp, bytes).map_err(|e| e.to_string())
+    bytes
 }
 
 #[cfg(test)]

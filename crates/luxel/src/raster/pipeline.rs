@@ -32,7 +32,7 @@ use crate::integrators::phong::{shade, ShadingPoint};
 use crate::job::RayCount;
 use crate::lights::LightKind;
 use crate::math::{Mat4, Ray, Vec3};
-use crate::job::{thread_pool, RenderError, RenderOptions, RenderStats};
+use crate::job::{in_pool, report, RenderError, RenderOptions, RenderStats};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -67,29 +67,33 @@ impl Lerp for Varyings {
 pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, RenderStats), RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
     let mut film = Film::new(w, h).map_err(RenderError::Film)?;
-    let pool = thread_pool(options)?;
     let start = Instant::now();
-    let image = pool.install(|| draw(scene, options.build()));
-    // Uncovered (or partly covered) pixels show what their camera ray escapes to.
-    film.pixels_mut().par_chunks_mut(w as usize).zip(image.par_chunks(w as usize)).enumerate().for_each(|(y, (row, src))| {
-        for (x, (px, c)) in row.iter_mut().zip(src).enumerate() {
-            let mut rgb = Color::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]));
-            let uncovered = 1.0 - f64::from(c[3]);
-            if uncovered > 1e-6 {
-                let ray = scene.camera.ray(x as f64 + 0.5, y as f64 + 0.5, w, h);
-                rgb += scene.escaped(ray.dir) * uncovered;
-            }
-            *px = [rgb.x as f32, rgb.y as f32, rgb.z as f32];
-        }
-    });
-    if let Some(progress) = options.progress {
-        progress(h, h);
+    let threads = in_pool(options, |pool| {
+        pool.install(|| {
+            let image = draw(scene, options.build());
+            // Uncovered (or partly covered) pixels show what their camera ray escapes to.
+            film.pixels_mut().par_chunks_mut(w as usize).zip(image.par_chunks(w as usize)).enumerate().for_each(|(y, (row, src))| {
+                for (x, (px, c)) in row.iter_mut().zip(src).enumerate() {
+                    let mut rgb = Color::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]));
+                    let uncovered = 1.0 - f64::from(c[3]);
+                    if uncovered > 1e-6 {
+                        let ray = scene.camera.ray(x as f64 + 0.5, y as f64 + 0.5, w, h);
+                        rgb += scene.escaped(ray.dir) * uncovered;
+                    }
+                    *px = [rgb.x as f32, rgb.y as f32, rgb.z as f32];
+                }
+            });
+        });
+        pool.current_num_threads()
+    })?;
+    if report(options, h, h).is_break() {
+        return Err(RenderError::Cancelled);
     }
     let stats = RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: u64::from(w) * u64::from(h) * u64::from(scene.render.raster.msaa.max(1)),
         rays: RayCount::default(),
-        threads: pool.current_num_threads(),
+        threads,
     };
     Ok((film, stats))
 }

@@ -6,6 +6,7 @@ use super::diagnostic::SceneError;
 use super::reader::{format_of, parse_tree, read_source, read_tree, SourceFormat};
 use super::value::{parse_toml, Entry, Node, Value};
 use super::Scene;
+use super::files::{Disk, FileSource};
 use std::path::Path;
 
 /// A parsed, not yet validated, scene file.
@@ -22,7 +23,15 @@ impl Document {
     /// # Errors
     /// [`SceneError`] for a missing file or a syntax error.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let src = read_source(path)?;
+        Self::load_with(path, &Disk)
+    }
+
+    /// [`Document::load`] with the file read from `files`.
+    ///
+    /// # Errors
+    /// [`SceneError`] for a missing file or a syntax error.
+    pub fn load_with(path: &Path, files: &dyn FileSource) -> Result<Self, SceneError> {
+        let src = read_source(path, files)?;
         let file = path.display().to_string();
         let root = parse_tree(&src, &file, format_of(path))?;
         Ok(Self { src, file, root })
@@ -41,7 +50,27 @@ impl Document {
     /// # Errors
     /// [`SceneError`] with every problem found.
     pub fn scene(&self) -> Result<Scene, SceneError> {
-        read_tree(&self.src, &self.file, &self.root)
+        self.scene_with(&Disk)
+    }
+
+    /// [`Document::scene`] with the files the scene names read from `files`.
+    ///
+    /// # Errors
+    /// [`SceneError`] with every problem found.
+    pub fn scene_with(&self, files: &dyn FileSource) -> Result<Scene, SceneError> {
+        read_tree(&self.src, &self.file, &self.root, files)
+    }
+
+    /// The file name messages give.
+    #[must_use]
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// The scene text as read (before any [`Document::set`]).
+    #[must_use]
+    pub fn source(&self) -> &str {
+        &self.src
     }
 
     /// Sets the value at a dot-separated `key` path to `value`, written as

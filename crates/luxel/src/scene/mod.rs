@@ -9,6 +9,7 @@ mod builtin;
 mod model_scene;
 mod diagnostic;
 mod document;
+pub mod files;
 mod json;
 pub mod import;
 mod reader;
@@ -16,10 +17,10 @@ pub mod raster_settings;
 mod value;
 
 pub use builtin::{default_scene, DEFAULT_SCENE_TOML};
-pub use model_scene::{framing_camera, scene_for_model, scene_from_model};
+pub use model_scene::{framing_camera, scene_for_model, scene_for_model_with, scene_from_model};
 pub use diagnostic::{Diagnostic, SceneError};
 pub use document::Document;
-pub use reader::{check_image_size, format_of, load, parse, SourceFormat, MAX_PIXELS, MAX_SIDE, MAX_SPP};
+pub use reader::{check_image_size, format_of, load, load_with, parse, parse_with, SourceFormat, MAX_PIXELS, MAX_SIDE, MAX_SPP};
 
 use crate::camera::Camera;
 use crate::color::Color;

@@ -19,8 +19,16 @@ use std::path::Path;
 /// # Errors
 /// [`SceneError`] carrying the importer's error.
 pub fn scene_for_model(path: &Path) -> Result<Scene, SceneError> {
+    scene_for_model_with(path, &super::files::Disk)
+}
+
+/// [`scene_for_model`] with the model and the files it names read from `files`.
+///
+/// # Errors
+/// [`SceneError`] carrying the importer's error.
+pub fn scene_for_model_with(path: &Path, files: &dyn super::files::FileSource) -> Result<Scene, SceneError> {
     let file = path.display().to_string();
-    let model = import::load(path).map_err(|e| SceneError {
+    let model = import::load_with(path, files).map_err(|e| SceneError {
         file: e.file.clone(),
         diagnostics: vec![match e.position {
             Some((l, c)) => Diagnostic::at_line(l, c, e.message, None),

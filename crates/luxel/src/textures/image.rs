@@ -43,8 +43,17 @@ impl ImageTexture {
     /// What went wrong, as a sentence.
     pub fn load(path: &Path, srgb: bool, wrap: Wrap) -> Result<Self, String> {
         let bytes = std::fs::read(path).map_err(|e| format!("cannot read the image: {e}"))?;
+        Self::from_file(path, &bytes, srgb, wrap)
+    }
+
+    /// Decodes the bytes of the image file at `path` (EXR by its
+    /// extension, else PNG, JPEG or HDR by their content).
+    ///
+    /// # Errors
+    /// What went wrong, as a sentence.
+    pub fn from_file(path: &Path, bytes: &[u8], srgb: bool, wrap: Wrap) -> Result<Self, String> {
         let is_exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-        if is_exr { Self::decode_exr(&bytes, wrap) } else { Self::decode(&bytes, srgb, wrap) }
+        if is_exr { Self::decode_exr(bytes, wrap) } else { Self::decode(bytes, srgb, wrap) }
     }
 
     /// Decodes OpenEXR bytes (the first RGBA layer, linear). An image

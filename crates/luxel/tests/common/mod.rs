@@ -12,7 +12,7 @@ pub fn scene(toml: &str) -> Scene {
 
 /// Renders on `threads` threads (all cores when `None`).
 pub fn render_with(scene: &Scene, threads: Option<usize>) -> Film {
-    render(scene, &RenderOptions { threads, progress: None, portable: false }).expect("render").0
+    render(scene, &RenderOptions { threads, ..RenderOptions::default() }).expect("render").0
 }
 
 // `../shared` and the EXR reader, also used by the command-line tests.

@@ -35,25 +35,18 @@ use crate::math::{Mat4, Vec3, Vec4};
 use base64::Engine;
 use gltf::mesh::Mode;
 use gltf::Semantic;
+use crate::scene::files::FileSource;
 use std::path::Path;
 
 /// Lumens per watt assumed when photometric glTF units become radiometric.
 pub const LUMENS_PER_WATT: f64 = 683.0;
-
-/// Reads a glTF or GLB file.
-///
-/// # Errors
-/// [`ImportError`] naming the file and the problem.
-pub fn load(path: &Path) -> Result<Model, ImportError> {
-    parse(&super::read(path)?, path)
-}
 
 /// Reads glTF or GLB bytes; `path` names them in errors, and external
 /// buffers and images are found beside it.
 ///
 /// # Errors
 /// [`ImportError`] naming the file and the problem.
-pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
+pub fn parse(bytes: &[u8], path: &Path, files: &dyn FileSource) -> Result<Model, ImportError> {
     let fail = |m: String| ImportError::new(path, m);
     check_glb_header(bytes).map_err(&fail)?;
     // Read once, checked where the gltf crate's validation would panic, then validated.
@@ -61,12 +54,12 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<Model, ImportError> {
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
     check_position_accessors(document.as_json()).map_err(&fail)?;
     let doc = gltf::Gltf { document: gltf::Document::from_json(document.into_json()).map_err(invalid)?, blob };
-    let buffers = load_buffers(&doc, path)?;
+    let buffers = load_buffers(&doc, path, files)?;
     let mut model = Model::default();
     for m in doc.materials() {
         let mut mat = material(&m, model.materials.len());
         if let Some(info) = m.pbr_metallic_roughness().base_color_texture() {
-            match texture(&doc, &info.texture(), &buffers, path) {
+            match texture(&doc, &info.texture(), &buffers, path, files) {
                 Ok(t) if info.tex_coord() == 0 => {
                     model.textures.push(t);
                     mat.diffuse_texture = Some(model.textures.len() as u32 - 1);
@@ -119,7 +112,7 @@ fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
-fn load_buffers(doc: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, ImportError> {
+fn load_buffers(doc: &gltf::Gltf, path: &Path, files: &dyn FileSource) -> Result<Vec<Vec<u8>>, ImportError> {
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut out = Vec::new();
     for b in doc.buffers() {
@@ -131,7 +124,7 @@ fn load_buffers(doc: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, ImportErr
                     base64::engine::general_purpose::STANDARD.decode(payload).map_err(|e| ImportError::new(path, format!("buffer {}: bad base64 data: {e}", b.index())))?
                 } else {
                     let file = dir.join(percent_decode(uri));
-                    std::fs::read(&file).map_err(|e| ImportError::new(path, format!("buffer {}: cannot read \"{}\": {e}", b.index(), file.display())))?
+                    files.read(&file).map_err(|e| ImportError::new(path, format!("buffer {}: cannot read \"{}\": {e}", b.index(), file.display())))?
                 }
             }
         };
@@ -180,7 +173,7 @@ fn percent_decode(s: &str) -> String {
 }
 
 /// A glTF texture's image (from a buffer view, a data URI or a file) as an sRGB colour map.
-fn texture(doc: &gltf::Document, t: &gltf::Texture<'_>, buffers: &[Vec<u8>], path: &Path) -> Result<crate::textures::Texture, String> {
+fn texture(doc: &gltf::Document, t: &gltf::Texture<'_>, buffers: &[Vec<u8>], path: &Path, files: &dyn FileSource) -> Result<crate::textures::Texture, String> {
     use crate::textures::{ImageTexture, Texture, Wrap};
     use gltf::texture::WrappingMode;
     let wrap = if t.sampler().wrap_s() == WrappingMode::ClampToEdge { Wrap::Clamp } else { Wrap::Repeat };
@@ -205,7 +198,7 @@ fn texture(doc: &gltf::Document, t: &gltf::Texture<'_>, buffers: &[Vec<u8>], pat
                 base64::engine::general_purpose::STANDARD.decode(payload).map_err(|e| format!("bad base64 image data: {e}"))?
             } else {
                 let file = path.parent().unwrap_or(Path::new("")).join(percent_decode(uri));
-                std::fs::read(&file).map_err(|e| format!("cannot read image \"{}\": {e}", file.display()))?
+                files.read(&file).map_err(|e| format!("cannot read image \"{}\": {e}", file.display()))?
             }
         }
     };
@@ -462,7 +455,7 @@ mod tests {
         let json = r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[]}],
             "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
             "textures":[{"source":0}],"images":[{"mimeType":"image/png"}]}"#;
-        let model = parse(json.as_bytes(), Path::new("no-source.gltf")).expect("the model loads, without the texture");
+        let model = parse(json.as_bytes(), Path::new("no-source.gltf"), &crate::scene::files::Disk).expect("the model loads, without the texture");
         assert!(model.warnings.iter().any(|w| w.contains("neither a `uri` nor a `bufferView`")), "{:?}", model.warnings);
         assert!(model.textures.is_empty());
     }
@@ -478,7 +471,7 @@ mod tests {
                 "textures":[{{"source":0}}],"images":[{image}]}}"#
             );
             // Refused by the glTF validation (a view past the end) or by Luxel, never a panic.
-            match parse(json.as_bytes(), Path::new("views.gltf")) {
+            match parse(json.as_bytes(), Path::new("views.gltf"), &crate::scene::files::Disk) {
                 Ok(model) => assert!(model.warnings.iter().any(|w| w.contains(says)), "{says}: {:?}", model.warnings),
                 Err(e) => assert!(e.to_string().contains("bufferView"), "{e}"),
             }
@@ -489,7 +482,7 @@ mod tests {
     fn a_position_accessor_past_the_end_is_refused_not_a_panic() {
         // Another crash the fuzzer found: the gltf crate's validation panicked.
         let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":1}}]}],"accessors":[]}"#;
-        let Err(e) = parse(json.as_bytes(), Path::new("past.gltf")) else { panic!("a missing POSITION accessor was accepted") };
+        let Err(e) = parse(json.as_bytes(), Path::new("past.gltf"), &crate::scene::files::Disk) else { panic!("a missing POSITION accessor was accepted") };
         assert!(e.to_string().contains("POSITION accessor 1 does not exist"), "{e}");
     }
 }

@@ -15,6 +15,7 @@ use crate::camera::Camera;
 use crate::geometry::TriangleMesh;
 use crate::lights::Light;
 use crate::materials::Material;
+use super::files::{Disk, FileSource};
 use std::path::Path;
 
 /// One mesh of a model and the index of its material in [`Model::materials`]
@@ -95,10 +96,19 @@ fn extension(path: &Path) -> String {
 /// # Errors
 /// [`ImportError`] naming the file and the problem.
 pub fn load(path: &Path) -> Result<Model, ImportError> {
+    load_with(path, &Disk)
+}
+
+/// [`load`] with the model and the files it names (material libraries,
+/// textures, buffers) read from `files`.
+///
+/// # Errors
+/// [`ImportError`] naming the file and the problem.
+pub fn load_with(path: &Path, files: &dyn FileSource) -> Result<Model, ImportError> {
     let model = match extension(path).as_str() {
-        "obj" => obj::load(path)?,
-        "ply" => ply::load(path)?,
-        "gltf" | "glb" => gltf::load(path)?,
+        "obj" => obj::parse(&obj::decode(&read(path, files)?), path, files)?,
+        "ply" => ply::parse(&read(path, files)?, path)?,
+        "gltf" | "glb" => gltf::parse(&read(path, files)?, path, files)?,
         other => return Err(ImportError::new(path, format!("unknown model format `.{other}`; Luxel reads .obj, .ply, .gltf and .glb"))),
     };
     for part in &model.parts {
@@ -108,6 +118,6 @@ pub fn load(path: &Path) -> Result<Model, ImportError> {
 }
 
 /// Reads a whole file, with an error that names it.
-fn read(path: &Path) -> Result<Vec<u8>, ImportError> {
-    std::fs::read(path).map_err(|e| ImportError::new(path, format!("cannot read the file: {e}")))
+fn read(path: &Path, files: &dyn FileSource) -> Result<Vec<u8>, ImportError> {
+    files.read(path).map_err(|e| ImportError::new(path, format!("cannot read the file: {e}")))
 }

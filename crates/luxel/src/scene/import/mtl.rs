@@ -29,6 +29,7 @@ use crate::color::Color;
 use crate::materials::{Material, SpecularModel};
 use crate::textures::{ImageTexture, Texture, Wrap};
 use std::collections::HashMap;
+use crate::scene::files::FileSource;
 use std::path::Path;
 
 /// Materials read from MTL files, by name, each with its warnings, and the
@@ -55,14 +56,14 @@ struct Pending {
 impl Library {
     /// Reads `name` (relative to `dir`) as named by `mtllib` at `line` of
     /// `obj`; problems become warnings (the OBJ still loads).
-    pub fn load(&mut self, dir: &Path, name: &str, obj: &Path, line: usize, warnings: &mut Vec<String>) {
+    pub fn load(&mut self, files: &dyn FileSource, dir: &Path, name: &str, obj: &Path, line: usize, warnings: &mut Vec<String>) {
         // A name with spaces is one file if it exists; else several files.
         let whole = dir.join(name);
-        let files: Vec<String> = if whole.is_file() { vec![name.to_string()] } else { name.split_whitespace().map(str::to_string).collect() };
-        for f in files {
+        let names: Vec<String> = if files.is_file(&whole) { vec![name.to_string()] } else { name.split_whitespace().map(str::to_string).collect() };
+        for f in names {
             let path = dir.join(&f);
-            match std::fs::read(&path) {
-                Ok(bytes) => self.parse(&String::from_utf8_lossy(&bytes), &path, warnings),
+            match files.read(&path) {
+                Ok(bytes) => self.parse(files, &String::from_utf8_lossy(&bytes), &path, warnings),
                 Err(e) => warnings.push(format!("{}:{line}: cannot read material library \"{f}\" ({e}); its materials get the default material", obj.display())),
             }
         }
@@ -75,7 +76,7 @@ impl Library {
     }
 
     /// Parses MTL text.
-    pub fn parse(&mut self, text: &str, path: &Path, warnings: &mut Vec<String>) {
+    pub fn parse(&mut self, files: &dyn FileSource, text: &str, path: &Path, warnings: &mut Vec<String>) {
         let dir = path.parent().unwrap_or(Path::new(""));
         let mut current: Option<Pending> = None;
         for (i, raw) in text.lines().enumerate() {
@@ -126,7 +127,12 @@ impl Library {
                 "map_Kd" | "map_Ks" | "map_Ka" => {
                     let (file, clamp) = map_file(&args);
                     let wrap = if clamp { Wrap::Clamp } else { Wrap::Repeat };
-                    match ImageTexture::load(&dir.join(&file), true, wrap) {
+                    // Files written on Windows name textures with `\`.
+                    let mut image = dir.join(&file);
+                    if file.contains('\\') && !files.is_file(&image) {
+                        image = dir.join(file.replace('\\', "/"));
+                    }
+                    match files.read(&image).map_err(|e| format!("cannot read the image: {e}")).and_then(|bytes| ImageTexture::from_file(&image, &bytes, true, wrap)) {
                         Ok(t) => {
                             self.textures.push(Texture::Image(t));
                             let idx = Some(self.textures.len() as u32 - 1);
@@ -253,7 +259,7 @@ mod tests {
     fn one(text: &str) -> Material {
         let mut lib = Library::default();
         let mut w = Vec::new();
-        lib.parse(text, Path::new("t.mtl"), &mut w);
+        lib.parse(&crate::scene::files::Disk, text, Path::new("t.mtl"), &mut w);
         lib.get("m").unwrap().0.clone()
     }
 

@@ -6,23 +6,15 @@
 //! other statements that carry no surface are skipped.
 
 use super::mtl;
-use super::{read, ImportError, Model, ModelPart};
+use super::{ImportError, Model, ModelPart};
+use crate::scene::files::FileSource;
 use crate::geometry::TriangleMesh;
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Reads an OBJ file and the MTL files it names.
-///
-/// # Errors
-/// [`ImportError`] at the line and column of the first problem.
-pub fn load(path: &Path) -> Result<Model, ImportError> {
-    let text = decode(&read(path)?);
-    parse(&text, path)
-}
-
 /// The file's text: UTF-16 when it starts with a byte-order mark, else
 /// UTF-8 (invalid bytes replaced).
-fn decode(bytes: &[u8]) -> String {
+pub(super) fn decode(bytes: &[u8]) -> String {
     let utf16 = |be: bool| {
         let units: Vec<u16> = bytes[2..].chunks_exact(2).map(|c| if be { u16::from_be_bytes([c[0], c[1]]) } else { u16::from_le_bytes([c[0], c[1]]) }).collect();
         String::from_utf16_lossy(&units)
@@ -49,6 +41,8 @@ struct Part {
 
 struct Parser<'a> {
     path: &'a Path,
+    /// Where the MTL files and textures are read.
+    files: &'a dyn FileSource,
     positions: Vec<[f32; 3]>,
     uvs: Vec<[f32; 2]>,
     normals: Vec<[f32; 3]>,
@@ -61,14 +55,16 @@ struct Parser<'a> {
     undefined: Option<usize>,
 }
 
-/// Parses OBJ text; `path` names the file and locates its MTL files.
+/// Parses OBJ text; `path` names the file and locates its MTL files,
+/// which are read from `files`.
 ///
 /// # Errors
 /// [`ImportError`] at the line and column of the first problem.
-pub fn parse(text: &str, path: &Path) -> Result<Model, ImportError> {
+pub fn parse(text: &str, path: &Path, files: &dyn FileSource) -> Result<Model, ImportError> {
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let mut p = Parser {
         path,
+        files,
         positions: Vec::new(),
         uvs: Vec::new(),
         normals: Vec::new(),
@@ -238,7 +234,7 @@ impl Parser<'_> {
         }
         let mut library = mtl::Library::default();
         for (name, line) in &self.libraries {
-            library.load(dir, name, self.path, *line, &mut model.warnings);
+            library.load(self.files, dir, name, self.path, *line, &mut model.warnings);
         }
         let mut index_of: HashMap<String, usize> = HashMap::new();
         for part in self.parts {
@@ -319,7 +315,7 @@ mod tests {
     use super::*;
 
     fn obj(text: &str) -> Result<Model, ImportError> {
-        parse(text, Path::new("t.obj"))
+        parse(text, Path::new("t.obj"), &crate::scene::files::Disk)
     }
 
     #[test]
@@ -366,7 +362,7 @@ mod tests {
         for u in text.encode_utf16() {
             bytes.extend_from_slice(&u.to_be_bytes());
         }
-        let m = parse(&decode(&bytes), Path::new("t.obj")).unwrap();
+        let m = parse(&decode(&bytes), Path::new("t.obj"), &crate::scene::files::Disk).unwrap();
         assert_eq!(m.parts[0].mesh.triangles.len(), 1);
     }
 }

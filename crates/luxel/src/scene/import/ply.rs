@@ -6,7 +6,7 @@
 //! and properties are read past. Every count is checked against the bytes
 //! the file has before anything is allocated.
 
-use super::{read, ImportError, Model, ModelPart};
+use super::{ImportError, Model, ModelPart};
 use crate::geometry::TriangleMesh;
 use std::path::Path;
 
@@ -65,15 +65,6 @@ enum Encoding {
     Ascii,
     Little,
     Big,
-}
-
-/// Reads a PLY file.
-///
-/// # Errors
-/// [`ImportError`]: at a line of the header or of ASCII data, or at a byte
-/// offset of binary data.
-pub fn load(path: &Path) -> Result<Model, ImportError> {
-    parse(&read(path)?, path)
 }
 
 /// Parses PLY bytes; `path` names the file in messages.

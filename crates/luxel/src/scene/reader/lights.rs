@@ -34,7 +34,7 @@ impl Reader<'_> {
                 match (f.get("file"), self.string(&f, "file")) {
                     (Some(node), Some(file)) => {
                         let path = base.join(file);
-                        match crate::textures::ImageTexture::load(&path, false, crate::textures::Wrap::Repeat) {
+                        match self.files.read(&path).map_err(|e| format!("cannot read the image: {e}")).and_then(|bytes| crate::textures::ImageTexture::from_file(&path, &bytes, false, crate::textures::Wrap::Repeat)) {
                             Ok(img) => Some(LightKind::Environment(Box::new(crate::lights::EnvironmentMap::new(img, rotate)))),
                             Err(e) => {
                                 self.err(&node.span, format!("{}: {}: {e}", f.what, path.display()), Some("an environment map is an equirectangular EXR or Radiance .hdr image, relative to the scene file".into()));

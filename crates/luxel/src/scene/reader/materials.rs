@@ -104,7 +104,7 @@ impl Reader<'_> {
     }
 
     pub(super) fn image_texture(&mut self, node: &Node, what: &str, path: &Path, srgb: bool, wrap: Wrap) -> Option<Texture> {
-        match ImageTexture::load(path, srgb, wrap) {
+        match self.files.read(path).map_err(|e| format!("cannot read the image: {e}")).and_then(|bytes| ImageTexture::from_file(path, &bytes, srgb, wrap)) {
             Ok(t) => Some(Texture::Image(t)),
             Err(e) => {
                 self.err(&node.span, format!("{what}: {}: {e}", path.display()), Some("image files are found relative to the scene file; PNG, JPEG and EXR are read".into()));

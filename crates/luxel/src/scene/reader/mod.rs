@@ -24,6 +24,7 @@ use crate::lights::{
 use crate::materials::{Material, Model, SpecularModel};
 use crate::textures::{Checker, CheckerSpace, ImageTexture, Texture, Wrap};
 use crate::math::{Mat4, Vec3};
+use super::files::{Disk, FileSource};
 use std::ops::Range;
 use std::path::Path;
 
@@ -49,10 +50,18 @@ pub enum SourceFormat {
 /// # Errors
 /// [`SceneError`] with every problem found, or the I/O error.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    load_with(path, &Disk)
+}
+
+/// [`load`] with the scene file and every file it names read from `files`.
+///
+/// # Errors
+/// [`SceneError`] with every problem found, or the I/O error.
+pub fn load_with(path: &Path, files: &dyn FileSource) -> Result<Scene, SceneError> {
     if super::import::is_model_file(path) {
-        return super::scene_for_model(path);
+        return super::scene_for_model_with(path, files);
     }
-    parse(&read_source(path)?, &path.display().to_string(), format_of(path))
+    parse_with(&read_source(path, files)?, &path.display().to_string(), format_of(path), files)
 }
 
 /// Reads and validates scene text; `file` names it in messages.
@@ -60,7 +69,16 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 /// # Errors
 /// [`SceneError`] with every problem found.
 pub fn parse(src: &str, file: &str, format: SourceFormat) -> Result<Scene, SceneError> {
-    read_tree(src, file, &parse_tree(src, file, format)?)
+    parse_with(src, file, format, &Disk)
+}
+
+/// [`parse`] with the files the scene names (relative to `file`'s folder)
+/// read from `files`.
+///
+/// # Errors
+/// [`SceneError`] with every problem found.
+pub fn parse_with(src: &str, file: &str, format: SourceFormat, files: &dyn FileSource) -> Result<Scene, SceneError> {
+    read_tree(src, file, &parse_tree(src, file, format)?, files)
 }
 
 /// Parses scene text into its spanned value tree (syntax only).
@@ -82,8 +100,8 @@ pub(crate) fn parse_tree(src: &str, file: &str, format: SourceFormat) -> Result<
 ///
 /// # Errors
 /// [`SceneError`] with every problem found.
-pub(crate) fn read_tree(src: &str, file: &str, root: &Node) -> Result<Scene, SceneError> {
-    let mut r = Reader { src, diags: Vec::new() };
+pub(crate) fn read_tree(src: &str, file: &str, root: &Node, files: &dyn FileSource) -> Result<Scene, SceneError> {
+    let mut r = Reader { src, files, diags: Vec::new() };
     match r.scene(root, file) {
         Some(scene) if r.diags.is_empty() => Ok(scene),
         _ => Err(SceneError { file: file.to_string(), diagnostics: r.diags }),
@@ -101,13 +119,13 @@ pub fn format_of(path: &Path) -> SourceFormat {
 ///
 /// # Errors
 /// [`SceneError`] naming the file.
-pub(crate) fn read_source(path: &Path) -> Result<String, SceneError> {
+pub(crate) fn read_source(path: &Path, files: &dyn FileSource) -> Result<String, SceneError> {
     let file = path.display().to_string();
     let fail = |message: String, help: Option<String>| SceneError {
         file: file.clone(),
         diagnostics: vec![Diagnostic::general(message, help)],
     };
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = files.read(path).map_err(|e| {
         let help = (e.kind() == std::io::ErrorKind::NotFound)
             .then(|| "check the path; `luxel render` with no file renders the built-in scene".to_string());
         fail(format!("cannot read the scene file: {e}"), help)
@@ -207,6 +225,8 @@ impl<'n> Fields<'n> {
 
 struct Reader<'s> {
     src: &'s str,
+    /// Where the files the scene names are read.
+    files: &'s dyn FileSource,
     diags: Vec<Diagnostic>,
 }
 

@@ -39,11 +39,11 @@ impl Reader<'_> {
         let file = self.string(f, "file")?;
         let path = base.join(file);
         let override_material = if f.get("material").is_some() { Some(self.material_ref(f, &mut out.materials)?) } else { None };
-        let model = match crate::scene::import::load(&path) {
+        let model = match crate::scene::import::load_with(&path, self.files) {
             Ok(m) => m,
             Err(e) => {
                 let at = e.position.map_or(String::new(), |(l, c)| format!(":{l}:{c}"));
-                self.err(&file_node.span, format!("cannot load the mesh file {}{at}: {}", e.file, e.message), (!path.exists()).then(|| "mesh files are found relative to the scene file".to_string()));
+                self.err(&file_node.span, format!("cannot load the mesh file {}{at}: {}", e.file, e.message), (!self.files.is_file(&path)).then(|| "mesh files are found relative to the scene file".to_string()));
                 return None;
             }
         };
