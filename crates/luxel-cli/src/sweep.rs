@@ -41,7 +41,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     }
     .map_err(|e| Failure::Input(e.to_string()))?;
     // Check every combination, then render.
-    let list = scenes(&doc, &args.sets, |scene| {
+    let list = scenes(&doc, &args.sets, &luxel::scene::files::Disk, |scene| {
         args.overrides.apply(scene).map_err(|e| match e {
             Failure::Input(m) | Failure::Run(m) => m,
         })

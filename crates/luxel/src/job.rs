@@ -6,6 +6,7 @@
 
 use crate::film::FilmAllocError;
 pub use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 
 /// Called with (rows finished, total rows) as rows complete; returning
 /// [`ControlFlow::Break`] cancels the render, which then ends with
@@ -65,6 +66,8 @@ pub enum RenderError {
     Threads(String),
     /// The progress callback cancelled the render.
     Cancelled,
+    /// Rows were asked for that the render cannot give (what and why).
+    Rows(String),
 }
 
 impl std::fmt::Display for RenderError {
@@ -73,6 +76,7 @@ impl std::fmt::Display for RenderError {
             RenderError::Film(e) => e.fmt(f),
             RenderError::Threads(e) => write!(f, "cannot start the render threads: {e}"),
             RenderError::Cancelled => write!(f, "the render was cancelled"),
+            RenderError::Rows(m) => m.fmt(f),
         }
     }
 }
@@ -127,6 +131,55 @@ pub fn in_pool<R>(options: &RenderOptions<'_>, work: impl FnOnce(&rayon::ThreadP
     match options.pool {
         Some(pool) => Ok(work(pool)),
         None => Ok(work(&thread_pool(options.threads)?)),
+    }
+}
+
+/// Whether a render was cancelled. Work asks [`Stop::now`] between
+/// pixels, and every [`Stop::EVERY`]th question asks the progress callback
+/// again (with the rows finished so far), so a cancel stops the render
+/// within a few pixels' time however long a row takes.
+pub struct Stop<'a> {
+    stopped: AtomicBool,
+    asked: AtomicU32,
+    options: &'a RenderOptions<'a>,
+    rows_done: &'a AtomicU32,
+    rows: u32,
+}
+
+impl<'a> Stop<'a> {
+    /// How many questions go by between two calls of the callback.
+    pub const EVERY: u32 = 16;
+
+    /// Not stopped; `rows_done` of `rows` is what the callback is told.
+    #[must_use]
+    pub fn new(options: &'a RenderOptions<'a>, rows_done: &'a AtomicU32, rows: u32) -> Self {
+        Self { stopped: AtomicBool::new(false), asked: AtomicU32::new(0), options, rows_done, rows }
+    }
+
+    /// Whether to stop now.
+    #[inline]
+    #[must_use]
+    pub fn now(&self) -> bool {
+        if self.stopped.load(Ordering::Relaxed) {
+            return true;
+        }
+        if self.options.progress.is_some() && self.asked.fetch_add(1, Ordering::Relaxed) % Self::EVERY == Self::EVERY - 1 {
+            self.tell(self.rows_done.load(Ordering::Relaxed));
+        }
+        self.stopped.load(Ordering::Relaxed)
+    }
+
+    /// Tells the callback `done` rows are finished; stops if it says so.
+    pub fn tell(&self, done: u32) {
+        if report(self.options, done, self.rows).is_break() {
+            self.stopped.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// Whether the render was stopped.
+    #[must_use]
+    pub fn stopped(&self) -> bool {
+        self.stopped.load(Ordering::Relaxed)
     }
 }
 

@@ -12,10 +12,10 @@ use crate::integrators::{radiance, RayCount};
 use crate::sampling::{pixel_pattern, Cmj, Sampler};
 use crate::scene::Scene;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::time::Instant;
 
-pub use crate::job::{in_pool, thread_pool, ControlFlow, Progress, RenderError, RenderOptions, RenderStats};
+pub use crate::job::{in_pool, thread_pool, ControlFlow, Progress, RenderError, RenderOptions, RenderStats, Stop};
 
 /// The film coordinates of sample `s` of pixel (x, y): the exact pixel
 /// centre when there is one sample, else stratified (correlated
@@ -114,20 +114,44 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
     if scene.render.integrator == crate::scene::IntegratorKind::Raster {
         return crate::raster::pipeline::render(scene, options);
     }
-    let w = scene.render.width;
-    let mut film = Film::new(w, scene.render.height).map_err(RenderError::Film)?;
+    render_rows(scene, options, 0..scene.render.height)
+}
+
+/// Renders rows `rows` of the scene's image (a band of it, for a render
+/// split between machines): exactly those rows of [`render`]'s image.
+/// The rasteriser draws whole frames and is refused.
+///
+/// # Errors
+/// [`RenderError`] when the film or the threads cannot be had;
+/// [`RenderError::Rows`] for rows outside the image or the rasteriser.
+pub fn render_rows(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::Range<u32>) -> Result<(Film, RenderStats), RenderError> {
+    let (w, h) = (scene.render.width, scene.render.height);
+    if rows.start >= rows.end || rows.end > h || scene.render.integrator == crate::scene::IntegratorKind::Raster {
+        return Err(RenderError::Rows(format!(
+            "rows {}..{} of a {w}×{h} image by the {} integrator: give a non-empty range within 0..{h} (the raster integrator renders whole frames)",
+            rows.start,
+            rows.end,
+            scene.render.integrator.name()
+        )));
+    }
+    let mut film = Film::new(w, rows.end - rows.start).map_err(RenderError::Film)?;
     let packets = packets_for(scene, options.build());
-    let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |y, row, rays| {
+    let first = rows.start;
+    let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |i, row, rays, stop| {
         for (x, px) in row.iter_mut().enumerate() {
-            let c = render_pixel(scene, packets.as_ref(), x as u32, y, rays);
+            if stop.now() {
+                return;
+            }
+            let c = render_pixel(scene, packets.as_ref(), x as u32, first + i, rays);
             *px = [c.x as f32, c.y as f32, c.z as f32];
         }
     })?;
     Ok((film, stats))
 }
 
-/// Runs `work(y, row, rays)` for every image row of `buffer` (rows of
-/// `row_len` elements, one per image row) in the render's thread pool,
+/// Runs `work(y, row, rays)` for every row of `buffer` (rows of `row_len`
+/// elements, one per image row, `y` counted from the buffer's first) in
+/// the render's thread pool,
 /// reporting progress, and returns the statistics.
 ///
 /// # Errors
@@ -139,40 +163,40 @@ pub fn for_each_row<T: Send>(
     buffer: &mut [T],
     row_len: usize,
     options: &RenderOptions<'_>,
-    work: impl Fn(u32, &mut [T], &mut RayCount) + Sync,
+    work: impl Fn(u32, &mut [T], &mut RayCount, &Stop<'_>) + Sync,
 ) -> Result<RenderStats, RenderError> {
-    let (w, h) = (scene.render.width, scene.render.height);
+    let h = (buffer.len() / row_len.max(1)) as u32;
     let start = Instant::now();
     let primary = AtomicU64::new(0);
     let shadow = AtomicU64::new(0);
     let discarded = AtomicU64::new(0);
     let rows_done = AtomicU32::new(0);
-    let cancelled = AtomicBool::new(false);
+    let cancelled = Stop::new(options, &rows_done, h);
     let threads = in_pool(options, |pool| {
         pool.install(|| {
             buffer.par_chunks_mut(row_len).enumerate().for_each(|(y, row)| {
-                if cancelled.load(Ordering::Relaxed) {
+                if cancelled.stopped() {
                     return;
                 }
                 let mut rays = RayCount::default();
-                work(y as u32, row, &mut rays);
+                work(y as u32, row, &mut rays, &cancelled);
                 primary.fetch_add(rays.camera_and_bounce, Ordering::Relaxed);
                 shadow.fetch_add(rays.shadow, Ordering::Relaxed);
                 discarded.fetch_add(rays.discarded, Ordering::Relaxed);
                 let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
-                if crate::job::report(options, done, h).is_break() {
-                    cancelled.store(true, Ordering::Relaxed);
+                if !cancelled.stopped() {
+                    cancelled.tell(done);
                 }
             });
         });
         pool.current_num_threads()
     })?;
-    if cancelled.into_inner() {
+    if cancelled.stopped() {
         return Err(RenderError::Cancelled);
     }
     Ok(RenderStats {
         seconds: start.elapsed().as_secs_f64(),
-        samples: u64::from(w) * u64::from(h) * u64::from(scene.render.spp.max(1)),
+        samples: u64::from(scene.render.width) * u64::from(h) * u64::from(scene.render.spp.max(1)),
         rays: RayCount { camera_and_bounce: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
         threads,
     })
@@ -267,8 +291,11 @@ fn sample_passes(scene: &Scene, options: &RenderOptions<'_>, acc: &mut [[f64; 5]
             break;
         }
         let first = spp;
-        let stats = for_each_row(scene, acc, w as usize, options, |y, row, rays| {
+        let stats = for_each_row(scene, acc, w as usize, options, |y, row, rays, stop| {
             for (x, a) in row.iter_mut().enumerate() {
+                if stop.now() {
+                    return;
+                }
                 let x = x as u32;
                 let pattern = pixel_pattern(scene.render.seed, x, y);
                 let place = |s| {

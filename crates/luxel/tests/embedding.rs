@@ -6,7 +6,7 @@
 mod common;
 
 use luxel::film::{encode, write_image, ImageFormat, OutputOptions};
-use luxel::render::{render, render_for, thread_pool, ControlFlow, RenderError, RenderOptions};
+use luxel::render::{render, render_for, render_rows, thread_pool, ControlFlow, RenderError, RenderOptions};
 use luxel::scene::files::{Disk, InMemory, Recording};
 use luxel::scene::{load_with, parse_with, SourceFormat};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -91,4 +91,30 @@ fn a_scene_and_the_files_it_names_load_from_memory() {
         let e = parse_with(&toml, &file, SourceFormat::Toml, &InMemory::new()).unwrap_err().to_string();
         assert!(e.contains("cannot load the mesh file") && e.contains(":6:"), "{e}");
     }
+}
+
+#[test]
+fn a_band_of_rows_is_those_rows_of_the_image() {
+    for integrator in [luxel::scene::IntegratorKind::Phong, luxel::scene::IntegratorKind::Path] {
+        let mut scene = small();
+        scene.render.integrator = integrator;
+        let whole = common::render_with(&scene, None);
+        let w = scene.render.width as usize;
+        let mut stitched = Vec::new();
+        for band in [0..5, 5..6, 6..27] {
+            let (film, stats) = render_rows(&scene, &RenderOptions::default(), band.clone()).unwrap();
+            assert_eq!((film.width(), film.height()), (scene.render.width, band.end - band.start));
+            assert_eq!(stats.samples, (w as u64) * u64::from(band.end - band.start) * 2);
+            stitched.extend_from_slice(film.pixels());
+        }
+        assert_eq!(stitched, whole.pixels(), "{integrator:?}");
+    }
+    let scene = small();
+    for bad in [3..3, 20..28] {
+        assert!(matches!(render_rows(&scene, &RenderOptions::default(), bad), Err(RenderError::Rows(_))));
+    }
+    let mut raster = small();
+    raster.render.integrator = luxel::scene::IntegratorKind::Raster;
+    let e = render_rows(&raster, &RenderOptions::default(), 0..4).unwrap_err().to_string();
+    assert!(e.contains("whole frames"), "{e}");
 }

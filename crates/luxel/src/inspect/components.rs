@@ -212,10 +212,13 @@ pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(
         .try_reserve_exact(total)
         .map_err(|_| RenderError::Film(crate::film::FilmAllocError { bytes: total as u64 * 12 }))?;
     buffer.resize(total, [0.0; 3]);
-    let stats = for_each_row(scene, &mut buffer, per_row, options, |y, row, rays| {
+    let stats = for_each_row(scene, &mut buffer, per_row, options, |y, row, rays, stop| {
         let mut acc = vec![Color::ZERO; per_pixel];
         let mut sample = vec![Color::ZERO; per_pixel];
         for (x, out) in row.chunks_exact_mut(per_pixel).enumerate() {
+            if stop.now() {
+                return;
+            }
             acc.fill(Color::ZERO);
             let spp = scene.render.spp.max(1);
             for s in 0..spp {

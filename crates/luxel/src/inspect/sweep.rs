@@ -10,8 +10,9 @@
 //! of the first key's values.
 
 use super::contact_sheet::{layout, Cell};
-use crate::film::{to_srgb8, OutputOptions};
+use crate::film::{to_srgb8, Film, OutputOptions};
 use crate::render::{render, RenderError, RenderOptions};
+use crate::scene::files::FileSource;
 use crate::scene::{Document, Scene, SceneError};
 
 /// One `--set KEY=V1,V2,...`.
@@ -105,14 +106,16 @@ pub fn combinations(sweeps: &[Sweep]) -> Vec<Vec<(String, String)>> {
         .collect()
 }
 
-/// Builds every combination's scene (checking them all before any render);
-/// `adjust` applies further settings (command-line overrides) to each.
+/// Builds every combination's scene (checking them all before any render),
+/// reading the files they name from `files`; `adjust` applies further
+/// settings (command-line overrides) to each.
 ///
 /// # Errors
 /// [`SweepError`] for the first bad key or invalid combination.
 pub fn scenes(
     doc: &Document,
     sweeps: &[Sweep],
+    files: &dyn FileSource,
     mut adjust: impl FnMut(&mut Scene) -> Result<(), String>,
 ) -> Result<Vec<(String, Scene)>, SweepError> {
     combinations(sweeps)
@@ -124,7 +127,7 @@ pub fn scenes(
             }
             let label = label(&combo);
             let setting = combo.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" --set ");
-            let mut scene = d.scene().map_err(|e| SweepError::Scene(setting, e))?;
+            let mut scene = d.scene_with(files).map_err(|e| SweepError::Scene(setting, e))?;
             adjust(&mut scene).map_err(SweepError::Options)?;
             Ok((label, scene))
         })
@@ -157,14 +160,27 @@ pub fn contact_sheet(
     options: &RenderOptions<'_>,
     mut done: impl FnMut(usize),
 ) -> Result<(u32, u32, Vec<u8>), SweepError> {
-    let mut cells = Vec::with_capacity(scenes.len());
-    for (label, scene) in scenes {
-        let (film, _) = render(scene, options).map_err(SweepError::Render)?;
-        let out = OutputOptions { exposure: scene.render.exposure, tonemap: scene.render.tonemap, ..OutputOptions::default() };
-        cells.push(Cell { width: film.width(), height: film.height(), rgb: to_srgb8(&film, &out), label: label.clone() });
-        done(cells.len());
+    let mut films = Vec::with_capacity(scenes.len());
+    for (_, scene) in scenes {
+        films.push(render(scene, options).map_err(SweepError::Render)?.0);
+        done(films.len());
     }
-    Ok(layout(&cells, columns))
+    let cells: Vec<(&str, &Scene, &Film)> = scenes.iter().zip(&films).map(|((label, scene), film)| (label.as_str(), scene, film)).collect();
+    Ok(sheet(&cells, columns))
+}
+
+/// Lays out rendered images (label, the scene that set its exposure and
+/// tone map, image), `columns` to a row: `(width, height, rgb)` of the sheet.
+#[must_use]
+pub fn sheet(images: &[(&str, &Scene, &Film)], columns: usize) -> (u32, u32, Vec<u8>) {
+    let cells: Vec<Cell> = images
+        .iter()
+        .map(|(label, scene, film)| {
+            let out = OutputOptions { exposure: scene.render.exposure, tonemap: scene.render.tonemap, ..OutputOptions::default() };
+            Cell { width: film.width(), height: film.height(), rgb: to_srgb8(film, &out), label: (*label).to_string() }
+        })
+        .collect();
+    layout(&cells, columns)
 }
 
 #[cfg(test)]

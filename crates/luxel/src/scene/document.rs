@@ -116,6 +116,75 @@ impl Document {
     }
 }
 
+impl Document {
+    /// The value at a dot-separated `key` path (as [`Document::set`] takes
+    /// it), as JSON.
+    ///
+    /// # Errors
+    /// What is wrong with the path, as a sentence.
+    pub fn get(&self, key: &str) -> Result<serde_json::Value, String> {
+        let mut node = &self.root;
+        for (depth, seg) in key.split('.').enumerate() {
+            let here = key.split('.').take(depth).collect::<Vec<_>>().join(".");
+            let within = if here.is_empty() { "the scene".to_string() } else { format!("`{here}`") };
+            node = match &node.value {
+                Value::Table(entries) => &entries.iter().find(|e| e.key == seg).ok_or_else(|| format!("{within} has no key `{seg}`"))?.node,
+                Value::Array(items) => {
+                    let i: usize = seg.parse().map_err(|_| format!("{within} is an array: address its elements by index, e.g. {here}.0"))?;
+                    items.get(i).ok_or_else(|| format!("{within} has {} element(s); index {i} is out of range", items.len()))?
+                }
+                other => return Err(format!("{within} is {}, not a table or array, so it has no `{seg}`", other.type_name())),
+            };
+        }
+        Ok(to_json(&node.value))
+    }
+
+    /// The key path (`materials.teal.shininess`) of the innermost value
+    /// written at 1-based `line` and `column` (in characters) of the source,
+    /// so an error's place can be named by key.
+    #[must_use]
+    pub fn key_at(&self, line: usize, column: usize) -> Option<String> {
+        let start = self.src.split_inclusive('\n').take(line.checked_sub(1)?).map(str::len).sum::<usize>();
+        let rest = self.src.get(start..)?;
+        let at = start + rest.char_indices().nth(column.checked_sub(1)?).map_or(rest.len(), |(i, _)| i);
+        let mut path = Vec::new();
+        innermost(&self.root, at, &mut path).then(|| path.join("."))
+    }
+}
+
+/// Pushes onto `path` the keys down to the innermost value under `node`
+/// whose text (or key) holds byte `at`; whether there is one. (A TOML
+/// table's span is its header, not its body, so every child is searched.)
+fn innermost(node: &Node, at: usize, path: &mut Vec<String>) -> bool {
+    let children: Vec<(String, &Node, bool)> = match &node.value {
+        Value::Table(entries) => entries.iter().map(|e| (e.key.clone(), &e.node, e.key_span.contains(&at))).collect(),
+        Value::Array(items) => items.iter().enumerate().map(|(i, n)| (i.to_string(), n, false)).collect(),
+        _ => return false,
+    };
+    for (seg, child, on_key) in children {
+        path.push(seg);
+        if innermost(child, at, path) || on_key || child.span.contains(&at) {
+            return true;
+        }
+        path.pop();
+    }
+    false
+}
+
+/// A tree value as JSON (a date-time, which no key takes, as null).
+fn to_json(v: &Value) -> serde_json::Value {
+    use serde_json::Value as J;
+    match v {
+        Value::Bool(b) => J::Bool(*b),
+        Value::Int(i) => J::from(*i),
+        Value::Float(f) => serde_json::Number::from_f64(*f).map_or(J::Null, J::Number),
+        Value::Str(s) => J::String(s.clone()),
+        Value::Array(items) => J::Array(items.iter().map(|n| to_json(&n.value)).collect()),
+        Value::Table(entries) => J::Object(entries.iter().map(|e| (e.key.clone(), to_json(&e.node.value))).collect()),
+        Value::Datetime | Value::Null => J::Null,
+    }
+}
+
 /// A command-line value as a tree value.
 fn parse_value(text: &str) -> Value {
     match parse_toml(&format!("v = {text}")) {
@@ -167,6 +236,21 @@ mod tests {
             crate::lights::LightKind::Spot(s) => assert!((s.outer_angle.to_degrees() - 45.0).abs() < 1e-12),
             _ => panic!(),
         }
+    }
+
+    #[test]
+    fn values_are_read_by_key_and_places_named_by_key() {
+        let mut doc = Document::parse(SRC, "s.toml", SourceFormat::Toml).unwrap();
+        assert_eq!(doc.get("materials.teal.shininess").unwrap(), serde_json::json!(2));
+        assert_eq!(doc.get("lights.1").unwrap(), serde_json::json!({"type": "spot", "outer_angle": 30}));
+        assert!(doc.get("lights.7").unwrap_err().contains("out of range"));
+        assert!(doc.get("materials.wood").unwrap_err().contains("no key `wood`"));
+        doc.set("materials.teal.shininess", "16").unwrap();
+        assert_eq!(doc.get("materials.teal.shininess").unwrap(), serde_json::json!(16));
+        // Line 2 is `shininess = 2`; line 7 `outer_angle = 30`.
+        assert_eq!(doc.key_at(2, 13).as_deref(), Some("materials.teal.shininess"));
+        assert_eq!(doc.key_at(7, 1).as_deref(), Some("lights.1.outer_angle"));
+        assert_eq!(doc.key_at(99, 1), None);
     }
 
     #[test]
