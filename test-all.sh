@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
 # Every test of every part: the Rust workspace (engine and command line),
-# then a fixed smoke run of every fuzz target (fuzz/run.sh --smoke, about 30 s each; needs the
+# the Python package (built into a virtual environment under target/, then
+# pytest: the package, the notebook, the docs' examples, Dask), then a fixed
+# smoke run of every fuzz target (fuzz/run.sh --smoke, about 30 s each; needs the
 # nightly toolchain and cargo-fuzz, which .ci/run installs where missing).
 #   ./test-all.sh              # all of it
 #   (fuzz/run.sh 3600 for long runs)
 set -euo pipefail
 cd "$(dirname "$0")"
 cargo test --workspace
+# The extension is built in the test profile, so the engine compiled for
+# the Rust tests serves it too; the package's tests compare it with the
+# command line those tests built.
+VENV=target/python-venv
+[ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
+"$VENV/bin/python" -m pip install -q --upgrade pip
+MATURIN_PEP517_ARGS="--profile test" "$VENV/bin/python" -m pip install -q "./crates/luxel-py[test]"
+LUXEL_BIN="$PWD/target/debug/luxel" "$VENV/bin/python" -m pytest -q crates/luxel-py/tests
 fuzz/run.sh --smoke

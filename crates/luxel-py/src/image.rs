@@ -29,6 +29,16 @@ impl Image {
     pub fn new(film: Film, output: OutputOptions, spp: u32) -> Self {
         Self { film, output, spp }
     }
+
+    /// The pixels.
+    pub fn film(&self) -> &Film {
+        &self.film
+    }
+
+    /// How its 8-bit and file forms are made.
+    pub fn output(&self) -> &OutputOptions {
+        &self.output
+    }
 }
 
 /// How the images of `scene` are written: its exposure and tone map for
@@ -126,6 +136,22 @@ impl Image {
         let o = &me.output;
         let args = (me.film.width(), me.film.height(), me.spp, PyBytes::new(py, &pixels), o.exposure, o.tonemap.name(), o.linear_png).into_pyobject(py)?;
         Ok((slf.get_type().getattr("_from_parts")?, args))
+    }
+
+    /// An image of an (H, W, 3) array of linear RGB (copied, as float32);
+    /// `exposure` (stops) and `tonemap` ("clamp", "reinhard", "aces") say
+    /// how its PNG form is made, as a scene's `[render]` does.
+    #[staticmethod]
+    #[pyo3(signature = (array, *, exposure = 0.0, tonemap = "clamp"))]
+    fn from_array(py: Python<'_>, array: &Bound<'_, PyAny>, exposure: f64, tonemap: &str) -> PyResult<Self> {
+        let a = py.import("numpy")?.getattr("ascontiguousarray")?.call1((array, "<f4"))?;
+        let shape: Vec<usize> = a.getattr("shape")?.extract()?;
+        let [h, w, 3] = shape[..] else {
+            return Err(PyValueError::new_err(format!("an image array is (height, width, 3), got shape {shape:?}")));
+        };
+        let (Ok(w), Ok(h)) = (u32::try_from(w), u32::try_from(h)) else { return Err(PyValueError::new_err("the array is too large for an image")) };
+        let bytes: Vec<u8> = a.call_method0("tobytes")?.extract()?;
+        Self::_from_parts(w, h, 1, &bytes, exposure, tonemap, false)
     }
 
     /// An image from its parts ([`Image::__reduce__`]'s).

@@ -11,7 +11,7 @@
 //! | rendering with the GIL released, progress, Ctrl-C, the thread pools | [`run`] |
 //! | `luxel.SceneError`, `luxel.RenderCancelled` from the engine's errors | [`errors`] |
 //! | `luxel.plot_brdf`, `luxel.plot_light` | [`plot`] |
-//! | the sweep behind `luxel.sweep` | [`sweep`] |
+//! | the sweep behind `luxel.sweep`, `luxel.contact_sheet` | [`sweep`] |
 //! | Python values as scene-file values | [`values`] |
 
 use pyo3::prelude::*;
@@ -35,6 +35,7 @@ fn _luxel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene::load, m)?)?;
     m.add_function(wrap_pyfunction!(scene::loads, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::contact_sheet, m)?)?;
     m.add_function(wrap_pyfunction!(plot::plot_brdf, m)?)?;
     m.add_function(wrap_pyfunction!(plot::plot_light, m)?)?;
     m.add_function(wrap_pyfunction!(values::toml_value, m)?)?;

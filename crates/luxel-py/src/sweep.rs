@@ -66,7 +66,7 @@ pub fn sweep(
         }
         Ok(films)
     })?;
-    let cells: Vec<(&str, &luxel::scene::Scene, &luxel::film::Film)> = list.iter().zip(&films).map(|((label, s), f)| (label.as_str(), s, f)).collect();
+    let cells: Vec<(&str, &luxel::film::Film, luxel::film::OutputOptions)> = list.iter().zip(&films).map(|((label, s), f)| (label.as_str(), f, output_for(s))).collect();
     let (w, h, rgb) = sheet(&cells, columns.unwrap_or(sweeps[0].values.len()).max(1));
     let images = list
         .iter()
@@ -76,4 +76,14 @@ pub fn sweep(
         })
         .collect();
     Ok((images, Picture::new(w, h, rgb)))
+}
+
+/// The images laid out `columns` to a row (default: all in one row), each
+/// captioned with its label, as a sweep's contact sheet is.
+#[pyfunction]
+#[pyo3(signature = (images, columns = None))]
+pub fn contact_sheet(images: Vec<(String, PyRef<'_, Image>)>, columns: Option<usize>) -> Picture {
+    let cells: Vec<(&str, &luxel::film::Film, luxel::film::OutputOptions)> = images.iter().map(|(label, image)| (label.as_str(), image.film(), *image.output())).collect();
+    let (w, h, rgb) = sheet(&cells, columns.unwrap_or(images.len()).max(1));
+    Picture::new(w, h, rgb)
 }

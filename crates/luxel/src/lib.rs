@@ -39,6 +39,8 @@
 //! | stratified pixel samples, determinism | [`sampling`], [`render`] |
 //! | pixel filters, exposure, tone maps, PNG / EXR / PFM | [`film`] |
 //! | the scene file (TOML or JSON) and its errors | [`scene`] |
+//! | where a scene's files are read: the disk, memory, a recording | [`scene::files`] |
+//! | a render as a program embedding the engine runs it: cancellable progress, the caller's thread pool, bands of rows, images as bytes | [`job`], [`render::render_rows`], [`film::encode`] |
 //! | one pixel explained term by term | [`inspect::explain`] |
 //! | component images (ambient, diffuse, specular, per light, normal, depth, albedo) | [`inspect::components`] |
 //! | parameter sweeps and contact sheets | [`inspect::sweep`] |

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, List, Mapping, Optional, Sequence, Tuple, Union
 
 from ._errors import RenderCancelled, SceneError
-from ._luxel import Image, Picture, Plot, Scene, __version__, load, loads, plot_brdf, plot_light
+from ._luxel import Image, Picture, Plot, Scene, __version__, contact_sheet, load, loads, plot_brdf, plot_light
 from ._luxel import sweep as _sweep
 from ._luxel import toml_value as _toml_value
 
@@ -37,6 +37,7 @@ __all__ = [
     "SceneError",
     "Sweep",
     "__version__",
+    "contact_sheet",
     "load",
     "loads",
     "plot_brdf",

@@ -74,7 +74,7 @@ def render(
         bands = 4 * cores
     bands = max(1, min(int(bands), h))
     edges = [round(i * h / bands) for i in range(bands + 1)]
-    shared = client.scatter(scene, broadcast=True)
+    shared = client.scatter(scene, broadcast=True, hash=False)
     futures = [client.submit(_band, shared, a, b, settings, threads, pure=False) for a, b in zip(edges, edges[1:]) if b > a]
     return np.concatenate(client.gather(futures), axis=0)
 
@@ -96,7 +96,7 @@ def frames(
     cluster; the images come back in order. A bad key raises
     :class:`luxel.SceneError` from the task that met it."""
     settings = {k: v for k, v in dict(spp=spp, integrator=integrator, width=width, height=height, seed=seed).items() if v is not None}
-    shared = client.scatter(scene, broadcast=True)
+    shared = client.scatter(scene, broadcast=True, hash=False)
     futures = [client.submit(_frame, shared, dict(v), settings, threads, pure=False) for v in values]
     return list(client.gather(futures))
 

@@ -165,20 +165,21 @@ pub fn contact_sheet(
         films.push(render(scene, options).map_err(SweepError::Render)?.0);
         done(films.len());
     }
-    let cells: Vec<(&str, &Scene, &Film)> = scenes.iter().zip(&films).map(|((label, scene), film)| (label.as_str(), scene, film)).collect();
+    let cells: Vec<(&str, &Film, OutputOptions)> = scenes
+        .iter()
+        .zip(&films)
+        .map(|((label, scene), film)| (label.as_str(), film, OutputOptions { exposure: scene.render.exposure, tonemap: scene.render.tonemap, ..OutputOptions::default() }))
+        .collect();
     Ok(sheet(&cells, columns))
 }
 
-/// Lays out rendered images (label, the scene that set its exposure and
-/// tone map, image), `columns` to a row: `(width, height, rgb)` of the sheet.
+/// Lays out images (label, image, how its 8 bits are made), `columns` to
+/// a row: `(width, height, rgb)` of the sheet.
 #[must_use]
-pub fn sheet(images: &[(&str, &Scene, &Film)], columns: usize) -> (u32, u32, Vec<u8>) {
+pub fn sheet(images: &[(&str, &Film, OutputOptions)], columns: usize) -> (u32, u32, Vec<u8>) {
     let cells: Vec<Cell> = images
         .iter()
-        .map(|(label, scene, film)| {
-            let out = OutputOptions { exposure: scene.render.exposure, tonemap: scene.render.tonemap, ..OutputOptions::default() };
-            Cell { width: film.width(), height: film.height(), rgb: to_srgb8(film, &out), label: (*label).to_string() }
-        })
+        .map(|(label, film, out)| Cell { width: film.width(), height: film.height(), rgb: to_srgb8(film, out), label: (*label).to_string() })
         .collect();
     layout(&cells, columns)
 }
