@@ -9,12 +9,11 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 cargo test --workspace
-# The extension is built in the test profile, so the engine compiled for
-# the Rust tests serves it too; the package's tests compare it with the
-# command line those tests built.
+# The extension is built optimised like the tests (profile python-test);
+# the package's tests compare it with the command line the Rust tests built.
 VENV=target/python-venv
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip
-MATURIN_PEP517_ARGS="--profile test" "$VENV/bin/python" -m pip install -q "./crates/luxel-py[test]"
+MATURIN_PEP517_ARGS="--profile python-test" "$VENV/bin/python" -m pip install -q "./crates/luxel-py[test]"
 LUXEL_BIN="$PWD/target/debug/luxel" "$VENV/bin/python" -m pytest -q crates/luxel-py/tests
 fuzz/run.sh --smoke

@@ -2,7 +2,8 @@
 //! in a thread pool kept between calls, with the GIL released; the calling
 //! thread wakes every few milliseconds to update the progress bar and to
 //! let Python handle signals, so Ctrl-C (or a progress callback that
-//! returns `False`) cancels the render within a row's time.
+//! returns `False`) cancels the render within a few pixels' time (the
+//! engine asks again between pixels: `luxel::job::Stop`).
 
 use crate::errors::render_error;
 use luxel::render::{thread_pool, ControlFlow, RenderError, RenderOptions};

@@ -210,12 +210,13 @@ impl Scene {
 
     /// Renders the scene and returns the image (linear RGB).
     ///
-    /// Every argument overrides the scene's `[render]` table for this call:
-    /// - `spp`: samples per pixel (1 to 1048576; default: the scene's);
+    /// Every argument overrides the scene's `[render]` table for this call
+    /// (`None`, the default, keeps the scene's value):
+    /// - `spp`: samples per pixel, 1 to 1048576;
     /// - `integrator`: "phong", "whitted", "path" or "raster";
-    /// - `width`, `height`: pixels;
-    /// - `seed`: the seed of every random choice (the image is a function
-    ///   of the scene and the seed, on any number of threads);
+    /// - `width`, `height`: the image size in pixels;
+    /// - `seed`: the seed of every random choice, an integer (the image is
+    ///   a function of the scene and the seed, on any number of threads);
     /// - `threads`: worker threads (default: every core); threads are kept
     ///   between calls;
     /// - `time`: seconds to render for, progressively, instead of a fixed
@@ -228,7 +229,7 @@ impl Scene {
     ///   raster integrator) — how `luxel.distributed` splits a still.
     ///
     /// The GIL is released while the render runs; Ctrl-C (KeyboardInterrupt)
-    /// cancels it within a row's time. Raises `luxel.RenderCancelled` when
+    /// cancels it within a few pixels' time. Raises `luxel.RenderCancelled` when
     /// the progress callable cancels, `ValueError` for a bad argument.
     #[pyo3(signature = (*, spp = None, integrator = None, width = None, height = None, seed = None, threads = None, time = None, progress = None, rows = None))]
     #[allow(clippy::too_many_arguments)]
