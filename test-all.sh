@@ -8,12 +8,14 @@
 #   (fuzz/run.sh 3600 for long runs)
 set -euo pipefail
 cd "$(dirname "$0")"
-cargo test --workspace
-# The extension is built optimised like the tests (profile python-test);
-# the package's tests compare it with the command line the Rust tests built.
+# In the `suite` profile (Cargo.toml): the test profile, shared with the
+# Python extension below, so the engine is compiled once for both.
+cargo test --workspace --profile suite
+# The package's tests compare the extension with the command line the Rust
+# tests built.
 VENV=target/python-venv
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip
-MATURIN_PEP517_ARGS="--profile python-test" "$VENV/bin/python" -m pip install -q "./crates/luxel-py[test]"
-LUXEL_BIN="$PWD/target/debug/luxel" "$VENV/bin/python" -m pytest -q crates/luxel-py/tests
+MATURIN_PEP517_ARGS="--profile suite" "$VENV/bin/python" -m pip install -q "./crates/luxel-py[test]"
+LUXEL_BIN="$PWD/target/suite/luxel" "$VENV/bin/python" -m pytest -q crates/luxel-py/tests
 fuzz/run.sh --smoke
