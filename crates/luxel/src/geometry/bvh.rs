@@ -434,13 +434,24 @@ impl Extent {
 
     #[inline]
     fn with(self, i: &Item) -> Self {
-        Extent { bounds: self.bounds.union(&i.bounds), centroids: self.centroids.with_point(i.centroid) }
+        Extent { bounds: grow(self.bounds, &i.bounds.min, &i.bounds.max), centroids: grow(self.centroids, &i.centroid, &i.centroid) }
     }
 
     #[inline]
     fn union(self, o: &Extent) -> Self {
-        Extent { bounds: self.bounds.union(&o.bounds), centroids: self.centroids.union(&o.centroids) }
+        Extent { bounds: grow(self.bounds, &o.bounds.min, &o.bounds.max), centroids: grow(self.centroids, &o.centroids.min, &o.centroids.max) }
     }
+}
+
+/// `b` grown to hold the box `min`–`max`. The build's boxes hold no NaN,
+/// so plain comparisons (one instruction each) do what `f32::min` does.
+#[inline(always)]
+fn grow(mut b: Aabb, min: &[f32; 3], max: &[f32; 3]) -> Aabb {
+    for k in 0..3 {
+        b.min[k] = if min[k] < b.min[k] { min[k] } else { b.min[k] };
+        b.max[k] = if max[k] > b.max[k] { max[k] } else { b.max[k] };
+    }
+    b
 }
 
 /// Where the subtree over `items` goes: `out[0]` is its root, the whole
@@ -536,13 +547,33 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     }
     let scale = BINS as f32 / extent;
     let bin_of = |c: &[f32; 3]| (((c[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
-    let mut counts = [0usize; BINS];
-    let mut bins = [Extent::EMPTY; BINS];
-    for it in items.iter() {
-        let b = bin_of(&it.centroid);
-        counts[b] += 1;
-        bins[b] = bins[b].with(it);
-    }
+    let fill = |items: &[Item]| {
+        let mut counts = [0usize; BINS];
+        let mut bins = [Extent::EMPTY; BINS];
+        for it in items {
+            let b = bin_of(&it.centroid);
+            counts[b] += 1;
+            bins[b] = bins[b].with(it);
+        }
+        (counts, bins)
+    };
+    // The top of the tree is binned in parallel (below it the subtrees are
+    // built in parallel); the bins are the same either way.
+    let (counts, bins) = if items.len() > 4 * PARALLEL_THRESHOLD {
+        use rayon::prelude::*;
+        items.par_chunks(PARALLEL_THRESHOLD).map(fill).reduce(
+            || ([0; BINS], [Extent::EMPTY; BINS]),
+            |(mut c, mut b), (c2, b2)| {
+                for k in 0..BINS {
+                    c[k] += c2[k];
+                    b[k] = b[k].union(&b2[k]);
+                }
+                (c, b)
+            },
+        )
+    } else {
+        fill(items)
+    };
     // Sweep from the right, then from the left, for the cost of each split.
     let mut right = [Extent::EMPTY; BINS];
     let mut acc = Extent::EMPTY;
@@ -572,15 +603,25 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     (mid > 0 && mid < items.len()).then_some((mid, best_left, right[best]))
 }
 
+/// Moves the items for which `left` holds to the front (in no particular
+/// order): two cursors from the ends, each misplaced pair swapped once.
+/// The count of them.
 fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
-    let mut i = 0;
-    for j in 0..items.len() {
-        if left(&items[j]) {
-            items.swap(i, j);
+    let (mut i, mut j) = (0, items.len());
+    loop {
+        while i < j && left(&items[i]) {
             i += 1;
         }
+        while i < j && !left(&items[j - 1]) {
+            j -= 1;
+        }
+        if i >= j {
+            return i;
+        }
+        items.swap(i, j - 1);
+        i += 1;
+        j -= 1;
     }
-    i
 }
 
 #[cfg(test)]
