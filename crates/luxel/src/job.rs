@@ -6,7 +6,7 @@
 
 use crate::film::FilmAllocError;
 pub use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 
 /// Called with (rows finished, total rows) as rows complete; returning
 /// [`ControlFlow::Break`] cancels the render, which then ends with
@@ -134,37 +134,47 @@ pub fn in_pool<R>(options: &RenderOptions<'_>, work: impl FnOnce(&rayon::ThreadP
     }
 }
 
-/// Whether a render was cancelled. Work asks [`Stop::now`] between
-/// pixels, and every [`Stop::EVERY`]th question asks the progress callback
-/// again (with the rows finished so far), so a cancel stops the render
-/// within a few pixels' time however long a row takes.
+/// Whether a render was cancelled. Work asks [`Stop::now`] before each
+/// pixel; at every [`Stop::EVERY`]th pixel of a row, once [`Stop::POLL_MS`]
+/// have passed since the callback was last asked, it asks the progress
+/// callback again (with the rows finished so far). So a cancel stops the
+/// render within a few pixels' time however long a row takes, at the cost
+/// of one shared read a pixel (nothing a thread writes per pixel).
 pub struct Stop<'a> {
     stopped: AtomicBool,
-    asked: AtomicU32,
+    start: std::time::Instant,
+    /// Milliseconds after `start` the callback was last asked.
+    asked_ms: AtomicU64,
     options: &'a RenderOptions<'a>,
     rows_done: &'a AtomicU32,
     rows: u32,
 }
 
 impl<'a> Stop<'a> {
-    /// How many questions go by between two calls of the callback.
+    /// Pixels of a row between two looks at the clock.
     pub const EVERY: u32 = 16;
+    /// The least time between two calls of the callback within rows.
+    pub const POLL_MS: u64 = 20;
 
     /// Not stopped; `rows_done` of `rows` is what the callback is told.
     #[must_use]
     pub fn new(options: &'a RenderOptions<'a>, rows_done: &'a AtomicU32, rows: u32) -> Self {
-        Self { stopped: AtomicBool::new(false), asked: AtomicU32::new(0), options, rows_done, rows }
+        Self { stopped: AtomicBool::new(false), start: std::time::Instant::now(), asked_ms: AtomicU64::new(0), options, rows_done, rows }
     }
 
-    /// Whether to stop now.
+    /// Whether to stop before pixel `x` of a row.
     #[inline]
     #[must_use]
-    pub fn now(&self) -> bool {
+    pub fn now(&self, x: u32) -> bool {
         if self.stopped.load(Ordering::Relaxed) {
             return true;
         }
-        if self.options.progress.is_some() && self.asked.fetch_add(1, Ordering::Relaxed) % Self::EVERY == Self::EVERY - 1 {
-            self.tell(self.rows_done.load(Ordering::Relaxed));
+        if self.options.progress.is_some() && x % Self::EVERY == Self::EVERY - 1 {
+            let ms = self.start.elapsed().as_millis() as u64;
+            if ms >= self.asked_ms.load(Ordering::Relaxed) + Self::POLL_MS {
+                self.asked_ms.store(ms, Ordering::Relaxed);
+                self.tell(self.rows_done.load(Ordering::Relaxed));
+            }
         }
         self.stopped.load(Ordering::Relaxed)
     }

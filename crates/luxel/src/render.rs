@@ -139,7 +139,7 @@ pub fn render_rows(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::R
     let first = rows.start;
     let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |i, row, rays, stop| {
         for (x, px) in row.iter_mut().enumerate() {
-            if stop.now() {
+            if stop.now(x as u32) {
                 return;
             }
             let c = render_pixel(scene, packets.as_ref(), x as u32, first + i, rays);
@@ -293,7 +293,7 @@ fn sample_passes(scene: &Scene, options: &RenderOptions<'_>, acc: &mut [[f64; 5]
         let first = spp;
         let stats = for_each_row(scene, acc, w as usize, options, |y, row, rays, stop| {
             for (x, a) in row.iter_mut().enumerate() {
-                if stop.now() {
+                if stop.now(x as u32) {
                     return;
                 }
                 let x = x as u32;

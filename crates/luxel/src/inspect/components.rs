@@ -216,7 +216,7 @@ pub fn render_components(scene: &Scene, options: &RenderOptions<'_>) -> Result<(
         let mut acc = vec![Color::ZERO; per_pixel];
         let mut sample = vec![Color::ZERO; per_pixel];
         for (x, out) in row.chunks_exact_mut(per_pixel).enumerate() {
-            if stop.now() {
+            if stop.now(x as u32) {
                 return;
             }
             acc.fill(Color::ZERO);
