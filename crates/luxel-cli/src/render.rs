@@ -46,10 +46,7 @@ pub(crate) fn parse_duration(s: &str) -> Result<std::time::Duration, String> {
         "h" => v * 3600.0,
         _ => return Err(bad()),
     };
-    if !(secs.is_finite() && secs > 0.0 && secs < 1e7) {
-        return Err(format!("`{s}` is no time to render for: give more than 0 and less than 10⁷ seconds, e.g. 30s, 2m or 500ms"));
-    }
-    Ok(std::time::Duration::from_secs_f64(secs))
+    luxel::render::time_budget(secs).map_err(|m| format!("`{s}` is no time to render for: {m}, e.g. 30s, 2m or 500ms"))
 }
 
 #[derive(Clone, Copy, ValueEnum)]

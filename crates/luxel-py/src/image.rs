@@ -8,8 +8,6 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use std::path::PathBuf;
 
-const TONEMAPS: [Tonemap; 3] = [Tonemap::Clamp, Tonemap::Reinhard, Tonemap::Aces];
-
 /// A rendered image: linear RGB, `float32`, `height` rows of `width`
 /// pixels, top row first.
 ///
@@ -54,6 +52,18 @@ pub fn output_for(scene: &luxel::scene::Scene) -> OutputOptions {
     }
 }
 
+/// numpy's array interface (version 3) for read-only pixels of `shape`
+/// and element type `typestr` at `data`, which the object holding them
+/// keeps alive (numpy keeps the object as the array's base).
+fn array_interface<'py>(py: Python<'py>, shape: (usize, usize, usize), typestr: &str, data: *const u8) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("shape", shape)?;
+    d.set_item("typestr", typestr)?;
+    d.set_item("data", (data as usize, true))?;
+    d.set_item("version", 3)?;
+    Ok(d)
+}
+
 /// The format a file name's extension names.
 fn format_of(path: &std::path::Path) -> PyResult<ImageFormat> {
     ImageFormat::from_path(path).ok_or_else(|| PyValueError::new_err(format!("{}: unknown image format; the name must end in .png, .exr or .pfm", path.display())))
@@ -89,12 +99,7 @@ impl Image {
     /// The numpy array interface: the pixels in place, read-only.
     #[getter]
     fn __array_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("shape", self.shape())?;
-        d.set_item("typestr", "<f4")?;
-        d.set_item("data", (self.film.pixels().as_ptr() as usize, true))?;
-        d.set_item("version", 3)?;
-        Ok(d)
+        array_interface(py, self.shape(), "<f4", self.film.pixels().as_ptr().cast())
     }
 
     /// Writes the image: `.png` (8-bit sRGB), `.exr` (linear, 32-bit
@@ -164,7 +169,7 @@ impl Image {
         for (px, b) in film.pixels_mut().iter_mut().zip(pixels.chunks_exact(12)) {
             *px = [0, 4, 8].map(|i| f32::from_le_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]));
         }
-        let tonemap = *TONEMAPS.iter().find(|t| t.name() == tonemap).ok_or_else(|| PyValueError::new_err(format!("unknown tone map {tonemap:?}")))?;
+        let tonemap = Tonemap::from_name(tonemap).ok_or_else(|| PyValueError::new_err(format!("unknown tone map {tonemap:?}")))?;
         let output = OutputOptions { exposure, tonemap, linear_png, ..OutputOptions::default() };
         Ok(Self { film, output, spp })
     }
@@ -203,12 +208,7 @@ impl Picture {
     /// The numpy array interface: the pixels in place, read-only.
     #[getter]
     fn __array_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("shape", (self.height as usize, self.width as usize, 3))?;
-        d.set_item("typestr", "|u1")?;
-        d.set_item("data", (self.rgb.as_ptr() as usize, true))?;
-        d.set_item("version", 3)?;
-        Ok(d)
+        array_interface(py, (self.height as usize, self.width as usize, 3), "|u1", self.rgb.as_ptr())
     }
 
     /// Writes the picture as a PNG file.

@@ -36,13 +36,11 @@ enum Report<'py> {
 }
 
 impl<'py> Report<'py> {
-    /// `progress=True` (a tqdm bar where tqdm is installed), `False` or
-    /// `None` (nothing), or a callable.
-    fn new(py: Python<'py>, progress: &Bound<'py, PyAny>, what: &str, total: u32) -> PyResult<Self> {
-        if progress.is_none() {
-            return Ok(Report::Nothing);
-        }
-        if let Ok(on) = progress.extract::<bool>() {
+    /// `progress=True` or not given (a tqdm bar where tqdm is installed),
+    /// `False` (nothing), or a callable.
+    fn new(py: Python<'py>, progress: Option<&Bound<'py, PyAny>>, what: &str, total: u32) -> PyResult<Self> {
+        let on = progress.map_or(Ok(true), |p| p.extract::<bool>());
+        if let Ok(on) = on {
             if !on {
                 return Ok(Report::Nothing);
             }
@@ -53,8 +51,8 @@ impl<'py> Report<'py> {
             kwargs.set_item("leave", false)?;
             return Ok(Report::Bar(tqdm.call((), Some(&kwargs))?));
         }
-        if progress.is_callable() {
-            return Ok(Report::Callback(progress.clone()));
+        if let Some(f) = progress.filter(|p| p.is_callable()) {
+            return Ok(Report::Callback(f.clone()));
         }
         Err(PyValueError::new_err("progress must be True, False or a callable taking (done, total)"))
     }
@@ -89,7 +87,7 @@ impl<'py> Report<'py> {
 pub fn cancellable<T: Send>(
     py: Python<'_>,
     threads: Option<usize>,
-    progress: &Bound<'_, PyAny>,
+    progress: Option<&Bound<'_, PyAny>>,
     what: &str,
     total: u32,
     work: impl FnOnce(&RenderOptions<'_>) -> Result<T, RenderError> + Send,

@@ -9,7 +9,7 @@ use crate::image::{output_for, Image};
 use crate::run::cancellable;
 use crate::settings::{threads as check_threads, Overrides};
 use luxel::inspect::components::render_components;
-use luxel::render::{render, render_for, render_rows};
+use luxel::render::{render, render_for, render_rows, time_budget};
 use luxel::scene::files::{Disk, FileSource, InMemory, Recording};
 use luxel::scene::{format_of, import, load_with, Document, SourceFormat};
 use pyo3::exceptions::{PyIndexError, PyValueError};
@@ -67,9 +67,7 @@ impl Scene {
     fn from_document(py: Python<'_>, doc: Document, format: SourceFormat, source: &dyn FileSource, mut files: InMemory) -> PyResult<Self> {
         let recording = Recording::new(source);
         let scene = doc.scene_with(&recording).map_err(|e| scene_error(py, &e, Some(&doc), None))?;
-        for (path, bytes) in recording.into_files().files() {
-            files.insert(path.clone(), bytes.clone());
-        }
+        files.extend(recording.into_files());
         Ok(Self { origin: Origin::Document { doc, format }, sets: Vec::new(), files, scene })
     }
 
@@ -105,9 +103,7 @@ impl Scene {
         let known = KnownThenDisk(&self.files);
         let recording = Recording::new(&known);
         let scene = changed.scene_with(&recording).map_err(|e| scene_error(py, &e, Some(&changed), Some(key)))?;
-        for (path, bytes) in recording.into_files().files() {
-            self.files.insert(path.clone(), bytes.clone());
-        }
+        self.files.extend(recording.into_files());
         self.origin = Origin::Document { doc: changed, format: *format };
         self.scene = scene;
         self.sets.push((key.to_string(), value.to_string()));
@@ -250,18 +246,13 @@ impl Scene {
             return Err(PyValueError::new_err("rows and time cannot be combined: a band of rows takes the scene's spp"));
         }
         let threads = check_threads(threads)?;
-        let budget = match time {
-            Some(t) if t.is_finite() && t > 0.0 && t < 1e7 => Some(std::time::Duration::from_secs_f64(t)),
-            Some(t) => return Err(PyValueError::new_err(format!("time is seconds to render for: more than 0 and less than 10⁷, got {t}"))),
-            None => None,
-        };
-        let progress = progress.unwrap_or_else(|| pyo3::types::PyBool::new(py, true).to_owned().into_any());
+        let budget = time.map(|t| time_budget(t).map_err(|m| PyValueError::new_err(format!("time={t} is no time to render for: {m}")))).transpose()?;
         let overrides = Overrides { spp, integrator, width, height, seed };
         self.with_settings(&overrides, |me| {
             let output = output_for(&me.scene);
             let scene = &me.scene;
             let steps = rows.map_or(scene.render.height, |(a, b)| b.saturating_sub(a));
-            let (film, reached) = cancellable(py, threads, &progress, "rendering", steps, |options| match (budget, rows) {
+            let (film, reached) = cancellable(py, threads, progress.as_ref(), "rendering", steps, |options| match (budget, rows) {
                 (Some(b), _) => render_for(scene, options, b).map(|p| (p.film, p.spp)),
                 (None, Some((a, b))) => render_rows(scene, options, a..b).map(|(film, _)| (film, scene.render.spp)),
                 (None, None) => render(scene, options).map(|(film, _)| (film, scene.render.spp)),
@@ -289,12 +280,11 @@ impl Scene {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let threads = check_threads(threads)?;
-        let progress = progress.unwrap_or_else(|| pyo3::types::PyBool::new(py, true).to_owned().into_any());
         let overrides = Overrides { spp, integrator, width, height, seed };
         self.with_settings(&overrides, |me| {
             let output = output_for(&me.scene);
             let scene = &me.scene;
-            let (parts, _) = cancellable(py, threads, &progress, "components", scene.render.height, |options| render_components(scene, options))?;
+            let (parts, _) = cancellable(py, threads, progress.as_ref(), "components", scene.render.height, |options| render_components(scene, options))?;
             let out = PyDict::new(py);
             let asarray = py.import("numpy")?.getattr("asarray")?;
             let spp = scene.render.spp;
@@ -312,6 +302,7 @@ impl Scene {
     /// for the question (they decide which ray the pixel is, and what the
     /// notes say the render sums).
     #[pyo3(signature = (x, y, *, width = None, height = None, spp = None, integrator = None))]
+    #[allow(clippy::too_many_arguments)]
     fn explain<'py>(&mut self, py: Python<'py>, x: u32, y: u32, width: Option<u32>, height: Option<u32>, spp: Option<u32>, integrator: Option<String>) -> PyResult<Bound<'py, PyAny>> {
         let overrides = Overrides { spp, integrator, width, height, seed: None };
         self.with_settings(&overrides, |me| {

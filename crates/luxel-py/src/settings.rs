@@ -16,8 +16,6 @@ pub struct Overrides {
     pub seed: Option<u64>,
 }
 
-const INTEGRATORS: [IntegratorKind; 4] = [IntegratorKind::Phong, IntegratorKind::Whitted, IntegratorKind::Path, IntegratorKind::Raster];
-
 impl Overrides {
     /// `settings` with these overrides.
     ///
@@ -32,8 +30,8 @@ impl Overrides {
             r.spp = spp;
         }
         if let Some(name) = &self.integrator {
-            r.integrator = *INTEGRATORS.iter().find(|k| k.name() == name).ok_or_else(|| {
-                let names: Vec<&str> = INTEGRATORS.iter().map(|k| k.name()).collect();
+            r.integrator = IntegratorKind::from_name(name).ok_or_else(|| {
+                let names: Vec<&str> = IntegratorKind::ALL.iter().map(|k| k.name()).collect();
                 PyValueError::new_err(format!("integrator must be one of {}, got {name:?}", names.join(", ")))
             })?;
         }

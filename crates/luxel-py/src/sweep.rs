@@ -54,9 +54,8 @@ pub fn sweep(
         (Err(SweepError::Scene(_, e)), None) => return Err(scene_error(py, &e, Some(doc), None)),
         (Err(e), None) => return Err(pyo3::exceptions::PyRuntimeError::new_err(e.to_string())),
     };
-    let progress = progress.unwrap_or_else(|| pyo3::types::PyBool::new(py, true).to_owned().into_any());
     let rows: u32 = list.iter().map(|(_, s)| s.render.height).sum();
-    let films = cancellable(py, threads, &progress, "sweep", rows, |options| {
+    let films = cancellable(py, threads, progress.as_ref(), "sweep", rows, |options| {
         let mut films = Vec::with_capacity(list.len());
         let mut before = 0;
         for (_, s) in &list {

@@ -195,7 +195,6 @@ impl<'a> Stop<'a> {
 
 /// Tells `options`' progress callback (if any) that `done` of `total`
 /// rows are finished; whether the render goes on.
-#[must_use]
 pub fn report(options: &RenderOptions<'_>, done: u32, total: u32) -> ControlFlow<()> {
     options.progress.map_or(ControlFlow::Continue(()), |p| p(done, total))
 }

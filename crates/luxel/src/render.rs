@@ -216,6 +216,18 @@ pub struct Progressive {
     pub noise: f64,
 }
 
+/// `seconds` as a time budget for [`render_for`].
+///
+/// # Errors
+/// What a budget must be, for anything but more than 0 and less than 10⁷ seconds.
+pub fn time_budget(seconds: f64) -> Result<std::time::Duration, String> {
+    if seconds.is_finite() && seconds > 0.0 && seconds < 1e7 {
+        Ok(std::time::Duration::from_secs_f64(seconds))
+    } else {
+        Err("give more than 0 and less than 10⁷ seconds".to_string())
+    }
+}
+
 /// Renders in passes until `budget` is spent (at least one sample per
 /// pixel): one sample per pixel first (eight where the path integrator
 /// traces the scene in packets: they cost what one does), then as many as

@@ -31,6 +31,11 @@ from . import Image, Scene
 __all__ = ["render", "frames", "orbit"]
 
 
+def _given(**settings: Any) -> Dict[str, Any]:
+    """The render arguments given (not None), to pass on to Scene.render."""
+    return {k: v for k, v in settings.items() if v is not None}
+
+
 def _band(scene: Scene, first: int, end: int, settings: Dict[str, Any], threads: Optional[int]) -> np.ndarray:
     """One task: rows first..end of the image, as float32 (end - first, W, 3)."""
     img = scene.render(rows=(first, end), threads=threads, progress=False, **settings)
@@ -65,7 +70,7 @@ def render(
     (default: every core of its machine). The raster integrator draws whole
     frames: use :func:`frames`.
     """
-    settings = {k: v for k, v in dict(spp=spp, integrator=integrator, width=width, height=height, seed=seed).items() if v is not None}
+    settings = _given(spp=spp, integrator=integrator, width=width, height=height, seed=seed)
     h = height if height is not None else scene.height
     if (integrator or scene.integrator) == "raster":
         raise ValueError("the raster integrator draws whole frames; render it with luxel.distributed.frames")
@@ -95,7 +100,7 @@ def frames(
     a copy of ``scene`` as ``scene[key] = value`` does), each a task on the
     cluster; the images come back in order. A bad key raises
     :class:`luxel.SceneError` from the task that met it."""
-    settings = {k: v for k, v in dict(spp=spp, integrator=integrator, width=width, height=height, seed=seed).items() if v is not None}
+    settings = _given(spp=spp, integrator=integrator, width=width, height=height, seed=seed)
     shared = client.scatter(scene, broadcast=True, hash=False)
     futures = [client.submit(_frame, shared, dict(v), settings, threads, pure=False) for v in values]
     return list(client.gather(futures))

@@ -21,6 +21,15 @@ pub enum Tonemap {
 }
 
 impl Tonemap {
+    /// Every tone map, in the order the scene format lists them.
+    pub const ALL: [Tonemap; 3] = [Tonemap::Clamp, Tonemap::Reinhard, Tonemap::Aces];
+
+    /// The tone map a scene file spells `name`.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|t| t.name() == name)
+    }
+
     /// The scene-file spelling.
     #[must_use]
     pub fn name(self) -> &'static str {

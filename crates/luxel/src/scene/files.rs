@@ -54,6 +54,11 @@ impl InMemory {
         self.files.insert(path.into(), bytes);
     }
 
+    /// Adds (or replaces) every file of `other`.
+    pub fn extend(&mut self, other: InMemory) {
+        self.files.extend(other.files);
+    }
+
     /// Every file, by path.
     #[must_use]
     pub fn files(&self) -> &HashMap<PathBuf, Vec<u8>> {

@@ -68,6 +68,15 @@ pub enum IntegratorKind {
 }
 
 impl IntegratorKind {
+    /// Every integrator, in the order the scene format lists them.
+    pub const ALL: [IntegratorKind; 4] = [IntegratorKind::Phong, IntegratorKind::Whitted, IntegratorKind::Path, IntegratorKind::Raster];
+
+    /// The integrator a scene file spells `name`.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
     /// The scene-file spelling.
     #[must_use]
     pub fn name(self) -> &'static str {
