@@ -47,6 +47,10 @@ pub struct Overrides {
     /// OpenGL framebuffer does.
     #[arg(long)]
     pub glsl_exact: bool,
+    /// Path tracing at four wavelengths a path (360–830 nm) instead of RGB
+    /// ([render] spectral = true).
+    #[arg(long)]
+    pub spectral: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -121,6 +125,14 @@ impl Overrides {
             Some(IntegratorArg::Raster) => r.integrator = IntegratorKind::Raster,
             None => {}
         }
+        if r.integrator != IntegratorKind::Path {
+            if self.spectral {
+                return Err(Failure::Input(format!("error: --spectral renders with the path integrator, not {}; add --integrator path", r.integrator.name())));
+            }
+            // A spectral scene rendered by another integrator is rendered in RGB.
+            r.spectral = false;
+        }
+        r.spectral |= self.spectral;
         if let Some(s) = self.shading {
             r.raster.shading = match s {
                 ShadingArg::Flat => Shading::Flat,

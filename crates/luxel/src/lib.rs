@@ -92,6 +92,7 @@ pub mod render;
 pub mod sampling;
 pub mod scene;
 pub mod simd;
+pub mod spectrum;
 pub mod textures;
 
 /// The names most programs need.

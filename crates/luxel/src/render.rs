@@ -8,8 +8,9 @@
 use crate::color::Color;
 use crate::film::{Film, FilmAllocError};
 use crate::integrators::packet::PacketScene;
-use crate::integrators::{radiance, RayCount};
-use crate::sampling::{pixel_pattern, Cmj, Sampler};
+use crate::integrators::{path, radiance, RayCount};
+use crate::sampling::{pixel_pattern, time_and_wavelength, Cmj, Sampler};
+use crate::spectrum::SampledWavelengths;
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
@@ -57,21 +58,27 @@ impl PixelSamples {
 }
 
 /// The radiance of sample `s` of pixel (x, y), taken at film point `at`:
-/// its camera ray through the scene's integrator, with that sample's sampler.
+/// its camera ray through the scene's integrator, with that sample's
+/// sampler; in a spectral render, at the sample's four wavelengths.
 #[inline]
 fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> Color {
     let ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height);
     let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
+    if scene.render.spectral {
+        let (_, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+        let wl = SampledWavelengths::sample(u_lambda);
+        return wl.to_rgb(path::spectral_radiance(scene, &ray, rays, &mut sampler, &wl));
+    }
     radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
 }
 
-/// The packet form of `scene` when its integrator is `path`, the packets
+/// The packet form of `scene` when its integrator is `path` (in RGB), the packets
 /// cover it ([`PacketScene::new`]) and the processor has AVX2 (the portable
 /// build of the packets is slower than tracing one sample at a time) and
 /// `build` is its AVX2 one, else `None`.
 #[must_use]
 pub fn packets_for(scene: &Scene, build: crate::simd::Build) -> Option<PacketScene> {
-    (scene.render.integrator == crate::scene::IntegratorKind::Path && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
+    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.render.spectral && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
 }
 
 /// Calls `sink` with the radiance of each of samples `samples` of pixel

@@ -258,7 +258,7 @@ fn accumulate(scene: &Scene, (x, y, s): (u32, u32, u32), (fx, fy): (f64, f64), s
     let ray = scene.camera.ray(fx, fy, scene.render.width, scene.render.height);
     if scene.render.integrator == IntegratorKind::Path {
         let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-        path::trace(scene, &ray, rays, &mut sampler, &mut PathParts { scene, ray: &ray, slots, acc });
+        path::trace(scene, &ray, rays, &mut sampler, &crate::spectrum::Rgb, &mut PathParts { scene, ray: &ray, slots, acc });
         return;
     }
     let (point, material) = match first_hit(scene, &ray, &mut RayCount::default()) {

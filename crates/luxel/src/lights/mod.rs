@@ -11,6 +11,12 @@
 //! | `color`     | `[r, g, b]` or `"#rrggbb"` | linear RGB     | `[1, 1, 1]` |
 //! | `intensity` | number ≥ 0                 | see each light | `1`         |
 //! | `shadows`   | bool                       | —              | `true`      |
+//! | `temperature` | number > 0, kelvin        | a black body's spectrum instead of `color` | none |
+//! | `spectrum`  | `"D65"`, `"A"`, `"F2"` or `[[λ nm, value], …]` | a spectrum instead of `color` | none |
+//!
+//! A `temperature` or `spectrum` is normalised to luminance 1 (so
+//! `intensity` means what it does for white light); spectral renders use it
+//! as it is, RGB renders its colour ([`crate::spectrum::named`]).
 //!
 //! [`Light`] is a struct of the common keys around a closed enum,
 //! [`LightKind`]; the integrators `match` on it (static dispatch).
@@ -33,6 +39,7 @@ pub use spot::{ConeCurve, SpotLight};
 
 use crate::color::Color;
 use crate::math::Vec3;
+use crate::spectrum::{Basis, Spectrum};
 
 /// One `[[lights]]` entry.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +52,8 @@ pub struct Light {
     pub intensity: f64,
     /// Whether surfaces between a point and the light block it.
     pub shadows: bool,
+    /// The spectrum it emits instead of `color` (which is then its RGB colour).
+    pub spectrum: Option<Spectrum>,
     /// What kind of light, with its own parameters.
     pub kind: LightKind,
 }
@@ -85,6 +94,17 @@ impl Light {
     #[must_use]
     pub fn strength(&self) -> Color {
         self.color * self.intensity
+    }
+
+    /// [`Light::strength`] in `basis`: at a spectral render's wavelengths,
+    /// the light's spectrum (or its colour upsampled) times `intensity`.
+    #[inline]
+    #[must_use]
+    pub fn emitted<B: Basis>(&self, basis: &B) -> B::Value {
+        match &self.spectrum {
+            Some(s) => basis.spectrum(s, self.intensity),
+            None => basis.illuminant(self.strength()),
+        }
     }
 
     /// The light reaching point `p` (ignoring occlusion), or `None` for the

@@ -26,34 +26,38 @@
 //! brightened.
 
 use super::{dielectric, ggx, gltf_pbr, lambert, mirror, normalized_blinn_phong, normalized_phong, Material, Model, SpecularModel};
-use crate::color::{luminance, Color};
+use crate::color::Color;
 use crate::math::{reflect, Vec3};
 use crate::sampling::{cosine_hemisphere, Frame};
+use crate::spectrum::Channels;
 
 /// A sampled direction and what it carries.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BsdfSample {
+pub struct BsdfSample<C = Color> {
     /// The new direction (unit).
     pub wi: Vec3,
     /// `f · |cos θi| / pdf`: what the path's throughput is multiplied by.
-    pub weight: Color,
+    pub weight: C,
     /// The density (for a delta lobe, the lobe's selection probability).
     pub pdf: f64,
     /// Whether the direction came from a delta (mirror or glass) lobe.
     pub delta: bool,
+    /// Whether the direction depends on the wavelength (a dispersive
+    /// dielectric's), so only the hero wavelength can follow it.
+    pub dispersed: bool,
 }
 
 /// The glossy (non-delta, non-Lambert) part of a BSDF.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Glossy {
-    Phong { ks: Color, alpha: f64 },
-    Blinn { ks: Color, alpha: f64 },
-    Ggx { f0: Color, alpha: f64 },
-    Gltf { base: Color, metallic: f64, alpha: f64 },
+enum Glossy<C> {
+    Phong { ks: C, alpha: f64 },
+    Blinn { ks: C, alpha: f64 },
+    Ggx { f0: C, alpha: f64 },
+    Gltf { base: C, metallic: f64, alpha: f64 },
 }
 
-impl Glossy {
-    fn eval(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Color {
+impl<C: Channels> Glossy<C> {
+    fn eval(&self, n: Vec3, wo: Vec3, wi: Vec3) -> C {
         match *self {
             Glossy::Phong { ks, alpha } => normalized_phong::eval(ks, alpha, reflect(-wo, n), wi),
             Glossy::Blinn { ks, alpha } => normalized_blinn_phong::eval(ks, alpha, n, wo, wi),
@@ -80,18 +84,42 @@ impl Glossy {
     }
 }
 
-/// The BSDF at one surface point.
+/// The colours of a material's lobes at one point, in the path's channels
+/// (RGB, or a spectrum at the path's wavelengths).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LobeColors<C> {
+    /// `kd`, textures applied.
+    pub kd: C,
+    /// `ks`, textures applied.
+    pub ks: C,
+    /// `reflectivity`.
+    pub reflectivity: C,
+    /// `transmission`.
+    pub transmission: C,
+}
+
+impl LobeColors<Color> {
+    /// The RGB colours of `m` with `kd`, `ks` (textures applied).
+    #[must_use]
+    pub fn rgb(m: &Material, kd: Color, ks: Color) -> Self {
+        Self { kd, ks, reflectivity: m.reflectivity, transmission: m.transmission }
+    }
+}
+
+/// The BSDF at one surface point, in channels `C`.
 #[derive(Clone, Copy, Debug)]
-pub struct Bsdf {
+pub struct Bsdf<C = Color> {
     frame: Frame,
-    kd: Color,
-    glossy: Glossy,
-    mirror: Color,
+    kd: C,
+    glossy: Glossy<C>,
+    mirror: C,
     /// Whether the fourth lobe is a Fresnel surface (else straight refraction).
     fresnel: bool,
     fresnel_mirror: bool,
+    /// Whether the fourth lobe's index of refraction varies with λ.
+    dispersive: bool,
     /// The refraction tint (scaled by `scale`).
-    transmission: Color,
+    transmission: C,
     /// The factor [`Energy`] scales every lobe by (1 when the bounds fit);
     /// `kd`, `mirror` and `transmission` are stored scaled, the glossy
     /// lobe and the Fresnel reflection are scaled when evaluated.
@@ -102,18 +130,28 @@ pub struct Bsdf {
     p: [f64; 4],
 }
 
-impl Bsdf {
-    /// The BSDF of `m` with colours `kd`, `ks` at a point with unit shading
-    /// normal `n` (turned toward the incoming direction's side), where the
-    /// path arrives from the outside when `entering`.
+impl Bsdf<Color> {
+    /// The RGB BSDF of `m` with colours `kd`, `ks` at a point with unit
+    /// shading normal `n` (turned toward the incoming direction's side),
+    /// where the path arrives from the outside when `entering`.
     #[must_use]
     pub fn new(m: &Material, kd: Color, ks: Color, n: Vec3, entering: bool) -> Self {
+        Self::from_lobes(m, LobeColors::rgb(m, kd, ks), m.ior, n, entering)
+    }
+}
+
+impl<C: Channels> Bsdf<C> {
+    /// The BSDF of `m` with its lobes' colours `c` and index of refraction
+    /// `ior` (at the path's hero wavelength where `m` disperses), at a point
+    /// with unit shading normal `n` on the incoming side, entering or not.
+    #[must_use]
+    pub fn from_lobes(m: &Material, c: LobeColors<C>, ior: f64, n: Vec3, entering: bool) -> Self {
         // Every lobe is built as the keys say, then scaled by `scale` as a
         // whole (a GGX lobe's Fresnel reaches 1 at grazing whatever F0 is,
         // so scaling F0 would not do). The selection weights keep their ratios.
-        let energy = Energy::of(m, kd, ks);
+        let energy = Energy::of_lobes(m, &c);
         let scale = energy.scale();
-        let mut kd = kd;
+        let LobeColors { mut kd, ks, .. } = c;
         let mirror = energy.mirror;
         let (glossy, w_diffuse, w_glossy) = match m.model {
             Model::Classic => {
@@ -121,25 +159,26 @@ impl Bsdf {
                     SpecularModel::Phong => Glossy::Phong { ks, alpha: m.shininess },
                     SpecularModel::BlinnPhong => Glossy::Blinn { ks, alpha: m.shininess },
                 };
-                (g, luminance(kd), luminance(ks))
+                (g, kd.weight(), ks.weight())
             }
-            Model::Ggx { roughness } => (Glossy::Ggx { f0: ks, alpha: (roughness * roughness).max(1e-4) }, luminance(kd), luminance(ks).max(1e-3)),
+            Model::Ggx { roughness } => (Glossy::Ggx { f0: ks, alpha: (roughness * roughness).max(1e-4) }, kd.weight(), ks.weight().max(1e-3)),
             Model::Gltf { metallic, roughness } => {
                 let base = kd;
-                kd = Color::ZERO;
+                kd = C::ZERO;
                 let f0 = gltf_pbr::f0(base, metallic);
-                (Glossy::Gltf { base, metallic, alpha: (roughness * roughness).max(1e-4) }, luminance(base) * (1.0 - metallic), luminance(f0).max(0.04))
+                (Glossy::Gltf { base, metallic, alpha: (roughness * roughness).max(1e-4) }, base.weight() * (1.0 - metallic), f0.weight().max(0.04))
             }
         };
         // A Fresnel surface's reflection and refraction, or the straight refraction.
-        let transmission = m.transmission.clamp(Color::ZERO, Color::ONE);
-        let fresnel_mirror = m.fresnel && m.transmission == Color::ZERO;
-        let w_last = if m.fresnel { 1.0 } else { luminance(transmission) };
-        let w = [w_diffuse, w_glossy, luminance(mirror), w_last];
+        let transmission = c.transmission.clamp01();
+        let fresnel_mirror = m.fresnel && c.transmission == C::ZERO;
+        let w_last = if m.fresnel { 1.0 } else { transmission.weight() };
+        let w = [w_diffuse, w_glossy, mirror.weight(), w_last];
         let sum: f64 = w.iter().sum();
         let p = if sum > 0.0 { w.map(|x| x / sum) } else { [0.0; 4] };
-        let eta = if entering { m.ior } else { 1.0 / m.ior };
-        Self { frame: Frame::new(n), kd: kd * scale, glossy, mirror: mirror * scale, fresnel: m.fresnel, fresnel_mirror, transmission: transmission * scale, scale, eta, p }
+        let eta = if entering { ior } else { 1.0 / ior };
+        let dispersive = m.dispersion.is_some();
+        Self { frame: Frame::new(n), kd: kd * scale, glossy, mirror: mirror * scale, fresnel: m.fresnel, fresnel_mirror, dispersive, transmission: transmission * scale, scale, eta, p }
     }
 
     /// Whether any lobe is smooth (so light sampling can help).
@@ -157,7 +196,7 @@ impl Bsdf {
     /// The smooth lobes' value `f(wo, wi)` (delta lobes give 0).
     #[inline]
     #[must_use]
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> C {
         let (diffuse, glossy) = self.eval_parts(wo, wi);
         diffuse + glossy
     }
@@ -165,23 +204,22 @@ impl Bsdf {
     /// [`Bsdf::eval`] as its Lambert and glossy parts.
     #[inline]
     #[must_use]
-    pub fn eval_parts(&self, wo: Vec3, wi: Vec3) -> (Color, Color) {
+    pub fn eval_parts(&self, wo: Vec3, wi: Vec3) -> (C, C) {
         let n = self.frame.n;
         let (co, ci) = (n.dot(wo), n.dot(wi));
         if co <= 0.0 || ci <= 0.0 {
-            return (Color::ZERO, Color::ZERO);
+            return (C::ZERO, C::ZERO);
         }
-        let glossy = if self.p[1] > 0.0 { self.glossy.eval(n, wo, wi) * self.scale } else { Color::ZERO };
+        let glossy = if self.p[1] > 0.0 { self.glossy.eval(n, wo, wi) * self.scale } else { C::ZERO };
         (lambert::eval(self.kd, co, ci), glossy)
     }
 
     /// The Lambert lobe's share of `f(wo, wi)`, per channel (0 where `f` is 0).
     #[inline]
     #[must_use]
-    pub fn diffuse_share(&self, wo: Vec3, wi: Vec3) -> Color {
+    pub fn diffuse_share(&self, wo: Vec3, wi: Vec3) -> C {
         let (d, g) = self.eval_parts(wo, wi);
-        let f = d + g;
-        Color::new(share(d.x, f.x), share(d.y, f.y), share(d.z, f.z))
+        d.zip(d + g, share)
     }
 
     /// The density with which [`Bsdf::sample`] picks `wi` by a smooth lobe.
@@ -197,34 +235,35 @@ impl Bsdf {
 
     /// Samples a direction for the unit `wo` (toward where the path came from).
     #[must_use]
-    pub fn sample(&self, wo: Vec3, u_lobe: f64, u1: f64, u2: f64) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u_lobe: f64, u1: f64, u2: f64) -> Option<BsdfSample<C>> {
         let n = self.frame.n;
         let [pd, ps, pm, _] = self.p;
         let smooth = |wi: Vec3| {
             let pdf = self.pdf(wo, wi);
-            (pdf > 0.0).then(|| BsdfSample { wi, weight: self.eval(wo, wi) * n.dot(wi) / pdf, pdf, delta: false })
+            (pdf > 0.0).then(|| BsdfSample { wi, weight: self.eval(wo, wi) * n.dot(wi) / pdf, pdf, delta: false, dispersed: false })
         };
+        let delta = |wi: Vec3, weight: C, pdf: f64, dispersed: bool| Some(BsdfSample { wi, weight, pdf, delta: true, dispersed });
         if u_lobe < pd {
             smooth(self.frame.to_world(cosine_hemisphere(u1, u2)))
         } else if u_lobe < pd + ps {
             smooth(self.glossy.sample(&self.frame, wo, u1, u2))
         } else if u_lobe < pd + ps + pm {
             let (wi, w) = mirror::sample(self.mirror, n, wo);
-            Some(BsdfSample { wi, weight: w / pm, pdf: pm, delta: true })
+            delta(wi, w / pm, pm, false)
         } else if self.p[3] > 0.0 {
             let p = self.p[3];
             if !self.fresnel {
                 let (wi, w) = dielectric::straight(self.transmission, self.eta, n, wo);
-                return Some(BsdfSample { wi, weight: w / p, pdf: p, delta: true });
+                return delta(wi, w / p, p, self.dispersive);
             }
             if self.fresnel_mirror {
                 let (wi, f) = dielectric::coat(self.eta, n, wo);
-                return Some(BsdfSample { wi, weight: Color::splat(f * self.scale) / p, pdf: p, delta: true });
+                return delta(wi, C::splat(f * self.scale) / p, p, self.dispersive);
             }
             // Choose reflection with probability F (the u1 dimension), else refraction.
             let (wi, w, branch) = dielectric::sample(self.transmission, self.eta, n, wo, u1);
             let w = if branch_reflects(wi, n) { w * self.scale } else { w };
-            Some(BsdfSample { wi, weight: w / p, pdf: p * branch, delta: true })
+            delta(wi, w / p, p * branch, self.dispersive)
         } else {
             None
         }
@@ -245,31 +284,39 @@ fn branch_reflects(wi: Vec3, n: Vec3) -> bool {
 /// The most each of a material's lobes can return, per channel, at any
 /// angle: the bounds whose sum [`Bsdf::new`] keeps at or below 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Energy {
+pub struct Energy<C = Color> {
     /// Lambert's `kd` (0 for glTF, whose lobes are in `glossy`).
-    pub diffuse: Color,
+    pub diffuse: C,
     /// The glossy lobe: `ks` (classic); 1 for GGX and glTF, whose Fresnel
     /// term reaches 1 at grazing angles.
-    pub glossy: Color,
+    pub glossy: C,
     /// The mirror's `reflectivity` (without `fresnel`).
-    pub mirror: Color,
+    pub mirror: C,
     /// The refraction or Fresnel surface: `transmission` (without
     /// `fresnel`); 1 with `fresnel`.
-    pub transmission: Color,
+    pub transmission: C,
 }
 
-impl Energy {
-    /// The bounds of `m` with colours `kd`, `ks` (textures applied).
+impl Energy<Color> {
+    /// The bounds of `m` with RGB colours `kd`, `ks` (textures applied).
     #[must_use]
     pub fn of(m: &Material, kd: Color, ks: Color) -> Self {
+        Self::of_lobes(m, &LobeColors::rgb(m, kd, ks))
+    }
+}
+
+impl<C: Channels> Energy<C> {
+    /// The bounds of `m` with its lobes' colours `c`.
+    #[must_use]
+    pub fn of_lobes(m: &Material, c: &LobeColors<C>) -> Self {
         let (diffuse, glossy) = match m.model {
-            Model::Classic => (kd, ks),
+            Model::Classic => (c.kd, c.ks),
             // Schlick's Fresnel reaches 1 at grazing angles whatever F0 is.
-            Model::Ggx { .. } => (kd, Color::ONE),
-            Model::Gltf { .. } => (Color::ZERO, Color::ONE),
+            Model::Ggx { .. } => (c.kd, C::ONE),
+            Model::Gltf { .. } => (C::ZERO, C::ONE),
         };
-        let mirror = if m.fresnel { Color::ZERO } else { m.reflectivity };
-        let transmission = if m.fresnel { Color::ONE } else { m.transmission.clamp(Color::ZERO, Color::ONE) };
+        let mirror = if m.fresnel { C::ZERO } else { c.reflectivity };
+        let transmission = if m.fresnel { C::ONE } else { c.transmission.clamp01() };
         Self { diffuse, glossy, mirror, transmission }
     }
 

@@ -6,7 +6,7 @@
 //! solid angle, and tinted by `transmission`.
 
 use super::fresnel;
-use crate::color::Color;
+use crate::spectrum::Channels;
 use crate::math::{reflect, refract, Vec3};
 
 /// A sampled direction, its weight (`f cos / pdf`) and the probability of
@@ -14,11 +14,11 @@ use crate::math::{reflect, refract, Vec3};
 /// index / near index and `u` choosing the branch.
 #[inline]
 #[must_use]
-pub fn sample(tint: Color, eta: f64, n: Vec3, wo: Vec3, u: f64) -> (Vec3, Color, f64) {
+pub fn sample<C: Channels>(tint: C, eta: f64, n: Vec3, wo: Vec3, u: f64) -> (Vec3, C, f64) {
     let f = fresnel::dielectric(n.dot(wo).clamp(0.0, 1.0), 1.0, eta);
     match refract(-wo, n, 1.0 / eta) {
         Some(t) if u >= f => (t, tint / (eta * eta), 1.0 - f),
-        _ => (reflect(-wo, n), Color::ONE, f.max(1e-12)),
+        _ => (reflect(-wo, n), C::ONE, f.max(1e-12)),
     }
 }
 
@@ -34,7 +34,7 @@ pub fn coat(eta: f64, n: Vec3, wo: Vec3) -> (Vec3, f64) {
 /// on total internal reflection the mirror direction with weight `tint`.
 #[inline]
 #[must_use]
-pub fn straight(tint: Color, eta: f64, n: Vec3, wo: Vec3) -> (Vec3, Color) {
+pub fn straight<C: Channels>(tint: C, eta: f64, n: Vec3, wo: Vec3) -> (Vec3, C) {
     match refract(-wo, n, 1.0 / eta) {
         Some(t) => (t, tint / (eta * eta)),
         None => (reflect(-wo, n), tint),

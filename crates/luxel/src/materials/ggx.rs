@@ -4,7 +4,7 @@
 //! coloured F0, and Smith's separable masking-shadowing. Sampled by the
 //! distribution of normals: `pdf(wi) = D(h) cos θh / (4 |wo·h|)`.
 
-use crate::color::Color;
+use crate::spectrum::Channels;
 use crate::math::Vec3;
 use std::f64::consts::PI;
 
@@ -35,9 +35,9 @@ pub fn g1(alpha: f64, cos: f64) -> f64 {
 /// Schlick's Fresnel `F0 + (1 − F0)(1 − cos)^5`.
 #[inline]
 #[must_use]
-pub fn schlick(f0: Color, cos: f64) -> Color {
+pub fn schlick<C: Channels>(f0: C, cos: f64) -> C {
     let m = (1.0 - cos.clamp(0.0, 1.0)).powi(5);
-    f0 + (Color::ONE - f0) * m
+    f0 + (C::ONE - f0) * m
 }
 
 /// The microfacet specular term (without Fresnel) and the half vector,
@@ -56,10 +56,10 @@ pub fn specular(alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> Option<(f64, Vec3)> 
 /// The conductor BRDF value.
 #[inline]
 #[must_use]
-pub fn eval(f0: Color, alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> Color {
+pub fn eval<C: Channels>(f0: C, alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> C {
     match specular(alpha, n, wo, wi) {
         Some((s, h)) => schlick(f0, wo.dot(h)) * s,
-        None => Color::ZERO,
+        None => C::ZERO,
     }
 }
 

@@ -9,27 +9,27 @@
 //! with the GGX `D` and Smith `G` of [`super::ggx`], α = roughness².
 
 use super::ggx;
-use crate::color::Color;
+use crate::spectrum::Channels;
 use crate::math::Vec3;
 use std::f64::consts::FRAC_1_PI;
 
 /// `F0` of the model.
 #[inline]
 #[must_use]
-pub fn f0(base: Color, metallic: f64) -> Color {
-    Color::splat(0.04) * (1.0 - metallic) + base * metallic
+pub fn f0<C: Channels>(base: C, metallic: f64) -> C {
+    C::splat(0.04) * (1.0 - metallic) + base * metallic
 }
 
 /// The BRDF value for unit `wo`, `wi` around normal `n`.
 #[inline]
 #[must_use]
-pub fn eval(base: Color, metallic: f64, alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> Color {
+pub fn eval<C: Channels>(base: C, metallic: f64, alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> C {
     if n.dot(wo) <= 0.0 || n.dot(wi) <= 0.0 {
-        return Color::ZERO;
+        return C::ZERO;
     }
-    let Some(h) = (wo + wi).try_normalize() else { return Color::ZERO };
+    let Some(h) = (wo + wi).try_normalize() else { return C::ZERO };
     let f = ggx::schlick(f0(base, metallic), wo.dot(h));
-    let diffuse = (Color::ONE - f) * base * (1.0 - metallic) * FRAC_1_PI;
-    let spec = ggx::specular(alpha, n, wo, wi).map_or(Color::ZERO, |(s, _)| f * s);
+    let diffuse = (C::ONE - f) * base * (1.0 - metallic) * FRAC_1_PI;
+    let spec = ggx::specular(alpha, n, wo, wi).map_or(C::ZERO, |(s, _)| f * s);
     diffuse + spec
 }

@@ -1,14 +1,14 @@
 //! The Lambertian BRDF `f = kd/π`: light scattered equally in every
 //! direction; its albedo (the reflected fraction) is `kd`.
 
-use crate::color::Color;
+use crate::spectrum::Channels;
 use std::f64::consts::FRAC_1_PI;
 
 /// `kd/π` for directions on the same side (cosines `cos_o`, `cos_i` > 0), else 0.
 #[inline]
 #[must_use]
-pub fn eval(kd: Color, cos_o: f64, cos_i: f64) -> Color {
-    if cos_o > 0.0 && cos_i > 0.0 { kd * FRAC_1_PI } else { Color::ZERO }
+pub fn eval<C: Channels>(kd: C, cos_o: f64, cos_i: f64) -> C {
+    if cos_o > 0.0 && cos_i > 0.0 { kd * FRAC_1_PI } else { C::ZERO }
 }
 
 /// The density of cosine-weighted sampling: `cos θi / π`.

@@ -2,12 +2,12 @@
 //! the reflectance. A delta BSDF: its value and density are zero for every
 //! other direction, so it is only ever sampled, never evaluated.
 
-use crate::color::Color;
+use crate::spectrum::Channels;
 use crate::math::{reflect, Vec3};
 
 /// The one direction a mirror sends `wo` to, and its weight (`f cos / pdf`).
 #[inline]
 #[must_use]
-pub fn sample(reflectance: Color, n: Vec3, wo: Vec3) -> (Vec3, Color) {
+pub fn sample<C: Channels>(reflectance: C, n: Vec3, wo: Vec3) -> (Vec3, C) {
     (reflect(-wo, n), reflectance)
 }

@@ -15,7 +15,7 @@
 //! | `emission`       | as `ambient`               | radiance added as is (`Ke`) | `0` |
 //! | `reflectivity`   | as `ambient`               | mirror-reflection weight (`whitted`) | `0` |
 //! | `transmission`   | as `ambient`               | refraction weight, or with `fresnel` its tint | `0` |
-//! | `ior`            | number > 0                 | index of refraction | `1.5` |
+//! | `ior`            | number > 0, a glass's name (`"BK7"`, `"fused-silica"`), `{ cauchy = [A, B] }` or `{ sellmeier = [B₁, B₂, B₃, C₁, C₂, C₃] }` | index of refraction; the last three vary with λ in spectral renders ([`crate::spectrum::dispersion`]) | `1.5` |
 //! | `fresnel`        | bool                       | the dielectric Fresnel equations split reflection and refraction | `false` |
 //! | `absorption`     | as `ambient`, ≥ 0          | Beer–Lambert coefficient inside, per metre | `0` |
 //! | `two_sided_emission` | bool                   | `path`: emission leaves both sides (else the normal's side) | `false` |
@@ -129,8 +129,12 @@ pub struct Material {
     pub reflectivity: Color,
     /// Refraction weight; with `fresnel`, the tint of transmitted light.
     pub transmission: Color,
-    /// Index of refraction of the inside.
+    /// Index of refraction of the inside (at the d line, 587.56 nm, where
+    /// it varies with the wavelength).
     pub ior: f64,
+    /// How the index varies with the wavelength (`ior = "BK7"`, Cauchy,
+    /// Sellmeier); `None` for a constant index. Spectral renders only.
+    pub dispersion: Option<crate::spectrum::Dispersion>,
     /// Whether the Fresnel equations decide reflection against refraction.
     pub fresnel: bool,
     /// Beer–Lambert absorption coefficient inside, per metre.
@@ -174,6 +178,7 @@ impl Default for Material {
             reflectivity: Color::ZERO,
             transmission: Color::ZERO,
             ior: 1.5,
+            dispersion: None,
             fresnel: false,
             absorption: Color::ZERO,
             two_sided_emission: false,

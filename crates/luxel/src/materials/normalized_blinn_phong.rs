@@ -3,7 +3,7 @@
 //! which makes the lobe reflect exactly `ks` at normal incidence.
 //! Sampled through the half vector: `pdf(wi) = (α+1)/(2π) (n·h)^α / (4 |wo·h|)`.
 
-use crate::color::Color;
+use crate::spectrum::Channels;
 use crate::math::Vec3;
 use std::f64::consts::PI;
 
@@ -17,11 +17,11 @@ pub fn normalization(alpha: f64) -> f64 {
 /// The lobe's value.
 #[inline]
 #[must_use]
-pub fn eval(ks: Color, alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> Color {
+pub fn eval<C: Channels>(ks: C, alpha: f64, n: Vec3, wo: Vec3, wi: Vec3) -> C {
     if n.dot(wo) <= 0.0 || n.dot(wi) <= 0.0 {
-        return Color::ZERO;
+        return C::ZERO;
     }
-    let Some(h) = (wo + wi).try_normalize() else { return Color::ZERO };
+    let Some(h) = (wo + wi).try_normalize() else { return C::ZERO };
     ks * (normalization(alpha) * n.dot(h).max(0.0).powf(alpha))
 }
 

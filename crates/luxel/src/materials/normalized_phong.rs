@@ -4,16 +4,16 @@
 //! normal incidence it reflects exactly `ks`, and less toward grazing.
 //! Sampled around the mirror direction with density `(α + 1)/(2π) cos^α ψ`.
 
-use crate::color::Color;
+use crate::spectrum::Channels;
 use crate::math::Vec3;
 use std::f64::consts::PI;
 
 /// The lobe's value for unit `wi` given the mirror direction `r` of `wo`.
 #[inline]
 #[must_use]
-pub fn eval(ks: Color, alpha: f64, r: Vec3, wi: Vec3) -> Color {
+pub fn eval<C: Channels>(ks: C, alpha: f64, r: Vec3, wi: Vec3) -> C {
     let c = r.dot(wi);
-    if c <= 0.0 { Color::ZERO } else { ks * ((alpha + 2.0) / (2.0 * PI) * c.powf(alpha)) }
+    if c <= 0.0 { C::ZERO } else { ks * ((alpha + 2.0) / (2.0 * PI) * c.powf(alpha)) }
 }
 
 /// The density of [`sample`]: `(α + 1)/(2π) cos^α ψ`.

@@ -20,7 +20,7 @@ pub mod warps;
 
 pub use cmj::{cmj, hash_float, permute, Cmj};
 pub use rng::{mix64, pixel_pattern, Rng};
-pub use sampler::{LaneSampler, Sampler, SamplerKind};
+pub use sampler::{time_and_wavelength, LaneSampler, Sampler, SamplerKind};
 pub use sobol::{nested_uniform_scramble, sobol_dim1, sobol_pair};
 pub use warps::{cosine_hemisphere, power_heuristic, spherical, uniform_cone, Frame};
 

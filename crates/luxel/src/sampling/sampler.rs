@@ -79,6 +79,24 @@ impl Sampler {
     }
 }
 
+/// The two numbers of sample `s` of pixel (x, y) that choose its instant
+/// in the shutter and its wavelengths: a pair of dimensions of their own,
+/// outside the path's (which are the same whether or not a render is
+/// spectral or blurred), stratified across the pixel's samples.
+#[must_use]
+pub fn time_and_wavelength(kind: SamplerKind, seed: u64, x: u32, y: u32, s: u32) -> (f64, f64) {
+    match kind {
+        SamplerKind::Sobol => {
+            let (a, b) = sobol_pair_bits(s.reverse_bits(), pixel_pattern(seed ^ 0x7a3e_11c5, x, y));
+            (unit(a), unit(b))
+        }
+        SamplerKind::Independent => {
+            let mut r = Rng::for_sample(seed ^ 0x7a3e_11c5, x, y, s);
+            (r.next_f64(), r.next_f64())
+        }
+    }
+}
+
 /// The scramble of pair `pair` of dimensions (dimensions 2·pair and
 /// 2·pair + 1) for the pixel seed `seed`: each pair is its own padded
 /// (0, 2)-sequence.

@@ -119,6 +119,9 @@ pub struct RenderSettings {
     pub rr_depth: u32,
     /// `path`: the sequence its random decisions come from.
     pub sampler: crate::sampling::SamplerKind,
+    /// `path`: whether paths carry four wavelengths (360–830 nm) instead
+    /// of RGB ([`crate::spectrum`]).
+    pub spectral: bool,
     /// The rasteriser's settings (`shading`, `shadow_maps`, `msaa`, …).
     pub raster: raster_settings::RasterSettings,
 }
@@ -139,6 +142,7 @@ impl Default for RenderSettings {
             transmissive_shadows: true,
             rr_depth: 5,
             sampler: crate::sampling::SamplerKind::Sobol,
+            spectral: false,
             raster: raster_settings::RasterSettings::default(),
         }
     }
@@ -320,6 +324,14 @@ impl Scene {
     #[must_use]
     pub fn environment(&self) -> Color {
         self.render.background + self.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).map(Light::strength).sum::<Color>()
+    }
+
+    /// [`Scene::environment`] in `basis` (the spectral path's values).
+    #[must_use]
+    pub fn environment_in<B: crate::spectrum::Basis>(&self, basis: &B) -> B::Value {
+        use crate::spectrum::Channels;
+        let ambient = self.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).fold(B::Value::ZERO, |sum, l| sum + l.emitted(basis));
+        basis.illuminant(self.render.background) + ambient
     }
 
     /// The environment maps' radiance from direction `d` (unit).

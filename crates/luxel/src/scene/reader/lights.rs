@@ -1,6 +1,7 @@
 //! `[[lights]]`: every light kind, its falloff and its cone.
 
 use super::*;
+use crate::spectrum::Spectrum;
 
 impl Reader<'_> {
     pub(super) fn light(&mut self, node: &Node, index: usize, base: &Path) -> Option<Light> {
@@ -15,7 +16,8 @@ impl Reader<'_> {
             .collect();
         let what = format!("lights[{index}] ({kind})");
         let f = self.table(node, &what, &allowed, &elsewhere)?;
-        let color = self.color(&f, "color").unwrap_or(Color::ONE);
+        let spectrum = self.light_spectrum(&f, kind);
+        let color = spectrum.as_ref().map_or_else(|| self.color(&f, "color").unwrap_or(Color::ONE), Spectrum::rgb);
         let intensity = self.number_where(&f, "intensity", |i| i >= 0.0, "≥ 0").unwrap_or(1.0);
         let shadows = self.boolean(&f, "shadows").unwrap_or(true);
         let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
@@ -51,7 +53,7 @@ impl Reader<'_> {
             }
             _ => self.spot(&f),
         };
-        Some(Light { name, color, intensity, shadows, kind: light_kind? })
+        Some(Light { name, color, intensity, shadows, spectrum, kind: light_kind? })
     }
 
     pub(super) fn falloff(&mut self, f: &Fields<'_>) -> Option<DistanceFalloff> {

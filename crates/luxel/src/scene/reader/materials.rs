@@ -16,6 +16,7 @@ impl Reader<'_> {
             let model = self.choice(&f, "specular_model", &["phong", "blinn-phong"]).map(|s| {
                 if s == "phong" { SpecularModel::Phong } else { SpecularModel::BlinnPhong }
             });
+            let (ior, dispersion) = self.ior(&f, d.ior);
             out.push(Material {
                 name: e.key.clone(),
                 ambient: self.color(&f, "ambient").unwrap_or(d.ambient),
@@ -27,7 +28,8 @@ impl Reader<'_> {
                 emission: self.color(&f, "emission").unwrap_or(d.emission),
                 reflectivity: self.color(&f, "reflectivity").unwrap_or(d.reflectivity),
                 transmission: self.color(&f, "transmission").unwrap_or(d.transmission),
-                ior: self.number_where(&f, "ior", |n| n > 0.0, "> 0 (1 = no bending, glass ≈ 1.5, water ≈ 1.33)").unwrap_or(d.ior),
+                ior,
+                dispersion,
                 fresnel: self.boolean(&f, "fresnel").unwrap_or(d.fresnel),
                 absorption: self.color(&f, "absorption").unwrap_or(d.absorption),
                 two_sided_emission: self.boolean(&f, "two_sided_emission").unwrap_or(d.two_sided_emission),

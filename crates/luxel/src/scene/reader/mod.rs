@@ -9,6 +9,7 @@ mod lights;
 mod materials;
 mod objects;
 mod render_camera;
+mod spectra;
 
 use super::diagnostic::{Diagnostic, SceneError};
 use super::json::parse_json;
@@ -159,7 +160,7 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
 const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
 const RENDER_KEYS: &[&str] = &[
     "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
-    "rr_depth", "sampler", "shading", "shadow_maps", "shadow_map_size", "msaa", "glsl_exact", "sphere_stacks",
+    "rr_depth", "sampler", "spectral", "shading", "shadow_maps", "shadow_map_size", "msaa", "glsl_exact", "sphere_stacks",
 ];
 const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov", "near", "far"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height", "near", "far"];
@@ -172,7 +173,7 @@ const MATERIAL_KEYS: &[&str] = &[
 const OBJECT_KEYS: &[&str] = &["type", "name", "material", "transform"];
 const MESH_KEYS: &[&str] = &["file"];
 const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
-const LIGHT_KEYS: &[&str] = &["type", "name", "color", "intensity", "shadows"];
+const LIGHT_KEYS: &[&str] = &["type", "name", "color", "intensity", "shadows", "temperature", "spectrum"];
 const POINT_KEYS: &[&str] = &["position", "falloff", "range"];
 const SPOT_KEYS: &[&str] = &["position", "falloff", "range", "direction", "inner_angle", "outer_angle", "cone"];
 const SHAPE_TYPES: &[&str] = &["sphere", "plane", "quad", "triangle", "box", "mesh"];

@@ -41,8 +41,19 @@ impl Reader<'_> {
                 Some("independent") => crate::sampling::SamplerKind::Independent,
                 _ => d.sampler,
             },
+            spectral: self.spectral(&f, integrator.unwrap_or(d.integrator)),
             raster: self.raster_settings(&f),
         })
+    }
+
+    /// `spectral`, which only the `path` integrator takes.
+    fn spectral(&mut self, f: &Fields<'_>, integrator: IntegratorKind) -> bool {
+        let spectral = self.boolean(f, "spectral").unwrap_or(false);
+        if spectral && integrator != IntegratorKind::Path {
+            let span = f.get("spectral").map(|n| n.span.clone()).unwrap_or_default();
+            self.err(&span, format!("`spectral` renders with the path integrator, not {}", integrator.name()), Some("set integrator = \"path\" (or --integrator path) for a spectral render".into()));
+        }
+        spectral
     }
 
     pub(super) fn raster_settings(&mut self, f: &Fields<'_>) -> crate::scene::raster_settings::RasterSettings {
