@@ -78,6 +78,14 @@ impl SampledWavelengths {
         Self { lambda, pdf, d65: SampledSpectrum::from_array(lambda.map(d65)), t }
     }
 
+    /// Four given wavelengths (nm), each counted with density 1: a path at
+    /// exactly these (for tests and tools that look at one wavelength).
+    #[must_use]
+    pub fn at(lambda: [f64; 4]) -> Self {
+        let t = (SampledSpectrum::from_array(lambda) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN);
+        Self { lambda, pdf: [1.0; 4], d65: SampledSpectrum::from_array(lambda.map(d65)), t }
+    }
+
     /// The CIE XYZ a spectral sample estimates: each wavelength's value
     /// weighed by the observer over its density, averaged.
     #[must_use]
