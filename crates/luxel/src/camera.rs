@@ -81,6 +81,10 @@ pub struct Camera {
     pub near: f64,
     /// Far clip distance, metres.
     pub far: f64,
+    /// When the shutter opens and closes, seconds (`[camera] shutter`):
+    /// each camera ray travels at an instant drawn uniformly between them.
+    /// Equal: no motion blur, every ray at that instant.
+    pub shutter: [f64; 2],
     /// Clip space to world (matrix cameras).
     unproject: Mat4,
     /// Camera right (+x), world space.
@@ -106,7 +110,7 @@ impl Camera {
             Projection::Perspective { fov } => (fov, (0.5 * fov).tan()),
             _ => (f64::NAN, f64::NAN),
         };
-        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, unproject: Mat4::IDENTITY, right, true_up, forward, tan_half_fov })
+        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, shutter: [0.0; 2], unproject: Mat4::IDENTITY, right, true_up, forward, tan_half_fov })
     }
 
     /// A camera given by OpenGL `view` and `projection` matrices; `None`
@@ -134,12 +138,27 @@ impl Camera {
             projection: Projection::Matrices { view, projection },
             near: depth(-1.0),
             far: depth(1.0),
+            shutter: [0.0; 2],
             unproject: vp.inverse(),
             right,
             true_up,
             forward,
             tan_half_fov: (f64::NAN, f64::NAN),
         })
+    }
+
+    /// The instant at `u` in [0, 1) of the shutter's interval.
+    #[inline]
+    #[must_use]
+    pub fn time(&self, u: f64) -> f64 {
+        self.shutter[0] + u * (self.shutter[1] - self.shutter[0])
+    }
+
+    /// Whether the shutter is open for a while (so the image can blur).
+    #[inline]
+    #[must_use]
+    pub fn blurs(&self) -> bool {
+        self.shutter[1] > self.shutter[0]
     }
 
     /// The camera ray that reaches world point `p` (for shading a point the

@@ -15,14 +15,24 @@ pub struct Ray {
     pub origin: Vec3,
     /// The direction it travels.
     pub dir: Vec3,
+    /// The instant it travels at, seconds (what moving objects are placed by).
+    pub time: f64,
 }
 
 impl Ray {
-    /// A ray from `origin` along `dir`.
+    /// A ray from `origin` along `dir`, at time 0.
     #[inline]
     #[must_use]
     pub const fn new(origin: Vec3, dir: Vec3) -> Self {
-        Self { origin, dir }
+        Self { origin, dir, time: 0.0 }
+    }
+
+    /// The same ray at instant `time`.
+    #[inline]
+    #[must_use]
+    pub const fn at_time(mut self, time: f64) -> Self {
+        self.time = time;
+        self
     }
 
     /// The point at parameter `t`.

@@ -62,10 +62,14 @@ impl PixelSamples {
 /// sampler; in a spectral render, at the sample's four wavelengths.
 #[inline]
 fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> Color {
-    let ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height);
+    let mut ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height).at_time(scene.camera.shutter[0]);
     let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-    if scene.render.spectral {
-        let (_, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+    if scene.render.spectral || scene.camera.blurs() {
+        let (u_time, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+        ray.time = scene.camera.time(u_time);
+        if !scene.render.spectral {
+            return radiance(scene.render.integrator, scene, &ray, rays, &mut sampler);
+        }
         let wl = SampledWavelengths::sample(u_lambda);
         return wl.to_rgb(path::spectral_radiance(scene, &ray, rays, &mut sampler, &wl));
     }
@@ -78,7 +82,7 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
 /// `build` is its AVX2 one, else `None`.
 #[must_use]
 pub fn packets_for(scene: &Scene, build: crate::simd::Build) -> Option<PacketScene> {
-    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.render.spectral && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
+    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.render.spectral && !scene.camera.blurs() && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
 }
 
 /// Calls `sink` with the radiance of each of samples `samples` of pixel

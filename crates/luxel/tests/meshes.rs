@@ -12,7 +12,7 @@ fn mesh_scene(mesh: &TriangleMesh, extra: &str) -> Scene {
     let mut meshes = Meshes::default();
     let mut objects = base.objects.clone();
     let range = meshes.add(mesh, objects.len() as u32).unwrap();
-    objects.push(Object { name: "mesh".into(), shape: Shape::Mesh(range), material: 0, transform: None });
+    objects.push(Object { name: "mesh".into(), shape: Shape::Mesh(range), material: 0, transform: None, motion: None });
     let mut materials = base.materials.clone();
     materials.push(luxel::materials::Material::default());
     Scene::new("test".into(), base.render.clone(), base.camera, materials, objects, base.lights.clone(), meshes)

@@ -1,6 +1,6 @@
 //! An object: a shape, placed in the world, with a material.
 
-use super::{Hit, Shape, ShapeHit, Transform};
+use super::{Hit, Motion, Shape, ShapeHit, Transform};
 use crate::math::Ray;
 
 /// One `[[objects]]` entry of a scene.
@@ -14,6 +14,9 @@ pub struct Object {
     pub material: usize,
     /// Object-to-world placement; `None` means the shape is given in world space.
     pub transform: Option<Transform>,
+    /// Keyframed placement (replacing `transform`): where the object is at
+    /// each ray's `time`.
+    pub motion: Option<Motion>,
 }
 
 impl Object {
@@ -32,6 +35,9 @@ impl Object {
     #[inline]
     #[must_use]
     pub fn shape_hit(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
+        if let Some(m) = &self.motion {
+            return self.shape.intersect(&m.at(ray.time).ray_to_object(ray), t_min, t_max);
+        }
         match &self.transform {
             None => self.shape.intersect(ray, t_min, t_max),
             Some(xf) => self.shape.intersect(&xf.ray_to_object(ray), t_min, t_max),
@@ -42,9 +48,10 @@ impl Object {
     #[inline]
     #[must_use]
     pub fn hit(&self, ray: &Ray, hit: ShapeHit, index: usize) -> Hit {
-        let normal = match &self.transform {
-            None => hit.normal.normalize(),
-            Some(xf) => xf.normal_to_world(hit.normal),
+        let normal = match (&self.motion, &self.transform) {
+            (Some(m), _) => m.at(ray.time).normal_to_world(hit.normal),
+            (None, None) => hit.normal.normalize(),
+            (None, Some(xf)) => xf.normal_to_world(hit.normal),
         };
         let front_face = normal.dot(ray.dir) < 0.0;
         Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index }

@@ -66,6 +66,7 @@ impl Transform {
             self.object_from_world.transform_point3(ray.origin),
             self.object_from_world.transform_vector3(ray.dir),
         )
+        .at_time(ray.time)
     }
 
     /// An object-space normal in world space (unit length).

@@ -165,7 +165,7 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
         }
         let first = depth == 1;
         if bsdf.has_smooth() {
-            let vertex = Vertex { bsdf: &bsdf, hit: &hit, n, wo, beta, bounce: depth, split: if first { None } else { Some(split) } };
+            let vertex = Vertex { bsdf: &bsdf, hit: &hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
             direct(scene, basis, &vertex, env, rays, rng, tally);
         }
         let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { break };
@@ -190,7 +190,7 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
         }
         let side = if hit.normal.dot(s.wi) > 0.0 { hit.normal } else { -hit.normal };
         prev = Previous { point: hit.point, normal: n, pdf: s.pdf, delta: s.delta };
-        ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi);
+        ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi).at_time(ray.time);
     }
 }
 
@@ -205,6 +205,8 @@ struct Vertex<'a, C> {
     beta: C,
     /// Surfaces from the camera (1: the first).
     bounce: u32,
+    /// The path's instant.
+    time: f64,
     /// The first surface's Lambert share of `beta`; `None` at the first
     /// surface itself, where each light's share is this BSDF's own.
     split: Option<C>,
@@ -235,7 +237,7 @@ fn direct<B: Basis>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::
     let p = hit.point;
     let visible = |wi: Vec3, dist: f64, rays: &mut RayCount| {
         rays.shadow += 1;
-        scene.occluder(p, hit.normal, wi, dist).is_none()
+        scene.occluder_at(p, hit.normal, wi, dist, v.time).is_none()
     };
     for (i, light) in scene.lights.iter().enumerate() {
         if let LightKind::Environment(map) = &light.kind {

@@ -193,7 +193,7 @@ impl Scene {
             .iter()
             .enumerate()
             .filter(|(_, o)| !matches!(o.shape, Shape::Mesh(_)))
-            .map(|(i, o)| (i as u32, o.shape.bounds(o.transform.as_ref())))
+            .map(|(i, o)| (i as u32, if o.motion.is_some() { None } else { o.shape.bounds(o.transform.as_ref()) }))
             .collect();
         let accel = Accel::new(&mut meshes, &shapes, crate::simd::Build::best());
         let mut emitters = Vec::new();
@@ -280,8 +280,14 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn occluder(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64) -> Option<usize> {
+        self.occluder_at(from, normal, l, distance, 0.0)
+    }
+
+    /// [`Scene::occluder`] at instant `time` (moving objects where they are then).
+    #[must_use]
+    pub fn occluder_at(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64) -> Option<usize> {
         let origin = leave_surface(from, normal, l);
-        let ray = Ray::new(origin, l);
+        let ray = Ray::new(origin, l).at_time(time);
         let t_max = short_of(from, origin, l, distance);
         let hit = self.accel.any(&ray, 0.0, t_max, |i, t_max| self.objects[i as usize].shape_hit(&ray, 0.0, t_max).is_some())?;
         Some(match hit {

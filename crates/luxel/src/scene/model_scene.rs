@@ -54,7 +54,7 @@ pub fn scene_from_model(model: Model, file: &str) -> Scene {
     for part in parts {
         let object = objects.len() as u32;
         match meshes.add(&part.mesh, object) {
-            Ok(range) => objects.push(Object { name: part.mesh.name.clone(), shape: Shape::Mesh(range), material: part.material.unwrap_or(default), transform: None }),
+            Ok(range) => objects.push(Object { name: part.mesh.name.clone(), shape: Shape::Mesh(range), motion: None, material: part.material.unwrap_or(default), transform: None }),
             Err(m) => warnings.push(format!("{file}: {m}; the rest of the model is left out")),
         }
     }

@@ -18,7 +18,7 @@ use super::{IntegratorKind, RenderSettings, Scene};
 use crate::camera::{Camera, Projection};
 use crate::color::{parse_hex, Color};
 use crate::film::{PixelFilter, Tonemap};
-use crate::geometry::{Cuboid, Meshes, Object, Plane, Quad, Shape, Sphere, Transform, Triangle};
+use crate::geometry::{Cuboid, Meshes, Motion, Object, Plane, Quad, Shape, Sphere, Transform, Triangle};
 use crate::lights::{
     AmbientLight, ConeCurve, DirectionalLight, DistanceFalloff, FalloffCurve, Light, LightKind, PointLight, SpotLight,
 };
@@ -162,9 +162,9 @@ const RENDER_KEYS: &[&str] = &[
     "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
     "rr_depth", "sampler", "spectral", "shading", "shadow_maps", "shadow_map_size", "msaa", "glsl_exact", "sphere_stacks",
 ];
-const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov", "near", "far"];
-const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height", "near", "far"];
-const MATRIX_CAMERA_KEYS: &[&str] = &["type", "view", "projection"];
+const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov", "near", "far", "shutter"];
+const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height", "near", "far", "shutter"];
+const MATRIX_CAMERA_KEYS: &[&str] = &["type", "view", "projection", "shutter"];
 const MATERIAL_KEYS: &[&str] = &[
     "ambient", "diffuse", "specular", "shininess", "specular_model", "two_sided", "emission", "reflectivity", "transmission", "ior",
     "fresnel", "absorption", "ambient_texture", "diffuse_texture", "specular_texture", "two_sided_emission", "model",

@@ -16,17 +16,34 @@ impl Reader<'_> {
             .collect();
         let what = format!("objects[{index}] ({kind})");
         let f = self.table(node, &what, &allowed, &elsewhere)?;
-        let transform = match f.get("transform") {
-            Some(n) => self.transform(n, &what).map(Some),
-            None => Some(None),
+        let keyframed = matches!(f.get("transform").map(|n| &n.value), Some(Value::Array(_)));
+        let (transform, motion) = match f.get("transform") {
+            Some(n) if keyframed => (Some(None), self.motion(n, &what)),
+            Some(n) => (self.transform(n, &what).map(Some), None),
+            None => (Some(None), None),
         };
         let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
         if kind == "mesh" {
+            if keyframed {
+                let span = f.get("transform").map(|n| n.span.clone()).unwrap_or_default();
+                self.err(&span, format!("{what}: a mesh cannot move yet"), Some("keyframed transforms apply to spheres, quads, triangles, boxes and planes; give the mesh one transform".into()));
+                return None;
+            }
             return self.mesh_object(&f, name, transform?, base, out);
         }
         let shape = self.shape(&f, kind);
         let material = self.material_ref(&f, &mut out.materials);
-        out.objects.push(Object { name, shape: shape?, material: material?, transform: transform? });
+        if let (Some(m), true) = (material, keyframed) {
+            if out.materials[m].emission != Color::ZERO {
+                let span = f.get("transform").map(|n| n.span.clone()).unwrap_or_default();
+                self.err(&span, format!("{what}: an emitting object cannot move yet"), Some("keep area lights still, or move a point or spot light's object instead".into()));
+                return None;
+            }
+        }
+        if keyframed && motion.is_none() {
+            return None;
+        }
+        out.objects.push(Object { name, shape: shape?, material: material?, transform: transform?, motion });
         Some(())
     }
 
@@ -77,7 +94,7 @@ impl Reader<'_> {
                     return None;
                 }
             };
-            out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Mesh(range), material, transform: None });
+            out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Mesh(range), material, transform: None, motion: None });
         }
         for mut light in model.lights {
             if let Some(t) = &transform {
@@ -170,6 +187,35 @@ impl Reader<'_> {
             self.err(&span, format!("{}: a zero scale flattens the object", f.what), Some("every scale component must be non-zero".into()));
         }
         t
+    }
+
+    /// A keyframed `transform`: `[{ time, translate, rotate, scale }, …]`.
+    pub(super) fn motion(&mut self, node: &Node, owner: &str) -> Option<Motion> {
+        let Value::Array(items) = &node.value else { return None };
+        let what = format!("the keyframes of {owner}");
+        let mut keys = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let f = self.table(item, &format!("keyframe {i} of {owner}"), &["time", "translate", "rotate", "scale"], &[("matrix", "a single transform")])?;
+            let Some(time) = self.number(&f, "time") else {
+                if f.get("time").is_none() {
+                    self.missing(&f, "time", "0.5");
+                }
+                return None;
+            };
+            let scale = match f.get("scale").map(|n| &n.value) {
+                Some(Value::Int(_) | Value::Float(_)) => self.number(&f, "scale").map(Vec3::splat),
+                Some(_) => self.vec3(&f, "scale"),
+                None => Some(Vec3::ONE),
+            }?;
+            let rotate = self.vec3(&f, "rotate").unwrap_or(Vec3::ZERO);
+            let translate = self.vec3(&f, "translate").unwrap_or(Vec3::ZERO);
+            keys.push(crate::geometry::Keyframe::from_srt(time, scale, rotate, translate));
+        }
+        let motion = Motion::new(keys);
+        if motion.is_none() {
+            self.err(&node.span, format!("{what} must be two or more keys in increasing `time`, none with a zero scale"), Some("for example transform = [{ time = 0, translate = [0, 0, 0] }, { time = 1, translate = [1, 0, 0] }]".into()));
+        }
+        motion
     }
 
     pub(super) fn matrix_rows(&mut self, m: &Node, f: &Fields<'_>, key: &str) -> Option<[[f64; 4]; 4]> {

@@ -56,6 +56,17 @@ impl Reader<'_> {
         spectral
     }
 
+    /// `[camera] shutter = [open, close]`, seconds.
+    fn shutter(&mut self, f: &Fields<'_>) -> [f64; 2] {
+        let Some(node) = f.get("shutter") else { return [0.0; 2] };
+        let Some(v) = self.numbers(node, "shutter", f, 2, "[open, close] in seconds", "[0, 0.02]") else { return [0.0; 2] };
+        if v[1] < v[0] {
+            self.err(&node.span, format!("`shutter` of {} closes before it opens ({} < {})", f.what, v[1], v[0]), Some("write [open, close] with close ≥ open".into()));
+            return [0.0; 2];
+        }
+        [v[0], v[1]]
+    }
+
     pub(super) fn raster_settings(&mut self, f: &Fields<'_>) -> crate::scene::raster_settings::RasterSettings {
         use crate::scene::raster_settings::Shading;
         let d = crate::scene::raster_settings::RasterSettings::default();
@@ -106,7 +117,11 @@ impl Reader<'_> {
             };
             let view = Mat4::from_cols_array_2d(&self.matrix_rows(v, &f, "view")?).transpose();
             let projection = Mat4::from_cols_array_2d(&self.matrix_rows(p, &f, "projection")?).transpose();
-            let camera = Camera::from_matrices(view, projection);
+            let shutter = self.shutter(&f);
+            let camera = Camera::from_matrices(view, projection).map(|mut c| {
+                c.shutter = shutter;
+                c
+            });
             if camera.is_none() {
                 self.err(&f.span, format!("{}: `projection · view` is singular, so no ray can be cast through the pixels", f.what), Some("check the matrices are row-major with the translation in the last column".into()));
             }
@@ -123,7 +138,12 @@ impl Reader<'_> {
         };
         let near = self.number_where(&f, "near", |v| v > 0.0, "> 0 (metres)").unwrap_or(0.01);
         let far = self.number_where(&f, "far", |v| v > near, "greater than `near` (metres)").unwrap_or(1e4_f64.max(2.0 * near));
-        let camera = Camera::new(position, look_at, up, projection).map(|c| c.with_clip(near, far));
+        let shutter = self.shutter(&f);
+        let camera = Camera::new(position, look_at, up, projection).map(|c| {
+            let mut c = c.with_clip(near, far);
+            c.shutter = shutter;
+            c
+        });
         if camera.is_none() {
             let (message, help) = if (look_at - position).length_squared() == 0.0 {
                 ("`look_at` equals `position`: the camera has no viewing direction", "move `look_at` away from `position`")

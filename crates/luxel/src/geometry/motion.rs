@@ -1,0 +1,122 @@
+//! Motion: an object's placement as keyframes in time (the `t` of the
+//! rendering equation). Between keys, translation and scale are
+//! interpolated linearly and rotation by quaternion slerp; before the
+//! first key and after the last the object stays put.
+//!
+//! ```toml
+//! transform = [
+//!   { time = 0, translate = [0, 0, 0] },
+//!   { time = 1, translate = [1, 0, 0], rotate = [0, 90, 0] },
+//! ]
+//! ```
+//!
+//! Each key takes `scale`, `rotate` and `translate` as a single
+//! `transform` does (applied in that order), and a `time` in seconds.
+
+use super::Transform;
+use crate::math::{Mat4, Vec3};
+use glam::{DQuat, EulerRot};
+
+/// The placement at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Keyframe {
+    /// Seconds.
+    pub time: f64,
+    /// Scale per axis.
+    pub scale: Vec3,
+    /// Rotation (`Rz · Ry · Rx` of the key's `rotate` angles).
+    pub rotation: DQuat,
+    /// Translation, metres.
+    pub translate: Vec3,
+}
+
+impl Keyframe {
+    /// A key from a file's scale, rotation angles (degrees) and translation.
+    #[must_use]
+    pub fn from_srt(time: f64, scale: Vec3, rotate_deg: Vec3, translate: Vec3) -> Self {
+        let r = rotate_deg * (std::f64::consts::PI / 180.0);
+        Self { time, scale, rotation: DQuat::from_euler(EulerRot::ZYX, r.z, r.y, r.x), translate }
+    }
+
+    fn matrix(&self) -> Mat4 {
+        Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translate)
+    }
+}
+
+/// Keyframes, in increasing time (at least two).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    keys: Vec<Keyframe>,
+}
+
+impl Motion {
+    /// The motion through `keys`; `None` unless there are two or more,
+    /// in strictly increasing time, each one invertible.
+    #[must_use]
+    pub fn new(keys: Vec<Keyframe>) -> Option<Self> {
+        let ok = keys.len() >= 2 && keys.windows(2).all(|w| w[1].time > w[0].time) && keys.iter().all(|k| Transform::from_matrix(k.matrix()).is_some());
+        ok.then_some(Self { keys })
+    }
+
+    /// The keys.
+    #[must_use]
+    pub fn keys(&self) -> &[Keyframe] {
+        &self.keys
+    }
+
+    /// The world-from-object matrix at `time`.
+    #[must_use]
+    pub fn matrix_at(&self, time: f64) -> Mat4 {
+        let k = &self.keys;
+        let i = k.partition_point(|key| key.time <= time);
+        if i == 0 {
+            return k[0].matrix();
+        }
+        if i == k.len() {
+            return k[i - 1].matrix();
+        }
+        let (a, b) = (&k[i - 1], &k[i]);
+        let f = (time - a.time) / (b.time - a.time);
+        Mat4::from_scale_rotation_translation(a.scale.lerp(b.scale, f), a.rotation.slerp(b.rotation, f), a.translate.lerp(b.translate, f))
+    }
+
+    /// The placement at `time` (the first key's where interpolation
+    /// passes through a singular scale).
+    #[must_use]
+    pub fn at(&self, time: f64) -> Transform {
+        Transform::from_matrix(self.matrix_at(time)).unwrap_or_else(|| Transform::from_matrix(self.keys[0].matrix()).expect("keys are invertible"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn at_a_key_the_placement_is_the_keys() {
+        let keys = vec![
+            Keyframe::from_srt(0.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO),
+            Keyframe::from_srt(0.5, Vec3::new(1.0, 2.0, 1.0), Vec3::new(10.0, 45.0, -30.0), Vec3::new(1.0, 2.0, 3.0)),
+            Keyframe::from_srt(2.0, Vec3::splat(0.5), Vec3::new(0.0, 170.0, 0.0), Vec3::new(-1.0, 0.0, 0.0)),
+        ];
+        let m = Motion::new(keys).unwrap();
+        // A key's matrix is what a single `transform` with its values gives.
+        let srt = Transform::from_srt(Vec3::new(1.0, 2.0, 1.0), Vec3::new(10.0, 45.0, -30.0), Vec3::new(1.0, 2.0, 3.0)).unwrap();
+        assert!(m.matrix_at(0.5).abs_diff_eq(srt.world_from_object, 1e-12));
+        assert!(m.matrix_at(0.0).abs_diff_eq(Mat4::IDENTITY, 1e-12));
+        // Before the first key and after the last, the ends.
+        assert_eq!(m.matrix_at(-1.0), m.matrix_at(0.0));
+        assert_eq!(m.matrix_at(9.0), m.matrix_at(2.0));
+    }
+
+    #[test]
+    fn between_keys_translation_is_linear_and_rotation_constant_speed() {
+        let m = Motion::new(vec![Keyframe::from_srt(0.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO), Keyframe::from_srt(1.0, Vec3::ONE, Vec3::new(0.0, 0.0, 90.0), Vec3::new(2.0, 0.0, 0.0))]).unwrap();
+        let p = m.at(0.25).point_to_world(Vec3::ZERO);
+        assert!((p - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-12);
+        let x = m.matrix_at(0.5).transform_vector3(Vec3::X);
+        let angle = x.y.atan2(x.x).to_degrees();
+        assert!((angle - 45.0).abs() < 1e-9, "{angle}");
+        assert!(Motion::new(vec![Keyframe::from_srt(1.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO)]).is_none());
+    }
+}

@@ -1,0 +1,175 @@
+//! Time: motion blur against its closed form, a shutter on a still scene,
+//! a spinning sphere's symmetry, and keyframes at their key times.
+
+mod common;
+
+fn row(film: &luxel::film::Film, y: u32) -> Vec<f64> {
+    (0..film.width()).map(|x| f64::from(film.pixels()[(y * film.width() + x) as usize][0])).collect()
+}
+
+/// A unit-wide square (ambient 1, nothing else) seen by an orthographic
+/// camera 8 m wide over 256 pixels, moving 4 m along x while the shutter
+/// is open (`shutter`), lit by an ambient light of 1.
+fn moving_square(shutter: &str, spp: u32) -> luxel::scene::Scene {
+    common::scene(&format!(
+        r#"
+        [render]
+        width = 256
+        height = 4
+        spp = {spp}
+        integrator = "phong"
+        [camera]
+        type = "orthographic"
+        position = [0, 0, 5]
+        look_at = [0, 0, 0]
+        height = 0.125
+        shutter = {shutter}
+        [materials.m]
+        ambient = 1
+        diffuse = 0
+        [[objects]]
+        type = "quad"
+        origin = [-3, -1, 0]
+        edge_u = [1, 0, 0]
+        edge_v = [0, 2, 0]
+        material = "m"
+        transform = [{{ time = 0, translate = [0, 0, 0] }}, {{ time = 1, translate = [4, 0, 0] }}]
+        [[lights]]
+        type = "ambient"
+        intensity = 1
+        "#
+    ))
+}
+
+#[test]
+fn a_square_moving_at_constant_speed_smears_into_the_closed_form_ramp() {
+    let film = common::render_with(&moving_square("[0, 1]", 256), None);
+    // At x the square (from −3 + 4t to −2 + 4t) is seen for the fraction of
+    // t ∈ [0, 1] with −3 + 4t ≤ x ≤ −2 + 4t: a ramp up over [−3, −2], a
+    // plateau of ¼ over [−2, 1], a ramp down over [1, 2]. Each pixel is its
+    // mean over the pixel's width (8 m / 256).
+    let coverage = |x: f64| (((x + 3.0) / 4.0).min(1.0) - ((x + 2.0) / 4.0).max(0.0)).max(0.0);
+    let px = 8.0 / 256.0;
+    let mut worst = 0.0f64;
+    for (i, got) in row(&film, 1).into_iter().enumerate() {
+        let x0 = -4.0 + i as f64 * px;
+        let want = (0..1000).map(|k| coverage(x0 + (f64::from(k) + 0.5) / 1000.0 * px)).sum::<f64>() / 1000.0;
+        worst = worst.max((got - want).abs());
+    }
+    // Within 1 % of the full value (1) at every pixel.
+    assert!(worst < 0.01, "worst pixel off by {worst}");
+}
+
+#[test]
+fn a_closed_shutter_sees_the_object_where_its_keys_put_it() {
+    // shutter = [t, t]: the square at 4t, sharp.
+    for (t, left) in [(0.0, -3.0), (0.5, -1.0), (1.0, 1.0)] {
+        let film = common::render_with(&moving_square(&format!("[{t}, {t}]"), 1), None);
+        let lit: Vec<usize> = row(&film, 1).iter().enumerate().filter(|(_, v)| **v > 0.5).map(|(i, _)| i).collect();
+        let first = ((left + 4.0) / (8.0 / 256.0)) as usize;
+        assert_eq!((lit[0], *lit.last().unwrap()), (first, first + 31), "t = {t}");
+    }
+}
+
+fn sphere_scene(extra_camera: &str, transform: &str, spectral: bool) -> luxel::scene::Scene {
+    common::scene(&sphere_text(extra_camera, transform, spectral))
+}
+
+/// [`sphere_scene`]'s file: a checkered sphere on a checkered floor.
+fn sphere_text(extra_camera: &str, transform: &str, spectral: bool) -> String {
+    format!(
+        r##"
+        [render]
+        width = 48
+        height = 48
+        spp = 16
+        integrator = "path"
+        spectral = {spectral}
+        [camera]
+        position = [0, 0, 4]
+        look_at = [0, 0, 0]
+        fov = 35
+        {extra_camera}
+        [materials.checker]
+        diffuse = 0.8
+        diffuse_texture = {{ checker = ["#ffffff", "#102040"], scale = 8 }}
+        [[objects]]
+        type = "sphere"
+        radius = 1
+        material = "checker"
+        {transform}
+        [[objects]]
+        type = "plane"
+        point = [0, -1, 0]
+        normal = [0, 1, 0]
+        material = "checker"
+        [[lights]]
+        type = "point"
+        position = [0, 0, 6]
+        intensity = 30
+        "##
+    )
+}
+
+#[test]
+fn a_still_scene_with_an_open_shutter_is_the_unblurred_render() {
+    for spectral in [false, true] {
+        let still = common::render_with(&sphere_scene("", "", spectral), None);
+        let open = common::render_with(&sphere_scene("shutter = [0, 0.04]", "", spectral), None);
+        assert_eq!(still.pixels(), open.pixels(), "spectral {spectral}");
+    }
+}
+
+#[test]
+fn keyframes_at_a_key_time_render_as_that_keys_transform() {
+    let key = "{ time = 0.5, translate = [0.3, 0.1, 0], rotate = [20, 40, 10], scale = 0.8 }";
+    let moving = sphere_scene("shutter = [0.5, 0.5]", &format!("transform = [{{ time = 0, rotate = [0, 0, 0] }}, {key}, {{ time = 1, rotate = [0, 90, 0] }}]"), false);
+    let fixed = sphere_scene("", "transform = { translate = [0.3, 0.1, 0], rotate = [20, 40, 10], scale = 0.8 }", false);
+    let (a, b) = (common::render_with(&moving, None), common::render_with(&fixed, None));
+    let diff = a.pixels().iter().zip(b.pixels()).map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0f32, f32::max)).fold(0.0, f32::max);
+    assert!(diff < 1e-5, "{diff}");
+}
+
+#[test]
+fn a_sphere_spinning_about_the_view_axis_blurs_into_a_rotationally_symmetric_image() {
+    let spin = "transform = [{ time = 0, rotate = [0, 0, 0] }, { time = 0.25, rotate = [0, 0, 90] }, { time = 0.5, rotate = [0, 0, 180] }, { time = 0.75, rotate = [0, 0, 270] }, { time = 1, rotate = [0, 0, 360] }]";
+    let scene = |shutter: &str| {
+        // Only the sphere, lit along the view axis.
+        let text = sphere_text(shutter, spin, false);
+        let floor = text.find("[[objects]]\n        type = \"plane\"").unwrap();
+        let lights = text.find("[[lights]]").unwrap();
+        let mut s = common::scene(&format!("{}{}", &text[..floor], &text[lights..]));
+        s.render.spp = 256;
+        s
+    };
+    let asymmetry = |film: &luxel::film::Film| {
+        // The image against itself turned by 90° about its centre.
+        let n = film.width();
+        let px = film.pixels();
+        let mut sum = 0.0;
+        for y in 0..n {
+            for x in 0..n {
+                let (p, q) = (px[(y * n + x) as usize][0], px[(x * n + (n - 1 - y)) as usize][0]);
+                sum += f64::from((p - q).abs());
+            }
+        }
+        sum / f64::from(n * n)
+    };
+    let still = asymmetry(&common::render_with(&scene(""), None));
+    let spun = asymmetry(&common::render_with(&scene("shutter = [0, 1]"), None));
+    assert!(still > 0.02, "the checker is not symmetric when still: {still}");
+    assert!(spun < 0.1 * still, "spun {spun} vs still {still}");
+}
+
+#[test]
+fn keyframes_that_cannot_be_interpolated_are_refused_where_they_are() {
+    let bad = |transform: &str| {
+        let text = format!("[[objects]]\ntype = \"sphere\"\nradius = 1\ntransform = {transform}\n");
+        luxel::scene::parse(&text, "t.toml", luxel::scene::SourceFormat::Toml).unwrap_err().to_string()
+    };
+    assert!(bad("[{ time = 1 }, { time = 0 }]").contains("increasing `time`"), "{}", bad("[{ time = 1 }, { time = 0 }]"));
+    assert!(bad("[{ translate = [0, 0, 0] }, { time = 1 }]").contains("time"));
+    assert!(bad("[{ time = 0, matrix = 1 }, { time = 1 }]").contains("matrix"));
+    let mesh = "[[objects]]\ntype = \"mesh\"\nfile = \"x.obj\"\ntransform = [{ time = 0 }, { time = 1 }]\n";
+    assert!(luxel::scene::parse(mesh, "t.toml", luxel::scene::SourceFormat::Toml).unwrap_err().to_string().contains("cannot move"));
+}
