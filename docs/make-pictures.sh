@@ -34,3 +34,8 @@ cd "$root"
 # One pixel explained.
 "$LUXEL" explain --pixel 480,230 > "$out/explain-480-230.txt"
 "$LUXEL" explain --pixel 480,230 --json > "$out/explain-480-230.json"
+# Wavelength and time (docs/spectral-and-time.md): the prism's spectrum, a
+# black body from 1500 K to 10000 K, motion blur.
+"$LUXEL" render scenes/prism.toml --width 320 --height 160 --spp 16 -o "$out/prism.png"
+"$LUXEL" sweep scenes/motion-blur.toml --set lights.0.temperature=1500,2700,4000,6500,10000 --width 160 --height 90 --spp 8 -o "$out/blackbody-sweep.png"
+"$LUXEL" render scenes/motion-blur.toml --width 320 --height 180 --spp 16 -o "$out/motion-blur.png"

@@ -32,6 +32,7 @@ mod advice;
 mod bench;
 mod explain;
 mod info;
+mod frames;
 mod overrides;
 mod plot;
 mod render;

@@ -32,6 +32,14 @@ pub struct RenderArgs {
     /// 500ms) instead of a fixed sample count.
     #[arg(long, value_parser = parse_duration)]
     time: Option<std::time::Duration>,
+    /// Render an animation: frames A to B − 1 (e.g. 0..48), each at its
+    /// instant f / fps with the camera's shutter from there; -o is then a
+    /// pattern with %04d for the frame's number.
+    #[arg(long, value_parser = crate::frames::parse_frames, value_name = "A..B")]
+    frames: Option<std::ops::Range<u32>>,
+    /// Frames per second of --frames.
+    #[arg(long, default_value_t = 24.0)]
+    fps: f64,
 }
 
 /// `30s`, `2m`, `1.5s`, `500ms` as a duration.
@@ -66,6 +74,9 @@ enum ComponentsFormat {
 }
 
 pub fn run(args: &RenderArgs) -> Result<(), Failure> {
+    if let Some(frames) = &args.frames {
+        return animation(args, frames.clone());
+    }
     // Every output is checked before any work, so a render never ends in
     // an output that cannot be written.
     check_output_path(&args.output)?;
@@ -127,6 +138,50 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     };
     let paths = components.write(dir, ext, &output).map_err(|e| Failure::Run(e.to_string()))?;
     errln!("{} component images in {} (the {} integrator's parts; each set — by term, by source — adds up to picture.{ext})", paths.len(), dir.display(), scene.render.integrator.name());
+    Ok(())
+}
+
+/// `--frames`: every frame rendered and written in turn, with its progress.
+fn animation(args: &RenderArgs, frames: std::ops::Range<u32>) -> Result<(), Failure> {
+    if args.time.is_some() || args.components.is_some() {
+        return Err(Failure::Input("error: --frames renders each frame at the scene's sample count; it cannot be combined with --time or --components".into()));
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0) {
+        return Err(Failure::Input(format!("error: --fps must be a number of frames per second above 0, got {}", args.fps)));
+    }
+    for f in [frames.start, frames.end - 1] {
+        check_output_path(&crate::frames::frame_path(&args.output, f)?)?;
+    }
+    args.overrides.check()?;
+    let mut scene = load_scene(args.scene.as_deref())?;
+    args.overrides.apply(&mut scene)?;
+    crate::advice::warn(&scene, &args.overrides);
+    let output = OutputOptions {
+        exposure: scene.render.exposure,
+        tonemap: scene.render.tonemap,
+        exr_precision: match args.exr_precision {
+            ExrPrecisionArg::Half => ExrPrecision::Half,
+            ExrPrecisionArg::Float => ExrPrecision::Float,
+        },
+        linear_png: scene.render.raster.glsl_exact && scene.render.integrator == luxel::scene::IntegratorKind::Raster,
+    };
+    let base = scene.camera.shutter;
+    let count = frames.end - frames.start;
+    let pool = luxel::render::thread_pool(args.overrides.threads).map_err(|e| Failure::Run(e.to_string()))?;
+    for (k, f) in frames.enumerate() {
+        scene.camera.shutter = crate::frames::shutter(base, f, args.fps);
+        let bar = progress_bar(u64::from(scene.render.height), &format!("frame {}/{count}", k + 1));
+        let progress = |done: u32, _total: u32| {
+            bar.set_position(u64::from(done));
+            std::ops::ControlFlow::Continue(())
+        };
+        let options = RenderOptions { pool: Some(&pool), progress: Some(&progress), ..RenderOptions::default() };
+        let (film, stats) = render(&scene, &options).map_err(|e| Failure::Run(e.to_string()))?;
+        bar.finish_and_clear();
+        let path = crate::frames::frame_path(&args.output, f)?;
+        errln!("frame {}/{count} (t = {:.4} s)", k + 1, scene.camera.shutter[0]);
+        write_picture(&scene, &film, &stats, &path, &output)?;
+    }
     Ok(())
 }
 

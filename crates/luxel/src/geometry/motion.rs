@@ -13,8 +13,8 @@
 //! Each key takes `scale`, `rotate` and `translate` as a single
 //! `transform` does (applied in that order), and a `time` in seconds.
 
-use super::Transform;
-use crate::math::{Mat4, Vec3};
+use super::{Aabb, Transform};
+use crate::math::{Mat4, Ray, Vec3};
 use glam::{DQuat, EulerRot};
 
 /// The placement at one instant.
@@ -41,6 +41,22 @@ impl Keyframe {
     fn matrix(&self) -> Mat4 {
         Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translate)
     }
+
+    /// A world-space ray in object space: `S⁻¹ R⁻¹ (x − T)`, without a
+    /// matrix inverse (the parameter `t` means the same point in both).
+    #[inline]
+    #[must_use]
+    pub fn ray_to_object(&self, ray: &Ray) -> Ray {
+        let r = self.rotation.conjugate();
+        Ray::new(r * (ray.origin - self.translate) / self.scale, r * ray.dir / self.scale).at_time(ray.time)
+    }
+
+    /// An object-space normal in world space (unit length): `R S⁻¹ n`.
+    #[inline]
+    #[must_use]
+    pub fn normal_to_world(&self, n: Vec3) -> Vec3 {
+        (self.rotation * (n / self.scale)).normalize()
+    }
 }
 
 /// Keyframes, in increasing time (at least two).
@@ -64,27 +80,47 @@ impl Motion {
         &self.keys
     }
 
-    /// The world-from-object matrix at `time`.
+    /// The placement at `time`, interpolated between its keys (the first
+    /// key's where interpolation passes through a zero scale).
+    #[inline]
     #[must_use]
-    pub fn matrix_at(&self, time: f64) -> Mat4 {
+    pub fn at(&self, time: f64) -> Keyframe {
         let k = &self.keys;
         let i = k.partition_point(|key| key.time <= time);
         if i == 0 {
-            return k[0].matrix();
+            return k[0];
         }
         if i == k.len() {
-            return k[i - 1].matrix();
+            return k[i - 1];
         }
         let (a, b) = (&k[i - 1], &k[i]);
         let f = (time - a.time) / (b.time - a.time);
-        Mat4::from_scale_rotation_translation(a.scale.lerp(b.scale, f), a.rotation.slerp(b.rotation, f), a.translate.lerp(b.translate, f))
+        let scale = a.scale.lerp(b.scale, f);
+        if scale.x * scale.y * scale.z == 0.0 {
+            return k[0];
+        }
+        Keyframe { time, scale, rotation: a.rotation.slerp(b.rotation, f), translate: a.translate.lerp(b.translate, f) }
     }
 
-    /// The placement at `time` (the first key's where interpolation
-    /// passes through a singular scale).
+    /// A box holding the object at every instant, from its object-space
+    /// box: it stays within `r · s` of its translation (r the box's
+    /// farthest corner from the object's origin, s the largest scale of
+    /// any key; rotation moves no point farther), and the translation
+    /// stays within the box of its keys.
     #[must_use]
-    pub fn at(&self, time: f64) -> Transform {
-        Transform::from_matrix(self.matrix_at(time)).unwrap_or_else(|| Transform::from_matrix(self.keys[0].matrix()).expect("keys are invertible"))
+    pub fn bounds(&self, object: &Aabb) -> Aabb {
+        let (lo, hi) = (Vec3::from(object.min.map(f64::from)), Vec3::from(object.max.map(f64::from)));
+        let r = lo.abs().max(hi.abs()).length();
+        let s = self.keys.iter().map(|k| k.scale.abs().max_element()).fold(0.0, f64::max);
+        let reach = Vec3::splat(r * s * (1.0 + 1e-9));
+        let corners: Vec<Vec3> = self.keys.iter().flat_map(|k| [k.translate - reach, k.translate + reach]).collect();
+        Aabb::from_points(&corners)
+    }
+
+    /// The world-from-object matrix at `time`.
+    #[must_use]
+    pub fn matrix_at(&self, time: f64) -> Mat4 {
+        self.at(time).matrix()
     }
 }
 
@@ -112,11 +148,40 @@ mod tests {
     #[test]
     fn between_keys_translation_is_linear_and_rotation_constant_speed() {
         let m = Motion::new(vec![Keyframe::from_srt(0.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO), Keyframe::from_srt(1.0, Vec3::ONE, Vec3::new(0.0, 0.0, 90.0), Vec3::new(2.0, 0.0, 0.0))]).unwrap();
-        let p = m.at(0.25).point_to_world(Vec3::ZERO);
+        let p = m.matrix_at(0.25).transform_point3(Vec3::ZERO);
         assert!((p - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-12);
         let x = m.matrix_at(0.5).transform_vector3(Vec3::X);
         let angle = x.y.atan2(x.x).to_degrees();
         assert!((angle - 45.0).abs() < 1e-9, "{angle}");
         assert!(Motion::new(vec![Keyframe::from_srt(1.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO)]).is_none());
+        // The ray in object space and the normal in world space are the matrices'.
+        let at = m.at(0.3);
+        let xf = Transform::from_matrix(at.matrix()).unwrap();
+        let ray = Ray::new(Vec3::new(1.0, 2.0, 3.0), Vec3::new(-0.3, 0.2, -1.0));
+        let (a, b) = (at.ray_to_object(&ray), xf.ray_to_object(&ray));
+        assert!((a.origin - b.origin).length() < 1e-12 && (a.dir - b.dir).length() < 1e-12);
+        assert!((at.normal_to_world(Vec3::new(0.2, 0.9, 0.1)) - xf.normal_to_world(Vec3::new(0.2, 0.9, 0.1))).length() < 1e-12);
+    }
+
+    #[test]
+    fn the_bounds_hold_the_object_at_every_instant() {
+        let m = Motion::new(vec![
+            Keyframe::from_srt(0.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO),
+            Keyframe::from_srt(1.0, Vec3::splat(2.0), Vec3::new(30.0, 60.0, 90.0), Vec3::new(3.0, -1.0, 0.5)),
+            Keyframe::from_srt(2.0, Vec3::ONE, Vec3::new(0.0, 180.0, 0.0), Vec3::new(-2.0, 0.0, 0.0)),
+        ])
+        .unwrap();
+        let object = Aabb::from_points(&[Vec3::new(-0.5, 0.0, -0.2), Vec3::new(1.0, 0.3, 0.2)]);
+        let b = m.bounds(&object);
+        for i in 0..=200 {
+            let at = m.at(f64::from(i) / 100.0);
+            for c in 0..8 {
+                let p = Vec3::new(if c & 1 == 0 { -0.5 } else { 1.0 }, if c & 2 == 0 { 0.0 } else { 0.3 }, if c & 4 == 0 { -0.2 } else { 0.2 });
+                let w = at.matrix().transform_point3(p);
+                for k in 0..3 {
+                    assert!(w[k] >= f64::from(b.min[k]) && w[k] <= f64::from(b.max[k]), "t {i}: {w} outside {b:?}");
+                }
+            }
+        }
     }
 }

@@ -321,7 +321,7 @@ impl PacketScene {
                 && !m.fresnel
                 && m.reflectivity == Color::ZERO
                 && m.transmission == Color::ZERO;
-            if object.transform.is_some() || !lambertian {
+            if object.transform.is_some() || object.motion.is_some() || !lambertian {
                 return None;
             }
             let mut add = |origin: Vec3, edge_u: Vec3, edge_v: Vec3, limit: f64| {

@@ -193,7 +193,10 @@ impl Scene {
             .iter()
             .enumerate()
             .filter(|(_, o)| !matches!(o.shape, Shape::Mesh(_)))
-            .map(|(i, o)| (i as u32, if o.motion.is_some() { None } else { o.shape.bounds(o.transform.as_ref()) }))
+            .map(|(i, o)| (i as u32, match &o.motion {
+                Some(m) => o.shape.bounds(None).map(|b| m.bounds(&b)),
+                None => o.shape.bounds(o.transform.as_ref()),
+            }))
             .collect();
         let accel = Accel::new(&mut meshes, &shapes, crate::simd::Build::best());
         let mut emitters = Vec::new();
