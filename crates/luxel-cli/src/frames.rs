@@ -42,8 +42,8 @@ mod tests {
 
     #[test]
     fn patterns_and_ranges() {
-        assert_eq!(frame_path(Path::new("out/frame_%04d.png"), 7).unwrap(), PathBuf::from("out/frame_0007.png"));
-        assert_eq!(frame_path(Path::new("f%d.exr"), 12).unwrap(), PathBuf::from("f12.exr"));
+        assert_eq!(frame_path(Path::new("out/frame_%04d.png"), 7).ok(), Some(PathBuf::from("out/frame_0007.png")));
+        assert_eq!(frame_path(Path::new("f%d.exr"), 12).ok(), Some(PathBuf::from("f12.exr")));
         assert!(frame_path(Path::new("frame.png"), 1).is_err());
         assert_eq!(parse_frames("0..48").unwrap(), 0..48);
         assert!(parse_frames("5..5").is_err() && parse_frames("x").is_err());

@@ -1,10 +1,10 @@
-//! `luxel plot brdf` and `luxel plot light`.
+//! `luxel plot brdf`, `luxel plot light` and `luxel plot spectrum`.
 
 use crate::render::check_folder;
 use crate::{load_scene, Failure};
 use clap::{Args, Subcommand};
 use luxel::inspect::canvas::CanvasFormat;
-use luxel::inspect::{plot_brdf, plot_light};
+use luxel::inspect::{plot_brdf, plot_light, plot_spectrum};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -39,6 +39,21 @@ enum PlotCommand {
         #[arg(short, long, default_value = "light.svg")]
         output: PathBuf,
     },
+    /// The spectra a spectral render gives a material's colours (and a
+    /// dispersive glass's index) or a light, with their RGB swatches.
+    Spectrum {
+        /// The material's name in the scene.
+        #[arg(long, conflicts_with = "light", required_unless_present = "light")]
+        material: Option<String>,
+        /// The light's index in the scene's [[lights]] (from 0).
+        #[arg(long)]
+        light: Option<usize>,
+        /// Scene file (TOML or .json); the built-in scene when omitted.
+        scene: Option<PathBuf>,
+        /// Output: .svg or .png.
+        #[arg(short, long, default_value = "spectrum.svg")]
+        output: PathBuf,
+    },
 }
 
 fn check_plot_output(path: &std::path::Path) -> Result<(), Failure> {
@@ -48,24 +63,38 @@ fn check_plot_output(path: &std::path::Path) -> Result<(), Failure> {
     check_folder(path)
 }
 
+fn find_material<'s>(scene: &'s luxel::scene::Scene, name: &str) -> Result<&'s luxel::materials::Material, Failure> {
+    scene.materials.iter().find(|m| m.name == name).ok_or_else(|| {
+        let names: Vec<&str> = scene.materials.iter().map(|m| m.name.as_str()).collect();
+        Failure::Input(format!("error: {}: no material \"{name}\"; the materials are: {}", scene.source, names.join(", ")))
+    })
+}
+
+fn find_light(scene: &luxel::scene::Scene, i: usize) -> Result<&luxel::lights::Light, Failure> {
+    scene.lights.get(i).ok_or_else(|| Failure::Input(format!("error: {}: there is no light {i}; the scene has {} light(s), numbered from 0", scene.source, scene.lights.len())))
+}
+
 pub fn run(args: &PlotArgs) -> Result<(), Failure> {
     let (canvas, output) = match &args.what {
         PlotCommand::Brdf { material, scene, output } => {
             check_plot_output(output)?;
             let scene = load_scene(scene.as_deref())?;
-            let Some(m) = scene.materials.iter().find(|m| &m.name == material) else {
-                let names: Vec<&str> = scene.materials.iter().map(|m| m.name.as_str()).collect();
-                return Err(Failure::Input(format!("error: {}: no material \"{material}\"; the materials are: {}", scene.source, names.join(", "))));
+            (plot_brdf::plot(find_material(&scene, material)?), output)
+        }
+        PlotCommand::Spectrum { material, light, scene, output } => {
+            check_plot_output(output)?;
+            let scene = load_scene(scene.as_deref())?;
+            let canvas = match (material, light) {
+                (Some(m), _) => plot_spectrum::material(find_material(&scene, m)?),
+                (None, Some(i)) => plot_spectrum::light(find_light(&scene, *i)?),
+                (None, None) => unreachable!("clap requires one"),
             };
-            (plot_brdf::plot(m), output)
+            (canvas, output)
         }
         PlotCommand::Light { light, scene, output } => {
             check_plot_output(output)?;
             let scene = load_scene(scene.as_deref())?;
-            let n = scene.lights.len();
-            let Some(l) = scene.lights.get(*light) else {
-                return Err(Failure::Input(format!("error: {}: there is no light {light}; the scene has {n} light(s), numbered from 0", scene.source)));
-            };
+            let l = find_light(&scene, *light)?;
             let Some(canvas) = plot_light::plot(l) else {
                 return Err(Failure::Input(format!("error: light {light} \"{}\" is {}: it has no distance falloff or cone to plot; choose a point or spot light", l.name, l.kind_name())));
             };

@@ -37,6 +37,9 @@ pub struct RenderArgs {
     /// pattern with %04d for the frame's number.
     #[arg(long, value_parser = crate::frames::parse_frames, value_name = "A..B")]
     frames: Option<std::ops::Range<u32>>,
+    /// EXR output holds CIE 1931 XYZ (channels X, Y, Z) instead of linear sRGB.
+    #[arg(long)]
+    xyz: bool,
     /// Frames per second of --frames.
     #[arg(long, default_value_t = 24.0)]
     fps: f64,
@@ -74,6 +77,9 @@ enum ComponentsFormat {
 }
 
 pub fn run(args: &RenderArgs) -> Result<(), Failure> {
+    if args.xyz && ImageFormat::from_path(&args.output) != Some(ImageFormat::Exr) {
+        return Err(Failure::Input(format!("error: --xyz writes EXR channels X, Y, Z: give an .exr output (got {})", args.output.display())));
+    }
     if let Some(frames) = &args.frames {
         return animation(args, frames.clone());
     }
@@ -93,15 +99,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
         return Err(Failure::Input("error: --time renders the ray-traced integrators progressively; the raster integrator draws one frame (leave --time out)".into()));
     }
     crate::advice::warn(&scene, &args.overrides);
-    let output = OutputOptions {
-        exposure: scene.render.exposure,
-        tonemap: scene.render.tonemap,
-        exr_precision: match args.exr_precision {
-            ExrPrecisionArg::Half => ExrPrecision::Half,
-            ExrPrecisionArg::Float => ExrPrecision::Float,
-        },
-        linear_png: scene.render.raster.glsl_exact && scene.render.integrator == luxel::scene::IntegratorKind::Raster,
-    };
+    let output = output_options(args, &scene);
 
     let bar = progress_bar(u64::from(scene.render.height), "rendering");
     let progress = |done: u32, _total: u32| {
@@ -141,6 +139,18 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// How the picture is written: the scene's settings with the options'.
+fn output_options(args: &RenderArgs, scene: &Scene) -> OutputOptions {
+    OutputOptions {
+        exr_precision: match args.exr_precision {
+            ExrPrecisionArg::Half => ExrPrecision::Half,
+            ExrPrecisionArg::Float => ExrPrecision::Float,
+        },
+        exr_xyz: args.xyz,
+        ..scene.render.output_options()
+    }
+}
+
 /// `--frames`: every frame rendered and written in turn, with its progress.
 fn animation(args: &RenderArgs, frames: std::ops::Range<u32>) -> Result<(), Failure> {
     if args.time.is_some() || args.components.is_some() {
@@ -156,15 +166,7 @@ fn animation(args: &RenderArgs, frames: std::ops::Range<u32>) -> Result<(), Fail
     let mut scene = load_scene(args.scene.as_deref())?;
     args.overrides.apply(&mut scene)?;
     crate::advice::warn(&scene, &args.overrides);
-    let output = OutputOptions {
-        exposure: scene.render.exposure,
-        tonemap: scene.render.tonemap,
-        exr_precision: match args.exr_precision {
-            ExrPrecisionArg::Half => ExrPrecision::Half,
-            ExrPrecisionArg::Float => ExrPrecision::Float,
-        },
-        linear_png: scene.render.raster.glsl_exact && scene.render.integrator == luxel::scene::IntegratorKind::Raster,
-    };
+    let output = output_options(args, &scene);
     let base = scene.camera.shutter;
     let count = frames.end - frames.start;
     let pool = luxel::render::thread_pool(args.overrides.threads).map_err(|e| Failure::Run(e.to_string()))?;

@@ -43,13 +43,7 @@ impl Image {
 /// PNG, and linear values for the lecture shader's frames (as `luxel
 /// render` writes them).
 pub fn output_for(scene: &luxel::scene::Scene) -> OutputOptions {
-    let r = &scene.render;
-    OutputOptions {
-        exposure: r.exposure,
-        tonemap: r.tonemap,
-        exr_precision: luxel::film::ExrPrecision::Float,
-        linear_png: r.raster.glsl_exact && r.integrator == luxel::scene::IntegratorKind::Raster,
-    }
+    scene.render.output_options()
 }
 
 /// numpy's array interface (version 3) for read-only pixels of `shape`

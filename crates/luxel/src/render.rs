@@ -62,18 +62,37 @@ impl PixelSamples {
 /// sampler; in a spectral render, at the sample's four wavelengths.
 #[inline]
 fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> Color {
-    let mut ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height).at_time(scene.camera.shutter[0]);
-    let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-    if scene.render.spectral || scene.camera.blurs() {
-        let (u_time, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
-        ray.time = scene.camera.time(u_time);
-        if !scene.render.spectral {
-            return radiance(scene.render.integrator, scene, &ray, rays, &mut sampler);
-        }
-        let wl = SampledWavelengths::sample(u_lambda);
-        return wl.to_rgb(path::spectral_radiance(scene, &ray, rays, &mut sampler, &wl));
+    if scene.render.spectral {
+        let (wl, l) = spectral_sample(scene, x, y, s, at, rays);
+        return wl.to_rgb(l);
     }
+    let ray = camera_ray(scene, x, y, s, at);
+    let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
     radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
+}
+
+/// The camera ray of sample `s` of pixel (x, y) at film point `at`, at its
+/// instant in the shutter.
+#[inline]
+fn camera_ray(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64)) -> crate::math::Ray {
+    let ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height);
+    if !scene.camera.blurs() {
+        return ray.at_time(scene.camera.shutter[0]);
+    }
+    let (u_time, _) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+    ray.at_time(scene.camera.time(u_time))
+}
+
+/// Sample `s` of pixel (x, y) of a spectral render, taken at film point
+/// `at`: its four wavelengths and the spectral radiance there.
+#[must_use]
+pub fn spectral_sample(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> (SampledWavelengths, crate::spectrum::SampledSpectrum) {
+    let ray = camera_ray(scene, x, y, s, at);
+    let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
+    let (_, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+    let wl = SampledWavelengths::sample(u_lambda);
+    let l = path::spectral_radiance(scene, &ray, rays, &mut sampler, &wl);
+    (wl, l)
 }
 
 /// The packet form of `scene` when its integrator is `path` (in RGB), the packets

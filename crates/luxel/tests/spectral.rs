@@ -225,3 +225,29 @@ fn rgb_renders_of_dispersive_glass_use_the_d_line_index() {
     let glass = scene.materials.iter().find(|m| m.dispersion.is_some()).unwrap();
     assert!((glass.ior - 1.5168).abs() < 1e-4, "{}", glass.ior);
 }
+
+#[test]
+fn explain_reports_a_spectral_pixels_xyz_and_wavelengths_and_they_make_the_rendered_pixel() {
+    let mut scene = cornell(true);
+    scene.render.width = 16;
+    scene.render.height = 16;
+    scene.render.spp = 8;
+    let film = common::render_with(&scene, None);
+    for (x, y) in [(8, 8), (2, 12), (15, 0)] {
+        let e = luxel::inspect::explain::explain(&scene, x, y);
+        let sp = e.spectral.as_ref().expect("a spectral render's explanation has its samples");
+        assert_eq!(sp.samples.len(), 8);
+        for (lambda, _) in &sp.samples {
+            assert!(lambda.iter().all(|l| (360.0..=830.0).contains(l)));
+        }
+        let px = film.pixels()[(y * 16 + x) as usize];
+        for c in 0..3 {
+            assert!((f64::from(px[c]) - sp.rgb[c]).abs() <= 1e-5 * (1.0 + sp.rgb[c].abs()), "({x}, {y}): {px:?} vs {}", sp.rgb);
+        }
+        let json = e.to_json(&scene);
+        assert_eq!(json["spectral"]["samples"].as_array().unwrap().len(), 8);
+        assert!(e.notes(&scene).iter().any(|n| n.contains("hero wavelengths")));
+    }
+    // RGB renders have no spectral part.
+    assert!(luxel::inspect::explain::explain(&cornell(false), 1, 1).spectral.is_none());
+}

@@ -55,6 +55,8 @@ pub struct OutputOptions {
     /// PNG holds the linear values, `round(clamp(x)·255)`, as an OpenGL
     /// framebuffer without sRGB conversion does (the exact-GLSL mode).
     pub linear_png: bool,
+    /// EXR holds CIE 1931 XYZ (channels `X`, `Y`, `Z`) instead of linear sRGB.
+    pub exr_xyz: bool,
 }
 
 /// Writing an image failed.
@@ -125,7 +127,7 @@ pub fn write_image(film: &Film, path: &Path, options: &OutputOptions) -> Result<
 pub fn encode(film: &Film, format: ImageFormat, options: &OutputOptions) -> Result<Vec<u8>, String> {
     match format {
         ImageFormat::Png => encode_png(film.width(), film.height(), &to_srgb8(film, options)),
-        ImageFormat::Exr => encode_exr(film, options.exr_precision),
+        ImageFormat::Exr => encode_exr(film, options.exr_precision, options.exr_xyz),
         ImageFormat::Pfm => Ok(encode_pfm(film)),
     }
 }
@@ -169,22 +171,32 @@ fn temporary_name(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.luxel-{}.tmp", std::process::id()))
 }
 
-fn encode_exr(film: &Film, precision: ExrPrecision) -> Result<Vec<u8>, String> {
+fn encode_exr(film: &Film, precision: ExrPrecision, xyz: bool) -> Result<Vec<u8>, String> {
     use exr::prelude::{f16, Image, SpecificChannels, Vec2, WritableImage};
     let (w, h) = (film.width() as usize, film.height() as usize);
     let px = film.pixels();
     let mut out = std::io::Cursor::new(Vec::new());
+    // The pixel's three channels: linear sRGB, or the same colour as XYZ.
+    let value = |p: Vec2<usize>| {
+        let [r, g, b] = px[p.y() * w + p.x()];
+        if !xyz {
+            return (r, g, b);
+        }
+        let v = crate::spectrum::cie::srgb_to_xyz(crate::color::Color::new(f64::from(r), f64::from(g), f64::from(b)));
+        (v.x as f32, v.y as f32, v.z as f32)
+    };
+    let names = if xyz { ["X", "Y", "Z"] } else { ["R", "G", "B"] };
     let result = match precision {
-        ExrPrecision::Float => Image::from_channels(Vec2(w, h), SpecificChannels::rgb(|p: Vec2<usize>| {
-            let [r, g, b] = px[p.y() * w + p.x()];
-            (r, g, b)
-        }))
-        .write()
-        .to_buffered(&mut out),
-        ExrPrecision::Half => Image::from_channels(Vec2(w, h), SpecificChannels::rgb(|p: Vec2<usize>| {
-            let [r, g, b] = px[p.y() * w + p.x()];
-            (f16::from_f32(r), f16::from_f32(g), f16::from_f32(b))
-        }))
+        ExrPrecision::Float => Image::from_channels(Vec2(w, h), SpecificChannels::build().with_channel(names[0]).with_channel(names[1]).with_channel(names[2]).with_pixel_fn(value))
+            .write()
+            .to_buffered(&mut out),
+        ExrPrecision::Half => Image::from_channels(
+            Vec2(w, h),
+            SpecificChannels::build().with_channel(names[0]).with_channel(names[1]).with_channel(names[2]).with_pixel_fn(|p: Vec2<usize>| {
+                let (a, b, c) = value(p);
+                (f16::from_f32(a), f16::from_f32(b), f16::from_f32(c))
+            }),
+        )
         .write()
         .to_buffered(&mut out),
     };

@@ -24,6 +24,35 @@ pub struct Explanation {
     pub surface: Option<Surface>,
     /// The pixel's value: the sum of the terms (or the background).
     pub total: Color,
+    /// In a spectral render, the pixel's samples at their wavelengths.
+    pub spectral: Option<SpectralPixel>,
+}
+
+/// What a spectral render's pixel is made of: each sample's four
+/// wavelengths (the hero first) and the CIE XYZ it estimates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectralPixel {
+    /// `(λ in nm, XYZ)` of each sample, in order.
+    pub samples: Vec<([f64; 4], Vec3)>,
+    /// Their mean: the pixel's XYZ.
+    pub xyz: Vec3,
+    /// The pixel's linear sRGB (what the render stores, up to rounding to `f32`).
+    pub rgb: Color,
+}
+
+/// The samples of pixel (x, y) of a spectral render.
+fn spectral_pixel(scene: &Scene, x: u32, y: u32) -> SpectralPixel {
+    let at = crate::render::PixelSamples::new(scene, x, y);
+    let spp = scene.render.spp.max(1);
+    let mut rays = RayCount::default();
+    let samples: Vec<([f64; 4], Vec3)> = (0..spp)
+        .map(|s| {
+            let (wl, l) = crate::render::spectral_sample(scene, x, y, s, at.position(s), &mut rays);
+            (wl.lambda, if l.is_finite() { wl.to_xyz(l) } else { Vec3::ZERO })
+        })
+        .collect();
+    let xyz = samples.iter().map(|s| s.1).sum::<Vec3>() / f64::from(spp);
+    SpectralPixel { samples, xyz, rgb: crate::spectrum::cie::xyz_to_srgb(xyz) }
 }
 
 /// The surface a pixel sees, and the light it reflects.
@@ -53,9 +82,10 @@ pub struct Surface {
 pub fn explain(scene: &Scene, x: u32, y: u32) -> Explanation {
     assert!(x < scene.render.width && y < scene.render.height, "pixel outside the image");
     let ray = scene.camera.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, scene.render.width, scene.render.height);
+    let spectral = scene.render.spectral.then(|| spectral_pixel(scene, x, y));
     let (point, material) = match first_hit(scene, &ray, &mut RayCount::default()) {
         FirstHit::Surface(point, material) => (point, material),
-        FirstHit::Escaped(total) => return Explanation { pixel: (x, y), ray, surface: None, total },
+        FirstHit::Escaped(total) => return Explanation { pixel: (x, y), ray, surface: None, total, spectral },
     };
     let hit = point.hit;
     let mut lights = Vec::new();
@@ -69,7 +99,7 @@ pub fn explain(scene: &Scene, x: u32, y: u32) -> Explanation {
         ambient: ambient_term(scene, point.colors.ka),
         lights,
     };
-    Explanation { pixel: (x, y), ray, surface: Some(surface), total }
+    Explanation { pixel: (x, y), ray, surface: Some(surface), total, spectral }
 }
 
 fn v3(v: Vec3) -> String {
@@ -210,6 +240,16 @@ impl Explanation {
                 "these are the lecture's local Phong terms; the path integrator solves the rendering equation instead (normalised BRDFs, area lights, indirect light), so its pixel is not this sum — `luxel render --components` gives the path tracer's own parts".to_string(),
             ),
         }
+        if let Some(sp) = &self.spectral {
+            let heroes: Vec<String> = sp.samples.iter().take(8).map(|s| format!("{:.1}", s.0[0])).collect();
+            notes.push(format!(
+                "a spectral render: the pixel's {} sample(s) carry four wavelengths each (hero wavelengths {}{} nm); their mean is XYZ = ({:.6}, {:.6}, {:.6}), linear sRGB ({:.6}, {:.6}, {:.6}) — the rendered pixel",
+                sp.samples.len(),
+                heroes.join(", "),
+                if sp.samples.len() > 8 { ", …" } else { "" },
+                sp.xyz.x, sp.xyz.y, sp.xyz.z, sp.rgb.x, sp.rgb.y, sp.rgb.z
+            ));
+        }
         if scene.render.spp > 1 || integrator == IntegratorKind::Path {
             notes.push(format!(
                 "this follows the one ray through the pixel's centre; the render averages {} sample(s) spread over the pixel{}",
@@ -231,6 +271,13 @@ impl Explanation {
         });
         doc["integrator"] = json!(scene.render.integrator.name());
         doc["notes"] = json!(self.notes(scene));
+        if let Some(sp) = &self.spectral {
+            doc["spectral"] = json!({
+                "xyz": j3(sp.xyz),
+                "rgb": j3(sp.rgb),
+                "samples": sp.samples.iter().map(|(l, xyz)| json!({"wavelengths_nm": l, "xyz": j3(*xyz)})).collect::<Vec<_>>(),
+            });
+        }
         let Some(surf) = &self.surface else {
             doc["background"] = json!(true);
             return doc;

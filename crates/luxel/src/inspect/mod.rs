@@ -8,5 +8,6 @@ pub mod contact_sheet;
 pub mod explain;
 pub mod plot_brdf;
 pub mod plot_light;
+pub mod plot_spectrum;
 pub mod sweep;
 pub mod text;

@@ -126,6 +126,21 @@ pub struct RenderSettings {
     pub raster: raster_settings::RasterSettings,
 }
 
+impl RenderSettings {
+    /// How these settings' images are written: their exposure and tone map
+    /// for PNG, `f32` EXR, and linear PNG values for the lecture shader's
+    /// exact frames (as an OpenGL framebuffer holds them).
+    #[must_use]
+    pub fn output_options(&self) -> crate::film::OutputOptions {
+        crate::film::OutputOptions {
+            exposure: self.exposure,
+            tonemap: self.tonemap,
+            linear_png: self.raster.glsl_exact && self.integrator == IntegratorKind::Raster,
+            ..crate::film::OutputOptions::default()
+        }
+    }
+}
+
 impl Default for RenderSettings {
     fn default() -> Self {
         Self {

@@ -53,7 +53,7 @@ impl Dispersion {
         let l2 = (lambda * 1e-3) * (lambda * 1e-3);
         match *self {
             Dispersion::Cauchy { a, b } => a + b / l2,
-            Dispersion::Sellmeier { b, c } => (1.0 + (0..3).map(|i| b[i] * l2 / (l2 - c[i])).sum::<f64>()).max(1e-6).sqrt(),
+            Dispersion::Sellmeier { b, c } => (1.0 + (0..3).map(|i| b[i] * l2 / (l2 - c[i])).sum::<f64>()).sqrt(),
         }
     }
 

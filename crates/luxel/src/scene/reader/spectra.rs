@@ -40,6 +40,13 @@ impl Reader<'_> {
                     }
                 };
                 let Some(d) = d else { return (default, None) };
+                // A resonance (λ² = Cᵢ) inside the visible range makes the index jump through infinity.
+                if let Dispersion::Sellmeier { c, .. } = d {
+                    if let Some(ci) = c.iter().find(|&&ci| (0.36 * 0.36..=0.83 * 0.83).contains(&ci)) {
+                        self.err(&node.span, format!("{what} has a resonance at {:.0} nm (C = {ci} µm²), inside 360–830 nm: no index of refraction there", ci.sqrt() * 1000.0), Some("Sellmeier's C are squared wavelengths in µm² of resonances outside the visible range, e.g. 0.006 and 103.6 for BK7".into()));
+                        return (default, None);
+                    }
+                }
                 // The index must be a real number above 0 over all of 360–830 nm.
                 let bad = (360..=830).map(f64::from).find(|&l| !(d.ior(l) > 0.0 && d.ior(l).is_finite()));
                 if let Some(l) = bad {
