@@ -106,7 +106,7 @@ pub fn run(args: &ViewArgs) -> Result<(), Failure> {
     r.integrator = IntegratorKind::Raster;
     r.raster.shadow_maps |= args.shadows;
     let (w, h) = (r.width as usize, r.height as usize);
-    let base = scene.camera;
+    let base = scene.camera.clone();
     let offset = base.position - base.look_at;
     let mut orbit = Orbit { target: base.look_at, distance: offset.length(), yaw: offset.x.atan2(offset.z), pitch: (offset.y / offset.length()).asin() };
     let intensities: Vec<f64> = scene.lights.iter().map(|l| l.intensity).collect();

@@ -66,8 +66,17 @@ pub enum Projection {
     },
 }
 
+/// A moving camera's keyframed eye and target (either may stay put).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraMoves {
+    /// Where the eye is over time.
+    pub position: Option<crate::geometry::Track>,
+    /// What it looks at over time.
+    pub look_at: Option<crate::geometry::Track>,
+}
+
 /// A camera with its orthonormal frame and the film it exposes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
     /// Eye position, metres.
     pub position: Vec3,
@@ -85,6 +94,9 @@ pub struct Camera {
     /// each camera ray travels at an instant drawn uniformly between them.
     /// Equal: no motion blur, every ray at that instant.
     pub shutter: [f64; 2],
+    /// Keyframed `position` and `look_at` (perspective and orthographic
+    /// cameras); `None` for a camera that stays put.
+    pub moves: Option<Box<CameraMoves>>,
     /// Clip space to world (matrix cameras).
     unproject: Mat4,
     /// Camera right (+x), world space.
@@ -110,7 +122,7 @@ impl Camera {
             Projection::Perspective { fov } => (fov, (0.5 * fov).tan()),
             _ => (f64::NAN, f64::NAN),
         };
-        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, shutter: [0.0; 2], unproject: Mat4::IDENTITY, right, true_up, forward, tan_half_fov })
+        Some(Self { position, look_at, up, projection, near: 0.01, far: 1e4, shutter: [0.0; 2], moves: None, unproject: Mat4::IDENTITY, right, true_up, forward, tan_half_fov })
     }
 
     /// A camera given by OpenGL `view` and `projection` matrices; `None`
@@ -139,6 +151,7 @@ impl Camera {
             near: depth(-1.0),
             far: depth(1.0),
             shutter: [0.0; 2],
+            moves: None,
             unproject: vp.inverse(),
             right,
             true_up,
@@ -152,6 +165,18 @@ impl Camera {
     #[must_use]
     pub fn time(&self, u: f64) -> f64 {
         self.shutter[0] + u * (self.shutter[1] - self.shutter[0])
+    }
+
+    /// The camera where its keyframes put it at `time` (`None` when it does
+    /// not move, or where the keys would leave it no viewing direction).
+    #[must_use]
+    pub fn moved_to(&self, time: f64) -> Option<Camera> {
+        let m = self.moves.as_ref()?;
+        let position = m.position.as_ref().map_or(self.position, |t| t.at(time));
+        let look_at = m.look_at.as_ref().map_or(self.look_at, |t| t.at(time));
+        let mut c = Camera::new(position, look_at, self.up, self.projection)?.with_clip(self.near, self.far);
+        c.shutter = self.shutter;
+        Some(c)
     }
 
     /// Whether the shutter is open for a while (so the image can blur).

@@ -75,12 +75,14 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
 /// instant in the shutter.
 #[inline]
 fn camera_ray(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64)) -> crate::math::Ray {
-    let ray = scene.camera.ray(at.0, at.1, scene.render.width, scene.render.height);
-    if !scene.camera.blurs() {
-        return ray.at_time(scene.camera.shutter[0]);
+    let c = &scene.camera;
+    let time = if c.blurs() { c.time(time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s).0) } else { c.shutter[0] };
+    let (w, h) = (scene.render.width, scene.render.height);
+    match c.moved_to(time) {
+        Some(moved) => moved.ray(at.0, at.1, w, h),
+        None => c.ray(at.0, at.1, w, h),
     }
-    let (u_time, _) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
-    ray.at_time(scene.camera.time(u_time))
+    .at_time(time)
 }
 
 /// Sample `s` of pixel (x, y) of a spectral render, taken at film point
@@ -101,7 +103,7 @@ pub fn spectral_sample(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), ra
 /// `build` is its AVX2 one, else `None`.
 #[must_use]
 pub fn packets_for(scene: &Scene, build: crate::simd::Build) -> Option<PacketScene> {
-    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.render.spectral && !scene.camera.blurs() && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
+    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.render.spectral && !scene.camera.blurs() && scene.camera.moves.is_none() && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
 }
 
 /// Calls `sink` with the radiance of each of samples `samples` of pixel

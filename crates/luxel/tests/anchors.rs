@@ -24,6 +24,7 @@ fn spot(cone: ConeCurve, inner: f64, outer: f64) -> Light {
         intensity: 1.0,
         shadows: true,
         spectrum: None,
+        moves: None,
         kind: LightKind::Spot(SpotLight::new(Vec3::ZERO, Vec3::NEG_Y, inner.to_radians(), outer.to_radians(), cone, DistanceFalloff { curve: FalloffCurve::None, range: None })),
     }
 }
@@ -94,6 +95,7 @@ fn range_window_matches_the_fixture() {
         intensity: 1.0,
         shadows: false,
         spectrum: None,
+        moves: None,
         kind: LightKind::Point(PointLight { position: Vec3::ZERO, falloff: DistanceFalloff { curve: FalloffCurve::InverseSquare, range: Some(10.0) } }),
     };
     for (d, want) in ds.iter().zip(wants) {

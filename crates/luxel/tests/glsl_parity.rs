@@ -100,7 +100,7 @@ fn integrator_equals_the_lecture_shader_for_the_same_vectors() {
         let hit = Hit { t: 1.0, point: p, normal: n, shading_normal: n, uv: [0.0; 2], front_face: true, object: 0 };
         let material = &scene.materials[0];
         let colors = material.colors_at(&scene.textures, hit.uv, hit.point);
-        let point = ShadingPoint { hit, n, v, colors };
+        let point = ShadingPoint { hit, n, v, colors, time: 0.0 };
         let got = shade(&scene, &point, material, Shadows::Opaque, &mut RayCount::default(), |_| {});
         let glsl = lecture_frag(n.as_vec3().to_array(), l.as_vec3().to_array(), v.as_vec3().to_array());
         let glsl = Vec3::new(f64::from(glsl[0]), f64::from(glsl[1]), f64::from(glsl[2]));

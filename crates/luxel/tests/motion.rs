@@ -173,3 +173,47 @@ fn keyframes_that_cannot_be_interpolated_are_refused_where_they_are() {
     let mesh = "[[objects]]\ntype = \"mesh\"\nfile = \"x.obj\"\ntransform = [{ time = 0 }, { time = 1 }]\n";
     assert!(luxel::scene::parse(mesh, "t.toml", luxel::scene::SourceFormat::Toml).unwrap_err().to_string().contains("cannot move"));
 }
+
+/// The checkered sphere with the camera's `position` and the point light's
+/// `position` given as `camera_position` and `light_position` (a value or
+/// keyframes), the shutter as `shutter`.
+fn moving_view(camera_position: &str, light_position: &str, shutter: &str) -> luxel::scene::Scene {
+    let text = sphere_text(&format!("shutter = {shutter}"), "", false)
+        .replace("position = [0, 0, 4]", &format!("position = {camera_position}"))
+        .replace("position = [0, 0, 6]", &format!("position = {light_position}"));
+    common::scene(&text)
+}
+
+#[test]
+fn camera_and_light_keyframes_at_a_key_time_are_the_still_scene_there() {
+    let camera = "[{ time = 0, value = [0, 0, 4] }, { time = 1, value = [1.5, 0.5, 3.5] }, { time = 2, value = [0, 2, 3] }]";
+    let light = "[{ time = 0, value = [0, 0, 6] }, { time = 1, value = [3, 2, 4] }, { time = 2, value = [-3, 3, 4] }]";
+    for (t, cam, lamp) in [(0.0, "[0, 0, 4]", "[0, 0, 6]"), (1.0, "[1.5, 0.5, 3.5]", "[3, 2, 4]"), (1.5, "[0.75, 1.25, 3.25]", "[0, 2.5, 4]")] {
+        let moving = common::render_with(&moving_view(camera, light, &format!("[{t}, {t}]")), None);
+        let still = common::render_with(&moving_view(cam, lamp, "[0, 0]"), None);
+        let diff = moving.pixels().iter().zip(still.pixels()).map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0f32, f32::max)).fold(0.0, f32::max);
+        assert!(diff < 1e-5, "t = {t}: {diff}");
+    }
+}
+
+#[test]
+fn a_moving_light_blurs_into_the_mean_of_its_instants() {
+    // Light is linear in time: the blurred image's mean is the mean over
+    // instants of the still images' means.
+    let light = "[{ time = 0, value = [-4, 1, 5] }, { time = 1, value = [4, 1, 5] }]";
+    let mut blurred = moving_view("[0, 0, 4]", light, "[0, 1]");
+    blurred.render.spp = 256;
+    let mean = |f: &luxel::film::Film| f.pixels().iter().map(|p| f64::from(p[0] + p[1] + p[2])).sum::<f64>() / f.pixels().len() as f64;
+    let got = mean(&common::render_with(&blurred, None));
+    let n = 16;
+    let want = (0..n)
+        .map(|i| {
+            let t = (f64::from(i) + 0.5) / f64::from(n);
+            let mut s = moving_view("[0, 0, 4]", light, &format!("[{t}, {t}]"));
+            s.render.spp = 16;
+            mean(&common::render_with(&s, None))
+        })
+        .sum::<f64>()
+        / f64::from(n);
+    assert!((got - want).abs() < 0.01 * want, "blurred {got}, mean of instants {want}");
+}

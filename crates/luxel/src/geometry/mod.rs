@@ -24,7 +24,7 @@ pub use aabb::Aabb;
 pub use bvh::Bvh;
 pub use cuboid::Cuboid;
 pub use mesh::{MeshRange, Meshes, TriangleMesh};
-pub use motion::{Keyframe, Motion};
+pub use motion::{Keyframe, Motion, Track};
 pub use object::Object;
 pub use plane::Plane;
 pub use quad::Quad;

@@ -17,6 +17,45 @@ use super::{Aabb, Transform};
 use crate::math::{Mat4, Ray, Vec3};
 use glam::{DQuat, EulerRot};
 
+/// A point or direction given at keyframes, linear between them and held
+/// before the first and after the last: a camera's `position` and
+/// `look_at`, a light's `position` or `direction`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track {
+    keys: Vec<(f64, Vec3)>,
+}
+
+impl Track {
+    /// The track through `keys` (time, value); `None` unless there are two
+    /// or more in strictly increasing time.
+    #[must_use]
+    pub fn new(keys: Vec<(f64, Vec3)>) -> Option<Self> {
+        (keys.len() >= 2 && keys.windows(2).all(|w| w[1].0 > w[0].0)).then_some(Self { keys })
+    }
+
+    /// The keys.
+    #[must_use]
+    pub fn keys(&self) -> &[(f64, Vec3)] {
+        &self.keys
+    }
+
+    /// The value at `time`.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, time: f64) -> Vec3 {
+        let k = &self.keys;
+        let i = k.partition_point(|key| key.0 <= time);
+        if i == 0 {
+            return k[0].1;
+        }
+        if i == k.len() {
+            return k[i - 1].1;
+        }
+        let ((t0, a), (t1, b)) = (k[i - 1], k[i]);
+        a.lerp(b, (time - t0) / (t1 - t0))
+    }
+}
+
 /// The placement at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Keyframe {

@@ -252,7 +252,7 @@ fn direct<B: Basis>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::
         if matches!(light.kind, LightKind::Ambient(_)) {
             continue;
         }
-        let Some(inc) = light.incident(p) else { continue };
+        let Some(inc) = light.incident_at(p, v.time) else { continue };
         let cos = n.dot(inc.l);
         if cos <= 0.0 || inc.intensity == Color::ZERO {
             continue;

@@ -57,6 +57,8 @@ pub struct ShadingPoint {
     pub v: Vec3,
     /// `ka`, `kd`, `ks` at the point (textures applied).
     pub colors: SurfaceColors,
+    /// The instant of the ray that found it (where moving lights and occluders are).
+    pub time: f64,
 }
 
 impl ShadingPoint {
@@ -67,7 +69,7 @@ impl ShadingPoint {
     pub fn new(hit: Hit, ray: &Ray, material: &Material, scene: &Scene) -> Self {
         let v = -ray.dir.normalize();
         let n = if material.two_sided && !hit.front_face { -hit.shading_normal } else { hit.shading_normal };
-        Self { hit, n, v, colors: material.local_colors_at(&scene.textures, hit.uv, hit.point) }
+        Self { hit, n, v, colors: material.local_colors_at(&scene.textures, hit.uv, hit.point), time: ray.time }
     }
 }
 
@@ -99,10 +101,10 @@ impl Visibility for Shadows {
         match self {
             Shadows::Opaque => {
                 rays.shadow += 1;
-                let o = scene.occluder(point.hit.point, point.hit.normal, incident.l, incident.distance);
+                let o = scene.occluder_at(point.hit.point, point.hit.normal, incident.l, incident.distance, point.time);
                 (o, if o.is_some() { Color::ZERO } else { Color::ONE })
             }
-            Shadows::Transmissive => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, rays),
+            Shadows::Transmissive => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, point.time, rays),
             Shadows::Off => (None, Color::ONE),
         }
     }
@@ -166,7 +168,7 @@ pub fn shade(
     let c = &point.colors;
     let mut color = material.emission + ambient_term(scene, c.ka);
     for (index, light) in scene.lights.iter().enumerate() {
-        let Some(incident) = light.incident(point.hit.point) else { continue };
+        let Some(incident) = light.incident_at(point.hit.point, point.time) else { continue };
         let reflection = material.reflection(point.n, incident.l, point.v);
         let lit = reflection.n_dot_l > 0.0 && incident.intensity != Color::ZERO;
         let (occluder, visibility) = if lit && light.shadows {

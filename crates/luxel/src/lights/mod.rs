@@ -54,8 +54,20 @@ pub struct Light {
     pub shadows: bool,
     /// The spectrum it emits instead of `color` (which is then its RGB colour).
     pub spectrum: Option<Spectrum>,
+    /// Keyframed `position` and `direction`; `None` for a light that stays put.
+    pub moves: Option<Box<LightMoves>>,
     /// What kind of light, with its own parameters.
     pub kind: LightKind,
+}
+
+/// A moving light's keyframed position (point and spot lights) and
+/// direction (directional and spot lights).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightMoves {
+    /// Where it is over time.
+    pub position: Option<crate::geometry::Track>,
+    /// Which way it shines over time (normalised when used).
+    pub direction: Option<crate::geometry::Track>,
 }
 
 /// The closed set of light kinds.
@@ -112,7 +124,34 @@ impl Light {
     #[inline]
     #[must_use]
     pub fn incident(&self, p: Vec3) -> Option<Incident> {
-        let (l, distance, falloff, cone) = match &self.kind {
+        self.incident_of(&self.kind, p)
+    }
+
+    /// [`Light::incident`] at instant `time`, where its keyframes put it.
+    #[inline]
+    #[must_use]
+    pub fn incident_at(&self, p: Vec3, time: f64) -> Option<Incident> {
+        match &self.moves {
+            None => self.incident(p),
+            Some(m) => self.incident_of(&self.kind_at(m, time), p),
+        }
+    }
+
+    /// The light's kind with its position and direction at `time`.
+    fn kind_at(&self, m: &LightMoves, time: f64) -> LightKind {
+        let position = |p: Vec3| m.position.as_ref().map_or(p, |t| t.at(time));
+        let direction = |d: Vec3| m.direction.as_ref().and_then(|t| t.at(time).try_normalize()).unwrap_or(d);
+        match &self.kind {
+            LightKind::Point(pt) => LightKind::Point(PointLight { position: position(pt.position), ..*pt }),
+            LightKind::Directional(d) => LightKind::Directional(DirectionalLight { direction: direction(d.direction) }),
+            LightKind::Spot(s) => LightKind::Spot(s.moved(position(s.position), direction(s.direction))),
+            other => other.clone(),
+        }
+    }
+
+    #[inline]
+    fn incident_of(&self, kind: &LightKind, p: Vec3) -> Option<Incident> {
+        let (l, distance, falloff, cone) = match kind {
             LightKind::Ambient(_) | LightKind::Environment(_) => return None,
             LightKind::Directional(d) => (-d.direction, f64::INFINITY, 1.0, 1.0),
             LightKind::Point(pt) => {

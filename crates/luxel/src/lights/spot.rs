@@ -66,6 +66,12 @@ pub struct SpotLight {
 }
 
 impl SpotLight {
+    /// The same light moved to `position`, its axis turned to the unit `direction`.
+    #[must_use]
+    pub fn moved(&self, position: Vec3, direction: Vec3) -> Self {
+        Self { position, direction, ..*self }
+    }
+
     /// A spot light; angles are half-angles in radians, `direction` unit length.
     #[must_use]
     pub fn new(

@@ -319,14 +319,14 @@ impl Scene {
     /// `transmission` pass that fraction, others stop it. Returns the first
     /// object met, if any, and the transmitted fraction.
     #[must_use]
-    pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, rays: &mut crate::job::RayCount) -> (Option<usize>, Color) {
+    pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64, rays: &mut crate::job::RayCount) -> (Option<usize>, Color) {
         let mut first = None;
         let mut through = Color::ONE;
         let mut origin = leave_surface(from, normal, l);
         for _ in 0..32 {
             rays.shadow += 1;
             let t_max = short_of(from, origin, l, distance);
-            let Some(hit) = self.intersect(&Ray::new(origin, l), 0.0, t_max) else { return (first, through) };
+            let Some(hit) = self.intersect(&Ray::new(origin, l).at_time(time), 0.0, t_max) else { return (first, through) };
             first.get_or_insert(hit.object);
             through *= self.materials[self.objects[hit.object].material].transmission;
             if through == Color::ZERO {

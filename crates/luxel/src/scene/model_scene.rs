@@ -101,7 +101,7 @@ pub fn framing_camera(bounds: &Aabb, radius: f64) -> Camera {
 fn default_rig(camera: &Camera) -> Vec<Light> {
     let f = camera.forward();
     let right = f.cross(Vec3::Y).try_normalize().unwrap_or(Vec3::X);
-    let light = |name: &str, intensity: f64, kind: LightKind| Light { name: name.into(), color: Color::ONE, intensity, shadows: true, spectrum: None, kind };
+    let light = |name: &str, intensity: f64, kind: LightKind| Light { name: name.into(), color: Color::ONE, intensity, shadows: true, spectrum: None, moves: None, kind };
     vec![
         light("ambient", 0.15, LightKind::Ambient(AmbientLight)),
         light("key", 0.85, LightKind::Directional(DirectionalLight { direction: (f - right * 0.6 - Vec3::Y * 0.9).normalize() })),

@@ -429,7 +429,7 @@ impl Walk<'_> {
             }
             Checked::Invalid => return Err(bad("its type must be \"directional\", \"point\" or \"spot\"".into())),
         };
-        Ok(Light { name, color, intensity: f64::from(l.intensity) / LUMENS_PER_WATT, shadows: true, spectrum: None, kind })
+        Ok(Light { name, color, intensity: f64::from(l.intensity) / LUMENS_PER_WATT, shadows: true, spectrum: None, moves: None, kind })
     }
 }
 

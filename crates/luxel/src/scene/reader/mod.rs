@@ -5,6 +5,7 @@
 //! docs/scene-format.md is the user's reference for every key read here.
 
 mod getters;
+mod keyframes;
 mod lights;
 mod materials;
 mod objects;

@@ -189,35 +189,6 @@ impl Reader<'_> {
         t
     }
 
-    /// A keyframed `transform`: `[{ time, translate, rotate, scale }, …]`.
-    pub(super) fn motion(&mut self, node: &Node, owner: &str) -> Option<Motion> {
-        let Value::Array(items) = &node.value else { return None };
-        let what = format!("the keyframes of {owner}");
-        let mut keys = Vec::with_capacity(items.len());
-        for (i, item) in items.iter().enumerate() {
-            let f = self.table(item, &format!("keyframe {i} of {owner}"), &["time", "translate", "rotate", "scale"], &[("matrix", "a single transform")])?;
-            let Some(time) = self.number(&f, "time") else {
-                if f.get("time").is_none() {
-                    self.missing(&f, "time", "0.5");
-                }
-                return None;
-            };
-            let scale = match f.get("scale").map(|n| &n.value) {
-                Some(Value::Int(_) | Value::Float(_)) => self.number(&f, "scale").map(Vec3::splat),
-                Some(_) => self.vec3(&f, "scale"),
-                None => Some(Vec3::ONE),
-            }?;
-            let rotate = self.vec3(&f, "rotate").unwrap_or(Vec3::ZERO);
-            let translate = self.vec3(&f, "translate").unwrap_or(Vec3::ZERO);
-            keys.push(crate::geometry::Keyframe::from_srt(time, scale, rotate, translate));
-        }
-        let motion = Motion::new(keys);
-        if motion.is_none() {
-            self.err(&node.span, format!("{what} must be two or more keys in increasing `time`, none with a zero scale"), Some("for example transform = [{ time = 0, translate = [0, 0, 0] }, { time = 1, translate = [1, 0, 0] }]".into()));
-        }
-        motion
-    }
-
     pub(super) fn matrix_rows(&mut self, m: &Node, f: &Fields<'_>, key: &str) -> Option<[[f64; 4]; 4]> {
         let want = "4 rows of 4 numbers";
         let Value::Array(rows) = &m.value else {

@@ -127,8 +127,14 @@ impl Reader<'_> {
             }
             return camera;
         }
-        let position = self.vec3(&f, "position").unwrap_or(Vec3::new(0.0, 0.0, 5.0));
-        let look_at = self.vec3(&f, "look_at").unwrap_or(Vec3::ZERO);
+        let (position, position_track, position_ok) = self.vec3_or_track(&f, "position");
+        let (look_at, look_at_track, look_ok) = self.vec3_or_track(&f, "look_at");
+        if !(position_ok && look_ok) {
+            return None;
+        }
+        let position = position.unwrap_or(Vec3::new(0.0, 0.0, 5.0));
+        let look_at = look_at.unwrap_or(Vec3::ZERO);
+        let moves = (position_track.is_some() || look_at_track.is_some()).then(|| Box::new(crate::camera::CameraMoves { position: position_track, look_at: look_at_track }));
         let up = self.direction(&f, "up").unwrap_or(Vec3::Y);
         let projection = if kind == "orthographic" {
             Projection::Orthographic { height: self.number_where(&f, "height", |h| h > 0.0, "> 0 (metres seen vertically)").unwrap_or(2.0) }
@@ -142,6 +148,7 @@ impl Reader<'_> {
         let camera = Camera::new(position, look_at, up, projection).map(|c| {
             let mut c = c.with_clip(near, far);
             c.shutter = shutter;
+            c.moves = moves;
             c
         });
         if camera.is_none() {
