@@ -27,7 +27,15 @@ fn lerp(table: &[f32], step: f64, lambda: f64) -> f64 {
 #[inline]
 #[must_use]
 pub fn xyz_bar(lambda: f64) -> Vec3 {
-    Vec3::new(lerp(&X_BAR, 1.0, lambda), lerp(&Y_BAR, 1.0, lambda), lerp(&Z_BAR, 1.0, lambda))
+    // The tables are at every nanometre: one place in all three.
+    let x = lambda - LAMBDA_MIN;
+    if !(x >= 0.0) || x > (X_BAR.len() - 1) as f64 {
+        return Vec3::ZERO;
+    }
+    let i = (x as usize).min(X_BAR.len() - 2);
+    let f = x - i as f64;
+    let at = |t: &[f32; 471]| f64::from(t[i]) * (1.0 - f) + f64::from(t[i + 1]) * f;
+    Vec3::new(at(&X_BAR), at(&Y_BAR), at(&Z_BAR))
 }
 
 /// The D65 illuminant at `lambda` nm, scaled so that its luminance is 1

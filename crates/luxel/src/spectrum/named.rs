@@ -10,7 +10,7 @@ use crate::color::Color;
 
 /// Which distribution a [`Spectrum`] is.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Shape {
+pub enum Distribution {
     /// Planck's law at this many kelvin.
     Blackbody(f64),
     /// CIE D65 (daylight, 6504 K).
@@ -26,41 +26,41 @@ pub enum Shape {
 /// A spectral distribution normalised to luminance 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spectrum {
-    shape: Shape,
-    /// What the shape is multiplied by for luminance 1.
+    distribution: Distribution,
+    /// What the distribution is multiplied by for luminance 1.
     scale: f64,
     /// Its colour in linear sRGB (luminance 1).
     rgb: Color,
 }
 
-impl Shape {
+impl Distribution {
     /// The scene file's name of a named spectrum.
     #[must_use]
     pub fn named(name: &str) -> Option<Self> {
         Some(match name {
-            "D65" => Shape::D65,
-            "A" => Shape::A,
-            "F2" => Shape::F2,
+            "D65" => Distribution::D65,
+            "A" => Distribution::A,
+            "F2" => Distribution::F2,
             _ => return None,
         })
     }
 
-    /// The names [`Shape::named`] knows.
+    /// The names [`Distribution::named`] knows.
     pub const NAMES: [&'static str; 3] = ["D65", "A", "F2"];
 
     /// The unnormalised value at `lambda` nm.
     #[inline]
     fn eval(&self, lambda: f64) -> f64 {
         match self {
-            Shape::Blackbody(t) => super::blackbody::planck(lambda, *t),
-            Shape::D65 => d65(lambda),
-            Shape::A => {
+            Distribution::Blackbody(t) => super::blackbody::planck(lambda, *t),
+            Distribution::D65 => d65(lambda),
+            Distribution::A => {
                 // CIE 015: S_A(λ) = 100 (560/λ)⁵ (e^(c₂/(2848·560)) − 1) / (e^(c₂/(2848 λ)) − 1), c₂ = 1.435 × 10⁷ nm·K.
                 let c: f64 = 1.435e7 / 2848.0;
                 100.0 * (560.0 / lambda).powi(5) * (c / 560.0).exp_m1() / (c / lambda).exp_m1()
             }
-            Shape::F2 => f2(lambda),
-            Shape::Tabulated(t) => tabulated(t, lambda),
+            Distribution::F2 => f2(lambda),
+            Distribution::Tabulated(t) => tabulated(t, lambda),
         }
     }
 }
@@ -79,29 +79,29 @@ fn tabulated(t: &[(f64, f64)], lambda: f64) -> f64 {
 }
 
 impl Spectrum {
-    /// `shape` normalised to luminance 1, or `None` where it gives no
+    /// `distribution` normalised to luminance 1, or `None` where it gives no
     /// visible light (a black body at 0 K, a table outside 360–830 nm).
     #[must_use]
-    pub fn new(shape: Shape) -> Option<Self> {
-        let xyz = spectrum_to_xyz(|l| shape.eval(l));
+    pub fn new(distribution: Distribution) -> Option<Self> {
+        let xyz = spectrum_to_xyz(|l| distribution.eval(l));
         if !(xyz.y > 0.0) || !xyz.is_finite() {
             return None;
         }
         let scale = 1.0 / xyz.y;
-        Some(Self { rgb: xyz_to_srgb(xyz * scale), shape, scale })
+        Some(Self { rgb: xyz_to_srgb(xyz * scale), distribution, scale })
     }
 
     /// The distribution it normalises.
     #[must_use]
-    pub fn shape(&self) -> &Shape {
-        &self.shape
+    pub fn distribution(&self) -> &Distribution {
+        &self.distribution
     }
 
     /// The value at `lambda` nm.
     #[inline]
     #[must_use]
     pub fn eval(&self, lambda: f64) -> f64 {
-        self.shape.eval(lambda) * self.scale
+        self.distribution.eval(lambda) * self.scale
     }
 
     /// The values at four wavelengths.
@@ -131,9 +131,9 @@ mod tests {
 
     #[test]
     fn d65_is_white_and_a_is_warm() {
-        let d = Spectrum::new(Shape::D65).unwrap();
+        let d = Spectrum::new(Distribution::D65).unwrap();
         assert!((d.rgb() - Color::ONE).abs().max_element() < 3e-3, "{}", d.rgb());
-        let a = Spectrum::new(Shape::A).unwrap();
+        let a = Spectrum::new(Distribution::A).unwrap();
         // Illuminant A's chromaticity is (0.44757, 0.40745).
         let xyz = a.xyz();
         let s = xyz.x + xyz.y + xyz.z;
@@ -143,7 +143,7 @@ mod tests {
 
     #[test]
     fn a_black_body_at_6504_k_is_near_d65() {
-        let b = Spectrum::new(Shape::Blackbody(6504.0)).unwrap();
+        let b = Spectrum::new(Distribution::Blackbody(6504.0)).unwrap();
         let xyz = b.xyz();
         let s = xyz.x + xyz.y + xyz.z;
         // Planckian 6504 K: (0.3135, 0.3237), off D65 below the locus.
@@ -159,7 +159,7 @@ mod tests {
         assert_eq!(tabulated(&t, 500.0), 3.0);
         assert_eq!(tabulated(&t, 399.0), 0.0);
         assert_eq!(tabulated(&t, 501.0), 0.0);
-        assert!(Spectrum::new(Shape::Tabulated(vec![(900.0, 1.0), (1000.0, 1.0)])).is_none());
-        assert!(Spectrum::new(Shape::Blackbody(0.0)).is_none());
+        assert!(Spectrum::new(Distribution::Tabulated(vec![(900.0, 1.0), (1000.0, 1.0)])).is_none());
+        assert!(Spectrum::new(Distribution::Blackbody(0.0)).is_none());
     }
 }

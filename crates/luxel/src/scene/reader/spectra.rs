@@ -2,7 +2,7 @@
 //! `temperature` or `spectrum`.
 
 use super::*;
-use crate::spectrum::named::Shape;
+use crate::spectrum::named::Distribution;
 use crate::spectrum::{Dispersion, Spectrum};
 
 impl Reader<'_> {
@@ -77,13 +77,13 @@ impl Reader<'_> {
             return None;
         }
         let shape = if t.is_some() {
-            Shape::Blackbody(self.number_where(f, "temperature", |k| (100.0..=1e6).contains(&k), "a temperature in kelvin from 100 to 1000000 (a candle ≈ 1850, daylight ≈ 6500)")?)
+            Distribution::Blackbody(self.number_where(f, "temperature", |k| (100.0..=1e6).contains(&k), "a temperature in kelvin from 100 to 1000000 (a candle ≈ 1850, daylight ≈ 6500)")?)
         } else {
             match &node.value {
-                Value::Str(name) => match Shape::named(name) {
+                Value::Str(name) => match Distribution::named(name) {
                     Some(s) => s,
                     None => {
-                        let list = Shape::NAMES.map(|n| format!("\"{n}\"")).join(", ");
+                        let list = Distribution::NAMES.map(|n| format!("\"{n}\"")).join(", ");
                         self.err(&node.span, format!("`spectrum` of {} names no spectrum \"{name}\"", f.what), Some(format!("use one of {list}, or a table [[λ nm, value], …]")));
                         return None;
                     }
@@ -98,7 +98,7 @@ impl Reader<'_> {
                         self.err(&node.span, format!("`spectrum` of {} must list two or more [λ, value] pairs, λ > 0 increasing, values ≥ 0", f.what), Some("for example spectrum = [[400, 0.5], [700, 1.0]]".into()));
                         return None;
                     }
-                    Shape::Tabulated(table)
+                    Distribution::Tabulated(table)
                 }
                 _ => {
                     self.type_error(node, "spectrum", f, "a spectrum's name or a table [[λ nm, value], …]", "\"D65\"");
