@@ -82,6 +82,7 @@ pub fn describe(scene: &Scene) -> String {
             Shape::Triangle(x) => format!("a {}, b {}, c {}", v(x.a), v(x.b), v(x.c)),
             Shape::Cuboid(x) => format!("min {}, max {}", v(x.min), v(x.max)),
             Shape::Mesh(m) => format!("{} triangles, {} vertices, {} shading", m.count, m.vertices, if m.smooth { "smooth" } else { "flat" }),
+            Shape::Instance(m) => format!("{} triangles, {} shading, moving", m.triangles, if m.smooth { "smooth" } else { "flat" }),
         };
         let placed = if o.transform.is_some() { ", transformed" } else { "" };
         let _ = writeln!(s, "  [{i}] {} ({}): {shape}, material {}{placed}", o.name, o.shape.kind(), scene.materials[o.material].name);

@@ -170,8 +170,6 @@ fn keyframes_that_cannot_be_interpolated_are_refused_where_they_are() {
     assert!(bad("[{ time = 1 }, { time = 0 }]").contains("increasing `time`"), "{}", bad("[{ time = 1 }, { time = 0 }]"));
     assert!(bad("[{ translate = [0, 0, 0] }, { time = 1 }]").contains("time"));
     assert!(bad("[{ time = 0, matrix = 1 }, { time = 1 }]").contains("matrix"));
-    let mesh = "[[objects]]\ntype = \"mesh\"\nfile = \"x.obj\"\ntransform = [{ time = 0 }, { time = 1 }]\n";
-    assert!(luxel::scene::parse(mesh, "t.toml", luxel::scene::SourceFormat::Toml).unwrap_err().to_string().contains("cannot move"));
 }
 
 /// The checkered sphere with the camera's `position` and the point light's
@@ -216,4 +214,106 @@ fn a_moving_light_blurs_into_the_mean_of_its_instants() {
         .sum::<f64>()
         / f64::from(n);
     assert!((got - want).abs() < 0.01 * want, "blurred {got}, mean of instants {want}");
+}
+
+/// A scene file in a fresh folder with `files` beside it.
+fn scene_with_files(name: &str, text: &str, files: &[(&str, &str)]) -> luxel::scene::Scene {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (file, contents) in files {
+        std::fs::write(dir.join(file), contents).unwrap();
+    }
+    std::fs::write(dir.join("scene.toml"), text).unwrap();
+    luxel::scene::load(&dir.join("scene.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_moving_mesh_smears_into_the_same_closed_form_ramp() {
+    // The moving square of the first test as a two-triangle OBJ mesh.
+    let square = "v -3 -1 0\nv -2 -1 0\nv -2 1 0\nv -3 1 0\nf 1 2 3\nf 1 3 4\n";
+    let toml = r#"
+        [render]
+        width = 256
+        height = 4
+        spp = 256
+        integrator = "phong"
+        [camera]
+        type = "orthographic"
+        position = [0, 0, 5]
+        look_at = [0, 0, 0]
+        height = 0.125
+        shutter = [0, 1]
+        [materials.m]
+        ambient = 1
+        diffuse = 0
+        [[objects]]
+        type = "mesh"
+        file = "square.obj"
+        material = "m"
+        transform = [{ time = 0, translate = [0, 0, 0] }, { time = 1, translate = [4, 0, 0] }]
+        [[lights]]
+        type = "ambient"
+        intensity = 1
+    "#;
+    let scene = scene_with_files("moving-mesh-ramp", toml, &[("square.obj", square)]);
+    assert!(matches!(scene.objects[0].shape, luxel::geometry::Shape::Instance(_)));
+    let mesh = common::render_with(&scene, None);
+    let quad = common::render_with(&moving_square("[0, 1]", 256), None);
+    // The same smear as the analytic quad's, sample for sample.
+    let worst = row(&mesh, 1).iter().zip(row(&quad, 1)).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst}");
+}
+
+#[test]
+fn a_moving_mesh_at_a_key_time_renders_as_that_keys_transform() {
+    // A tetrahedron, smooth-shaded, turned and moved.
+    let tet = "v 0 1 0\nv -1 -0.6 0.6\nv 1 -0.6 0.6\nv 0 -0.6 -1\nvn 0 1 0\nvn -0.816497 -0.408248 0.408248\nvn 0.816497 -0.408248 0.408248\nvn 0 -0.406138 -0.913812\nf 1//1 2//2 3//3\nf 1//1 3//3 4//4\nf 1//1 4//4 2//2\nf 2//2 4//4 3//3\n";
+    let scene = |transform: &str, shutter: &str| {
+        let toml = format!(
+            r#"
+            [render]
+            width = 64
+            height = 64
+            spp = 1
+            integrator = "phong"
+            [camera]
+            position = [0, 0.5, 4]
+            fov = 40
+            shutter = {shutter}
+            [materials.m]
+            diffuse = [0.7, 0.5, 0.3]
+            specular = 0.3
+            shininess = 20
+            [[objects]]
+            type = "mesh"
+            file = "tet.obj"
+            material = "m"
+            transform = {transform}
+            [[objects]]
+            type = "plane"
+            point = [0, -1, 0]
+            normal = [0, 1, 0]
+            [[lights]]
+            type = "point"
+            position = [2, 3, 3]
+            intensity = 20
+            "#
+        );
+        scene_with_files("moving-mesh-key", &toml, &[("tet.obj", tet)])
+    };
+    let moving = scene("[{ time = 0, rotate = [0, 0, 0] }, { time = 1, translate = [0.3, 0.2, 0], rotate = [10, 50, 0], scale = 0.9 }, { time = 2 }]", "[1, 1]");
+    let fixed = scene("{ translate = [0.3, 0.2, 0], rotate = [10, 50, 0], scale = 0.9 }", "[0, 0]");
+    let (a, b) = (common::render_with(&moving, None), common::render_with(&fixed, None));
+    // The still mesh is stored placed, in f32; the moving one in its own
+    // space: they agree but for rounding, at most at a few edge pixels.
+    let diffs: Vec<f32> = a.pixels().iter().zip(b.pixels()).map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0f32, f32::max)).collect();
+    let off = diffs.iter().filter(|d| **d > 1e-3).count();
+    let mean = diffs.iter().sum::<f32>() / diffs.len() as f32;
+    let worst = diffs.iter().fold(0.0f32, |a, &b| a.max(b));
+    assert!(off <= 8 && mean < 1e-4, "{off} pixels off, mean difference {mean}, worst {worst}");
+    // And it moves: at time 0 it is elsewhere.
+    let early = common::render_with(&scene("[{ time = 0, rotate = [0, 0, 0] }, { time = 1, translate = [0.3, 0.2, 0], rotate = [10, 50, 0], scale = 0.9 }, { time = 2 }]", "[0, 0]"), None);
+    let moved = early.pixels().iter().zip(a.pixels()).filter(|(p, q)| (p[0] - q[0]).abs() > 1e-2).count();
+    assert!(moved > 100, "{moved}");
 }

@@ -83,6 +83,22 @@ pub enum Shape {
     /// A triangle mesh, stored in the scene's [`Meshes`] and intersected
     /// through its BVH.
     Mesh(MeshRange),
+    /// A moving mesh: `Scene::instances[index]`, in its own space.
+    Instance(InstanceRef),
+}
+
+/// Which of the scene's moving meshes an object is, and what a scene
+/// needs to know of it without the mesh at hand.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InstanceRef {
+    /// Index into `Scene::instances`.
+    pub index: u32,
+    /// Its object-space bounds.
+    pub bounds: Aabb,
+    /// Whether it is shaded with interpolated vertex normals.
+    pub smooth: bool,
+    /// Its triangle count.
+    pub triangles: u32,
 }
 
 impl Shape {
@@ -96,7 +112,7 @@ impl Shape {
             Shape::Quad(s) => s.intersect(ray, t_min, t_max),
             Shape::Triangle(s) => s.intersect(ray, t_min, t_max),
             Shape::Cuboid(s) => s.intersect(ray, t_min, t_max),
-            Shape::Mesh(_) => None,
+            Shape::Mesh(_) | Shape::Instance(_) => None,
         }
     }
 
@@ -109,7 +125,7 @@ impl Shape {
             Shape::Quad(_) => "quad",
             Shape::Triangle(_) => "triangle",
             Shape::Cuboid(_) => "box",
-            Shape::Mesh(_) => "mesh",
+            Shape::Mesh(_) | Shape::Instance(_) => "mesh",
         }
     }
 
@@ -120,6 +136,7 @@ impl Shape {
         let (lo, hi) = match self {
             Shape::Sphere(s) => (s.center - s.radius, s.center + s.radius),
             Shape::Plane(_) | Shape::Mesh(_) => return None,
+            Shape::Instance(r) => (Vec3::from(r.bounds.min.map(f64::from)), Vec3::from(r.bounds.max.map(f64::from))),
             Shape::Quad(q) => {
                 let pts = [q.origin, q.origin + q.edge_u, q.origin + q.edge_v, q.origin + q.edge_u + q.edge_v];
                 (pts.iter().fold(pts[0], |a, p| a.min(*p)), pts.iter().fold(pts[0], |a, p| a.max(*p)))

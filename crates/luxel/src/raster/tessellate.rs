@@ -236,7 +236,8 @@ pub fn tessellate(scene: &Scene, stacks: u32, fine_planes: bool) -> SceneTriangl
                     }
                 }
             }
-            Shape::Mesh(_) => {}
+            // Meshes are drawn below; moving ones are not drawn (docs/spectral-and-time.md).
+            Shape::Mesh(_) | Shape::Instance(_) => {}
         }
     }
     // Mesh triangles, as the scene stores them (already in world space).

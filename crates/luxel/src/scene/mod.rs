@@ -10,6 +10,7 @@ mod model_scene;
 mod diagnostic;
 mod document;
 pub mod files;
+pub mod instance;
 mod json;
 pub mod import;
 mod reader;
@@ -184,6 +185,8 @@ pub struct Scene {
     pub textures: Vec<crate::textures::Texture>,
     /// Every mesh object's triangles, world space.
     meshes: Meshes,
+    /// The moving meshes, each in its own space ([`Shape::Instance`]).
+    pub instances: Vec<instance::Instance>,
     /// The ray engine over all of the scene's geometry.
     accel: Accel,
     /// The emitters the `path` integrator samples.
@@ -224,7 +227,7 @@ impl Scene {
                 }
             }
         }
-        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, accel, emitters, emitter_of }
+        Self { source, render, camera, materials, objects, lights, warnings: Vec::new(), textures: Vec::new(), meshes, instances: Vec::new(), accel, emitters, emitter_of }
     }
 
     /// The scene's triangles.
@@ -243,28 +246,48 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        // The closest object hit so far, as its shape reported it.
+        // The closest object hit so far, as its shape reported it, and the
+        // closest moving mesh's triangle (with the mesh's placement then).
         let mut best_obj = None;
+        let mut best_instance = None;
         let found = self.accel.closest(ray, t_min, t_max, |i, t_max| {
-            let h = self.objects[i as usize].shape_hit(ray, t_min, t_max)?;
+            let o = &self.objects[i as usize];
+            if let (Shape::Instance(r), Some(m)) = (&o.shape, &o.motion) {
+                let place = m.at(ray.time);
+                let (tri, h) = self.instances[r.index as usize].closest(&place.ray_to_object(ray), t_min, t_max)?;
+                best_instance = Some((place, tri, h));
+                return Some(h.t);
+            }
+            let h = o.shape_hit(ray, t_min, t_max)?;
             best_obj = Some(h);
             Some(h.t)
         })?;
         match found {
-            Found::Triangle(t, h) => Some(self.triangle_hit(ray, t, h)),
-            Found::Object(i, _) => best_obj.map(|h| self.objects[i as usize].hit(ray, h, i as usize)),
+            Found::Triangle(t, h) => Some(self.triangle_hit(&self.meshes, None, self.meshes.owner(t) as usize, ray, t, h)),
+            Found::Object(i, _) => match &self.objects[i as usize].shape {
+                Shape::Instance(r) => best_instance.map(|(place, tri, h)| self.triangle_hit(self.instances[r.index as usize].meshes(), Some(&place), i as usize, ray, tri, h)),
+                _ => best_obj.map(|h| self.objects[i as usize].hit(ray, h, i as usize)),
+            },
         }
     }
 
-    /// The full hit record for a mesh triangle.
-    fn triangle_hit(&self, ray: &Ray, t: u32, h: crate::geometry::TriangleHit) -> Hit {
-        let [a, b, c] = self.meshes.corners(t);
-        let point = a * h.bary[0] + b * h.bary[1] + c * h.bary[2];
-        let object = self.meshes.owner(t) as usize;
-        let mut normal = (b - a).cross(c - a).normalize();
-        let smooth = matches!(self.objects[object].shape, Shape::Mesh(m) if m.smooth);
+    /// The full hit record for triangle `t` of `meshes`, part of `object`
+    /// (placed by `place` for a moving mesh, whose triangles are in its own space).
+    fn triangle_hit(&self, meshes: &Meshes, place: Option<&crate::geometry::Keyframe>, object: usize, ray: &Ray, t: u32, h: crate::geometry::TriangleHit) -> Hit {
+        let [a, b, c] = meshes.corners(t);
+        let to_world = |n: Vec3| place.map_or(n, |p| p.normal_to_world(n));
+        let point = match place {
+            None => a * h.bary[0] + b * h.bary[1] + c * h.bary[2],
+            Some(_) => ray.at(h.t),
+        };
+        let mut normal = to_world((b - a).cross(c - a)).normalize();
+        let smooth = match self.objects[object].shape {
+            Shape::Mesh(m) => m.smooth,
+            Shape::Instance(m) => m.smooth,
+            _ => false,
+        };
         let shading_normal = if smooth {
-            match self.meshes.normal_at(t, h.bary).try_normalize() {
+            match to_world(meshes.normal_at(t, h.bary)).try_normalize() {
                 Some(n) => {
                     // The geometric normal faces the side the vertex normals say is outside.
                     if n.dot(normal) < 0.0 {
@@ -277,13 +300,13 @@ impl Scene {
         } else {
             normal
         };
-        let uv = if self.meshes.uvs.is_empty() {
+        let uv = if meshes.uvs.is_empty() {
             [0.0; 2]
         } else {
-            let tri = self.meshes.triangles[t as usize];
+            let tri = meshes.triangles[t as usize];
             let mut uv = [0.0; 2];
             for k in 0..3 {
-                let w = self.meshes.uvs[tri[k] as usize];
+                let w = meshes.uvs[tri[k] as usize];
                 uv[0] += f64::from(w[0]) * h.bary[k];
                 uv[1] += f64::from(w[1]) * h.bary[k];
             }
@@ -307,7 +330,13 @@ impl Scene {
         let origin = leave_surface(from, normal, l);
         let ray = Ray::new(origin, l).at_time(time);
         let t_max = short_of(from, origin, l, distance);
-        let hit = self.accel.any(&ray, 0.0, t_max, |i, t_max| self.objects[i as usize].shape_hit(&ray, 0.0, t_max).is_some())?;
+        let hit = self.accel.any(&ray, 0.0, t_max, |i, t_max| {
+            let o = &self.objects[i as usize];
+            match (&o.shape, &o.motion) {
+                (Shape::Instance(r), Some(m)) => self.instances[r.index as usize].any(&m.at(ray.time).ray_to_object(&ray), 0.0, t_max),
+                _ => o.shape_hit(&ray, 0.0, t_max).is_some(),
+            }
+        })?;
         Some(match hit {
             Prim::Triangle(t) => self.meshes.owner(t) as usize,
             Prim::Object(i) => i as usize,

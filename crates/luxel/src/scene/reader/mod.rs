@@ -208,6 +208,7 @@ struct Built {
     materials: Vec<Material>,
     objects: Vec<Object>,
     meshes: Meshes,
+    instances: Vec<crate::scene::instance::Instance>,
     lights: Vec<Light>,
     warnings: Vec<String>,
 }
@@ -282,7 +283,7 @@ impl Reader<'_> {
             Some(n) => self.list(n, "lights", |r, item, i| r.light(item, i, base)),
             None => Vec::new(),
         };
-        let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), lights: Vec::new(), warnings: Vec::new(), textures };
+        let mut out = Built { materials, objects: Vec::new(), meshes: Meshes::default(), instances: Vec::new(), lights: Vec::new(), warnings: Vec::new(), textures };
         if let Some(n) = top.get("objects") {
             // One entry may add several objects (a mesh file's parts) to `out`.
             self.list(n, "objects", |r, item, i| r.object(item, i, base, &mut out));
@@ -291,6 +292,7 @@ impl Reader<'_> {
         let mut scene = Scene::new(file.to_string(), render?, camera?, out.materials, out.objects, lights, out.meshes);
         scene.warnings = out.warnings;
         scene.textures = out.textures;
+        scene.instances = out.instances;
         Some(scene)
     }
 

@@ -24,12 +24,10 @@ impl Reader<'_> {
         };
         let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
         if kind == "mesh" {
-            if keyframed {
-                let span = f.get("transform").map(|n| n.span.clone()).unwrap_or_default();
-                self.err(&span, format!("{what}: a mesh cannot move yet"), Some("keyframed transforms apply to spheres, quads, triangles, boxes and planes; give the mesh one transform".into()));
+            if keyframed && motion.is_none() {
                 return None;
             }
-            return self.mesh_object(&f, name, transform?, base, out);
+            return self.mesh_object(&f, name, transform?, motion, base, out);
         }
         let shape = self.shape(&f, kind);
         let material = self.material_ref(&f, &mut out.materials);
@@ -48,7 +46,9 @@ impl Reader<'_> {
     }
 
     /// A `type = "mesh"` entry: one object per part of the model file.
-    pub(super) fn mesh_object(&mut self, f: &Fields<'_>, name: String, transform: Option<Transform>, base: &Path, out: &mut Built) -> Option<()> {
+    /// A keyframed `motion` makes each part a moving mesh (an instance in
+    /// its own space); emitting parts cannot move.
+    pub(super) fn mesh_object(&mut self, f: &Fields<'_>, name: String, transform: Option<Transform>, motion: Option<Motion>, base: &Path, out: &mut Built) -> Option<()> {
         let Some(file_node) = f.get("file") else {
             self.missing(f, "file", "\"models/bunny.ply\"");
             return None;
@@ -87,6 +87,24 @@ impl Reader<'_> {
                 None => part.mesh,
             };
             let object = out.objects.len() as u32;
+            if let Some(m) = &motion {
+                if out.materials[material].emission != Color::ZERO {
+                    let span = f.get("transform").map(|n| n.span.clone()).unwrap_or_default();
+                    self.err(&span, format!("{}: an emitting mesh cannot move yet (part \"{}\")", f.what, mesh.name), Some("keep area lights still".into()));
+                    return None;
+                }
+                let instance = match crate::scene::instance::Instance::new(&mesh) {
+                    Ok(i) => i,
+                    Err(m) => {
+                        self.err(&file_node.span, m, None);
+                        return None;
+                    }
+                };
+                let r = crate::geometry::InstanceRef { index: out.instances.len() as u32, bounds: instance.bounds(), smooth: !mesh.normals.is_empty(), triangles: mesh.triangles.len() as u32 };
+                out.instances.push(instance);
+                out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Instance(r), material, transform: None, motion: Some(m.clone()) });
+                continue;
+            }
             let range = match out.meshes.add(&mesh, object) {
                 Ok(r) => r,
                 Err(m) => {
@@ -97,6 +115,9 @@ impl Reader<'_> {
             out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Mesh(range), material, transform: None, motion: None });
         }
         for mut light in model.lights {
+            if motion.is_some() {
+                out.warnings.push(format!("{}: the lights of {} stay where the model's first placement would put them; only its meshes move", f.what, path.display()));
+            }
             if let Some(t) = &transform {
                 light = light.transformed(t);
             }
