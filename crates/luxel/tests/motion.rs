@@ -11,7 +11,15 @@ fn row(film: &luxel::film::Film, y: u32) -> Vec<f64> {
 /// camera 8 m wide over 256 pixels, moving 4 m along x while the shutter
 /// is open (`shutter`), lit by an ambient light of 1.
 fn moving_square(shutter: &str, spp: u32) -> luxel::scene::Scene {
-    common::scene(&format!(
+    common::scene(&moving_square_text(shutter, spp, QUAD))
+}
+
+/// The square as a quad.
+const QUAD: &str = "type = \"quad\"\norigin = [-3, -1, 0]\nedge_u = [1, 0, 0]\nedge_v = [0, 2, 0]";
+
+/// [`moving_square`]'s file with the square given by `shape`'s keys.
+fn moving_square_text(shutter: &str, spp: u32, shape: &str) -> String {
+    format!(
         r#"
         [render]
         width = 256
@@ -28,17 +36,14 @@ fn moving_square(shutter: &str, spp: u32) -> luxel::scene::Scene {
         ambient = 1
         diffuse = 0
         [[objects]]
-        type = "quad"
-        origin = [-3, -1, 0]
-        edge_u = [1, 0, 0]
-        edge_v = [0, 2, 0]
+        {shape}
         material = "m"
         transform = [{{ time = 0, translate = [0, 0, 0] }}, {{ time = 1, translate = [4, 0, 0] }}]
         [[lights]]
         type = "ambient"
         intensity = 1
         "#
-    ))
+    )
 }
 
 #[test]
@@ -232,31 +237,8 @@ fn scene_with_files(name: &str, text: &str, files: &[(&str, &str)]) -> luxel::sc
 fn a_moving_mesh_smears_into_the_same_closed_form_ramp() {
     // The moving square of the first test as a two-triangle OBJ mesh.
     let square = "v -3 -1 0\nv -2 -1 0\nv -2 1 0\nv -3 1 0\nf 1 2 3\nf 1 3 4\n";
-    let toml = r#"
-        [render]
-        width = 256
-        height = 4
-        spp = 256
-        integrator = "phong"
-        [camera]
-        type = "orthographic"
-        position = [0, 0, 5]
-        look_at = [0, 0, 0]
-        height = 0.125
-        shutter = [0, 1]
-        [materials.m]
-        ambient = 1
-        diffuse = 0
-        [[objects]]
-        type = "mesh"
-        file = "square.obj"
-        material = "m"
-        transform = [{ time = 0, translate = [0, 0, 0] }, { time = 1, translate = [4, 0, 0] }]
-        [[lights]]
-        type = "ambient"
-        intensity = 1
-    "#;
-    let scene = scene_with_files("moving-mesh-ramp", toml, &[("square.obj", square)]);
+    let toml = moving_square_text("[0, 1]", 256, "type = \"mesh\"\nfile = \"square.obj\"");
+    let scene = scene_with_files("moving-mesh-ramp", &toml, &[("square.obj", square)]);
     assert!(matches!(scene.objects[0].shape, luxel::geometry::Shape::Instance(_)));
     let mesh = common::render_with(&scene, None);
     let quad = common::render_with(&moving_square("[0, 1]", 256), None);
