@@ -102,6 +102,11 @@ impl Keyframe {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motion {
     keys: Vec<Keyframe>,
+    /// Per pair of keys, the slerp's angle θ and 1 / sin θ (0 where the
+    /// rotations are so close that the lerp, normalised, is used); the
+    /// second key's rotation is stored on the first one's hemisphere, so
+    /// each turn takes the short way.
+    arcs: Vec<(f64, f64)>,
 }
 
 impl Motion {
@@ -110,7 +115,17 @@ impl Motion {
     #[must_use]
     pub fn new(keys: Vec<Keyframe>) -> Option<Self> {
         let ok = keys.len() >= 2 && keys.windows(2).all(|w| w[1].time > w[0].time) && keys.iter().all(|k| Transform::from_matrix(k.matrix()).is_some());
-        ok.then_some(Self { keys })
+        if !ok {
+            return None;
+        }
+        let arcs = keys
+            .windows(2)
+            .map(|w| {
+                let d = w[0].rotation.dot(w[1].rotation).abs().min(1.0);
+                if d > 0.9995 { (0.0, 0.0) } else { (d.acos(), 1.0 / d.acos().sin()) }
+            })
+            .collect();
+        Some(Self { keys, arcs })
     }
 
     /// The keys.
@@ -138,7 +153,12 @@ impl Motion {
         if scale.x * scale.y * scale.z == 0.0 {
             return k[0];
         }
-        Keyframe { time, scale, rotation: a.rotation.slerp(b.rotation, f), translate: a.translate.lerp(b.translate, f) }
+        let rb = if a.rotation.dot(b.rotation) < 0.0 { -b.rotation } else { b.rotation };
+        let rotation = match self.arcs[i - 1] {
+            (theta, inv_sin) if inv_sin > 0.0 => a.rotation * (((1.0 - f) * theta).sin() * inv_sin) + rb * ((f * theta).sin() * inv_sin),
+            _ => a.rotation.lerp(rb, f).normalize(),
+        };
+        Keyframe { time, scale, rotation, translate: a.translate.lerp(b.translate, f) }
     }
 
     /// A box holding the object at every instant, from its object-space
@@ -192,6 +212,15 @@ mod tests {
         let x = m.matrix_at(0.5).transform_vector3(Vec3::X);
         let angle = x.y.atan2(x.x).to_degrees();
         assert!((angle - 45.0).abs() < 1e-9, "{angle}");
+        // The slerp is glam's, the short way round.
+        for (a, b) in [(Vec3::ZERO, Vec3::new(0.0, 0.0, 270.0)), (Vec3::new(10.0, 20.0, 30.0), Vec3::new(-40.0, 100.0, 5.0)), (Vec3::ZERO, Vec3::new(0.0, 0.01, 0.0))] {
+            let (ka, kb) = (Keyframe::from_srt(0.0, Vec3::ONE, a, Vec3::ZERO), Keyframe::from_srt(1.0, Vec3::ONE, b, Vec3::ZERO));
+            let m = Motion::new(vec![ka, kb]).unwrap();
+            for f in [0.1, 0.5, 0.9] {
+                let (ours, glams) = (m.at(f).rotation, ka.rotation.slerp(kb.rotation, f));
+                assert!(ours.dot(glams).abs() > 1.0 - 1e-12, "{a} → {b} at {f}: {ours} vs {glams}");
+            }
+        }
         assert!(Motion::new(vec![Keyframe::from_srt(1.0, Vec3::ONE, Vec3::ZERO, Vec3::ZERO)]).is_none());
         // The ray in object space and the normal in world space are the matrices'.
         let at = m.at(0.3);
