@@ -2,6 +2,9 @@
 //! build, and writes it to `$OUT_DIR/rgb_to_spectrum.bin` (little-endian
 //! `f32` triples), which `spectrum::rgb_table` includes.
 
+// The library's own allowances (crates/luxel/src/lib.rs), for the modules it shares.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 #[allow(dead_code)]
 #[path = "src/spectrum/cie_tables.rs"]
 mod cie_tables;
