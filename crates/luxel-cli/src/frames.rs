@@ -26,7 +26,10 @@ pub fn frame_path(pattern: &Path, f: u32) -> Result<PathBuf, Failure> {
         return Err(Failure::Input(format!("error: --frames writes one image a frame: give -o a pattern with %d or %04d, e.g. out/frame_%04d.png (got {})", pattern.display())));
     };
     let j = i + 1 + text[i + 1..].find('d').expect("checked");
-    let width: usize = text[i + 1..j].parse().unwrap_or(0);
+    let width: usize = match &text[i + 1..j] {
+        "" => 0,
+        digits => digits.parse().ok().filter(|w| *w <= 12).ok_or_else(|| Failure::Input(format!("error: -o {}: a frame number is padded to at most 12 digits, e.g. %04d", pattern.display())))?,
+    };
     Ok(PathBuf::from(format!("{}{f:0width$}{}", &text[..i], &text[j + 1..])))
 }
 
@@ -45,6 +48,7 @@ mod tests {
         assert_eq!(frame_path(Path::new("out/frame_%04d.png"), 7).ok(), Some(PathBuf::from("out/frame_0007.png")));
         assert_eq!(frame_path(Path::new("f%d.exr"), 12).ok(), Some(PathBuf::from("f12.exr")));
         assert!(frame_path(Path::new("frame.png"), 1).is_err());
+        assert!(frame_path(Path::new("f%999999999d.png"), 1).is_err());
         assert_eq!(parse_frames("0..48").unwrap(), 0..48);
         assert!(parse_frames("5..5").is_err() && parse_frames("x").is_err());
         assert_eq!(shutter([0.0, 0.02], 24, 24.0), [1.0, 1.02]);
