@@ -73,6 +73,24 @@ def test_the_render_equals_the_command_lines_pfm_bit_for_bit(tmp_path: Path, int
     assert image.encode("png") == png.read_bytes()
 
 
+def test_spectral_and_blurred_renders_equal_the_command_lines(tmp_path: Path) -> None:
+    """Wavelength and time through the scene's keys: a spectral, motion-blurred
+    render is the command line's, bit for bit."""
+    out = tmp_path / "cli.pfm"
+    moving = ROOT / "scenes" / "motion-blur.toml"
+    subprocess.run([str(cli()), "render", str(moving), "--width", "48", "--height", "27", "--spp", "4", "--spectral", "-o", str(out)], check=True, capture_output=True)
+    scene = luxel.load(moving)
+    scene["render.spectral"] = True
+    image = scene.render(width=48, height=27, spp=4, progress=False)
+    assert np.array_equal(np.asarray(image), read_pfm(out))
+    # The explanation of a spectral pixel carries its samples' wavelengths.
+    e = scene.explain(10, 10, width=48, height=27, spp=4)
+    assert len(e["spectral"]["samples"]) == 4
+    assert all(360 <= w <= 830 for s in e["spectral"]["samples"] for w in s["wavelengths_nm"])
+    with pytest.raises(luxel.SceneError):
+        scene["render.integrator"] = "phong"
+
+
 def test_the_array_shares_the_images_memory() -> None:
     image = luxel.Scene().render(progress=False, **SMALL)
     a, b = np.asarray(image), np.asarray(image)
