@@ -92,14 +92,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
         }
         check_components_folder(dir)?;
     }
-    args.overrides.check()?;
-    let mut scene = load_scene(args.scene.as_deref())?;
-    args.overrides.apply(&mut scene)?;
-    if args.time.is_some() && scene.render.integrator == luxel::scene::IntegratorKind::Raster {
-        return Err(Failure::Input("error: --time renders the ray-traced integrators progressively; the raster integrator draws one frame (leave --time out)".into()));
-    }
-    crate::advice::warn(&scene, &args.overrides);
-    let output = output_options(args, &scene);
+    let (mut scene, output) = prepare(args)?;
 
     let bar = progress_bar(u64::from(scene.render.height), "rendering");
     let progress = |done: u32, _total: u32| {
@@ -139,6 +132,20 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The scene with the options applied (its warnings printed), and how its
+/// pictures are written: what a render and an animation both start from.
+fn prepare(args: &RenderArgs) -> Result<(Scene, OutputOptions), Failure> {
+    args.overrides.check()?;
+    let mut scene = load_scene(args.scene.as_deref())?;
+    args.overrides.apply(&mut scene)?;
+    if args.time.is_some() && scene.render.integrator == luxel::scene::IntegratorKind::Raster {
+        return Err(Failure::Input("error: --time renders the ray-traced integrators progressively; the raster integrator draws one frame (leave --time out)".into()));
+    }
+    crate::advice::warn(&scene, &args.overrides);
+    let output = output_options(args, &scene);
+    Ok((scene, output))
+}
+
 /// How the picture is written: the scene's settings with the options'.
 fn output_options(args: &RenderArgs, scene: &Scene) -> OutputOptions {
     OutputOptions {
@@ -162,11 +169,7 @@ fn animation(args: &RenderArgs, frames: std::ops::Range<u32>) -> Result<(), Fail
     for f in [frames.start, frames.end - 1] {
         check_output_path(&crate::frames::frame_path(&args.output, f)?)?;
     }
-    args.overrides.check()?;
-    let mut scene = load_scene(args.scene.as_deref())?;
-    args.overrides.apply(&mut scene)?;
-    crate::advice::warn(&scene, &args.overrides);
-    let output = output_options(args, &scene);
+    let (mut scene, output) = prepare(args)?;
     let base = scene.camera.shutter;
     let count = frames.end - frames.start;
     let pool = luxel::render::thread_pool(args.overrides.threads).map_err(|e| Failure::Run(e.to_string()))?;

@@ -66,17 +66,18 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
         let (wl, l) = spectral_sample(scene, x, y, s, at, rays);
         return wl.to_rgb(l);
     }
-    let ray = camera_ray(scene, x, y, s, at);
+    let u_time = if scene.camera.blurs() { time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s).0 } else { 0.0 };
+    let ray = camera_ray(scene, at, u_time);
     let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
     radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
 }
 
-/// The camera ray of sample `s` of pixel (x, y) at film point `at`, at its
-/// instant in the shutter.
+/// The camera ray through film point `at` at the instant `u_time` of the
+/// way through the shutter.
 #[inline]
-fn camera_ray(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64)) -> crate::math::Ray {
+fn camera_ray(scene: &Scene, at: (f64, f64), u_time: f64) -> crate::math::Ray {
     let c = &scene.camera;
-    let time = if c.blurs() { c.time(time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s).0) } else { c.shutter[0] };
+    let time = c.time(u_time);
     let (w, h) = (scene.render.width, scene.render.height);
     match c.moved_to(time) {
         Some(moved) => moved.ray(at.0, at.1, w, h),
@@ -89,9 +90,9 @@ fn camera_ray(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64)) -> crate::m
 /// `at`: its four wavelengths and the spectral radiance there.
 #[must_use]
 pub fn spectral_sample(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> (SampledWavelengths, crate::spectrum::SampledSpectrum) {
-    let ray = camera_ray(scene, x, y, s, at);
+    let (u_time, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+    let ray = camera_ray(scene, at, u_time);
     let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-    let (_, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
     let wl = SampledWavelengths::sample(u_lambda);
     let l = path::spectral_radiance(scene, &ray, rays, &mut sampler, &wl);
     (wl, l)

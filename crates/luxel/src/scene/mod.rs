@@ -376,7 +376,7 @@ impl Scene {
     /// background plus every ambient light.
     #[must_use]
     pub fn environment(&self) -> Color {
-        self.render.background + self.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).map(Light::strength).sum::<Color>()
+        self.environment_in(&crate::spectrum::Rgb)
     }
 
     /// [`Scene::environment`] in `basis` (the spectral path's values).

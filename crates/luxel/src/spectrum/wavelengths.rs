@@ -74,16 +74,20 @@ impl SampledWavelengths {
             let ui = u + i as f64 * 0.25;
             (lambda[i], pdf[i]) = sample_with_pdf(if ui >= 1.0 { ui - 1.0 } else { ui });
         }
-        let t = (SampledSpectrum::from_array(lambda) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN);
-        Self { lambda, pdf, d65: SampledSpectrum::from_array(lambda.map(d65)), t }
+        Self::with_pdf(lambda, pdf)
     }
 
     /// Four given wavelengths (nm), each counted with density 1: a path at
     /// exactly these (for tests and tools that look at one wavelength).
     #[must_use]
     pub fn at(lambda: [f64; 4]) -> Self {
+        Self::with_pdf(lambda, [1.0; 4])
+    }
+
+    /// `lambda` drawn with densities `pdf`, with what the upsampling needs of them.
+    fn with_pdf(lambda: [f64; 4], pdf: [f64; 4]) -> Self {
         let t = (SampledSpectrum::from_array(lambda) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN);
-        Self { lambda, pdf: [1.0; 4], d65: SampledSpectrum::from_array(lambda.map(d65)), t }
+        Self { lambda, pdf, d65: SampledSpectrum::from_array(lambda.map(d65)), t }
     }
 
     /// The CIE XYZ a spectral sample estimates: each wavelength's value

@@ -62,6 +62,25 @@ impl Reader<'_> {
         }))
     }
 
+    /// A light's `direction`, which may be keyframed: its still unit value
+    /// (the first key's where keyframed, `[0, −1, 0]` where absent, `None`
+    /// where wrong), its track, and `false` where the keyframes were refused.
+    pub(super) fn direction_or_track(&mut self, f: &Fields<'_>) -> (Option<Vec3>, Option<Track>, bool) {
+        match self.track(f, "direction") {
+            None if f.get("direction").is_none() => (Some(Vec3::NEG_Y), None, true),
+            None => (self.direction(f, "direction"), None, true),
+            Some(Ok(t)) => match t.keys()[0].1.try_normalize() {
+                Some(d) => (Some(d), Some(t), true),
+                None => {
+                    let span = f.get("direction").map(|n| n.span.clone()).unwrap_or_default();
+                    self.err(&span, format!("the first keyframe of `direction` of {} is zero", f.what), Some("give a direction, e.g. [0, -1, 0]".into()));
+                    (None, None, false)
+                }
+            },
+            Some(Err(())) => (None, None, false),
+        }
+    }
+
     /// A vector key that may be keyframed: its still value (the first key's
     /// where keyframed; `None` if absent or wrong) and its track.
     pub(super) fn vec3_or_track(&mut self, f: &Fields<'_>, key: &str) -> (Option<Vec3>, Option<Track>, bool) {

@@ -24,32 +24,14 @@ impl Reader<'_> {
         let name = self.string(&f, "name").map_or_else(|| format!("{kind} #{index}"), str::to_string);
         // Keyframed position and direction: the kind is built at the first key.
         let (position, position_track, position_ok) = self.vec3_or_track(&f, "position");
-        let direction_track = match self.track(&f, "direction") {
-            Some(Ok(t)) => Some(t),
-            Some(Err(())) => return None,
-            None => None,
-        };
-        if !position_ok {
+        let (direction, direction_track, direction_ok) = if matches!(kind, "directional" | "spot") { self.direction_or_track(&f) } else { (None, None, true) };
+        if !(position_ok && direction_ok) {
             return None;
         }
-        let first_direction = direction_track.as_ref().map(|t| t.keys()[0].1.try_normalize());
-        if let Some(None) = first_direction {
-            let span = f.get("direction").map(|n| n.span.clone()).unwrap_or_default();
-            self.err(&span, format!("the first keyframe of `direction` of {} is zero", f.what), Some("give a direction, e.g. [0, -1, 0]".into()));
-            return None;
-        }
-        let first_direction = first_direction.flatten();
         let moves = (position_track.is_some() || direction_track.is_some()).then(|| Box::new(LightMoves { position: position_track, direction: direction_track }));
         let light_kind = match kind {
             "ambient" => Some(LightKind::Ambient(AmbientLight)),
-            "directional" => {
-                let direction = match first_direction {
-                    Some(d) => Some(d),
-                    None if f.get("direction").is_some() => self.direction(&f, "direction"),
-                    None => Some(Vec3::NEG_Y),
-                };
-                direction.map(|direction| LightKind::Directional(DirectionalLight { direction }))
-            }
+            "directional" => direction.map(|direction| LightKind::Directional(DirectionalLight { direction })),
             "point" => {
                 let position = position.unwrap_or(Vec3::ZERO);
                 self.falloff(&f).map(|falloff| LightKind::Point(PointLight { position, falloff }))
@@ -74,7 +56,7 @@ impl Reader<'_> {
                     _ => None,
                 }
             }
-            _ => self.spot(&f, position.unwrap_or(Vec3::ZERO), first_direction),
+            _ => self.spot(&f, position.unwrap_or(Vec3::ZERO), direction),
         };
         Some(Light { name, color, intensity, shadows, spectrum, moves, kind: light_kind? })
     }
@@ -103,14 +85,9 @@ impl Reader<'_> {
         Some(DistanceFalloff { curve, range })
     }
 
-    /// A spot light at `position` (the first keyframe's where it moves),
-    /// along `direction` where its first keyframe gives one.
+    /// A spot light at `position` along `direction` (both the first
+    /// keyframe's where it moves; `None` where the direction was wrong).
     pub(super) fn spot(&mut self, f: &Fields<'_>, position: Vec3, direction: Option<Vec3>) -> Option<LightKind> {
-        let direction = match direction {
-            Some(d) => Some(d),
-            None if f.get("direction").is_some() => self.direction(f, "direction"),
-            None => Some(Vec3::NEG_Y),
-        };
         let falloff = self.falloff(f);
         let cone = match f.get("cone") {
             None => Some(ConeCurve::Gltf),

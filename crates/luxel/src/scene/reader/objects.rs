@@ -114,10 +114,10 @@ impl Reader<'_> {
             };
             out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Mesh(range), material, transform: None, motion: None });
         }
+        if motion.is_some() && !model.lights.is_empty() {
+            out.warnings.push(format!("{}: the lights of {} stay where the model's first placement would put them; only its meshes move", f.what, path.display()));
+        }
         for mut light in model.lights {
-            if motion.is_some() {
-                out.warnings.push(format!("{}: the lights of {} stay where the model's first placement would put them; only its meshes move", f.what, path.display()));
-            }
             if let Some(t) = &transform {
                 light = light.transformed(t);
             }
