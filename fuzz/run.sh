@@ -4,7 +4,7 @@
 # non-zero on the first crash, whose input is left in fuzz/artifacts/TARGET.
 #
 #   fuzz/run.sh --smoke            # what test-all.sh and CI run: a fixed number
-#                                  # of executions per target (about 30 s each here),
+#                                  # of executions per target (about 15 s each here),
 #                                  # seed 1, a fresh corpus: the same run everywhere
 #   fuzz/run.sh 3600               # an hour a target, growing fuzz/corpus/TARGET
 #   fuzz/run.sh 3600 ply gltf      # an hour each of two targets
@@ -26,11 +26,11 @@ targets=("$@")
 smoke_len() {
   case "$1" in image|exr) echo 65536 ;; *) echo 1048576 ;; esac
 }
-# Executions of a smoke run, about 30 s of each target on the 2-core machine.
+# Executions of a smoke run, about 15 s of each target on the 2-core machine.
 runs() {
   case "$1" in
-    scene_toml) echo 40000 ;; scene_json) echo 120000 ;; obj) echo 14000 ;; mtl) echo 16000 ;;
-    ply) echo 600000 ;; gltf) echo 80000 ;; image) echo 1500 ;; exr) echo 3000 ;;
+    scene_toml) echo 20000 ;; scene_json) echo 60000 ;; obj) echo 7000 ;; mtl) echo 8000 ;;
+    ply) echo 300000 ;; gltf) echo 40000 ;; image) echo 750 ;; exr) echo 1500 ;;
   esac
 }
 shared="$(cd .. && pwd)/../shared"

@@ -36,6 +36,7 @@ mod frames;
 mod overrides;
 mod plot;
 mod render;
+mod serve;
 mod sweep;
 mod view;
 
@@ -66,6 +67,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Show the rasterised scene in a window: orbit, pan, zoom, switch shading and lights.
     View(view::ViewArgs),
+    /// Serve the lighting playground (web/) on 127.0.0.1, opening a scene.
+    Serve(serve::ServeArgs),
 }
 
 /// A failure with the exit status it deserves.
@@ -106,6 +109,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => plot::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::View(args) => view::run(&args),
+        Command::Serve(args) => serve::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,7 +6,7 @@ use crate::math::{Ray, Vec3};
 use crate::sampling::mix64;
 use crate::scene::Scene;
 use rayon::prelude::*;
-use std::time::Instant;
+use web_time::Instant;
 
 /// Throughput of one query kind on one ray set.
 #[derive(Clone, Copy, Debug, PartialEq)]

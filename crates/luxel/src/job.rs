@@ -142,7 +142,7 @@ pub fn in_pool<R>(options: &RenderOptions<'_>, work: impl FnOnce(&rayon::ThreadP
 /// of one shared read a pixel (nothing a thread writes per pixel).
 pub struct Stop<'a> {
     stopped: AtomicBool,
-    start: std::time::Instant,
+    start: web_time::Instant,
     /// Milliseconds after `start` the callback was last asked.
     asked_ms: AtomicU64,
     options: &'a RenderOptions<'a>,
@@ -159,7 +159,7 @@ impl<'a> Stop<'a> {
     /// Not stopped; `rows_done` of `rows` is what the callback is told.
     #[must_use]
     pub fn new(options: &'a RenderOptions<'a>, rows_done: &'a AtomicU32, rows: u32) -> Self {
-        Self { stopped: AtomicBool::new(false), start: std::time::Instant::now(), asked_ms: AtomicU64::new(0), options, rows_done, rows }
+        Self { stopped: AtomicBool::new(false), start: web_time::Instant::now(), asked_ms: AtomicU64::new(0), options, rows_done, rows }
     }
 
     /// Whether to stop before pixel `x` of a row.

@@ -14,7 +14,7 @@ use crate::spectrum::SampledWavelengths;
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
-use std::time::Instant;
+use web_time::Instant;
 
 pub use crate::job::{in_pool, thread_pool, ControlFlow, Progress, RenderError, RenderOptions, RenderStats, Stop};
 
@@ -180,6 +180,49 @@ pub fn render_rows(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::R
         }
     })?;
     Ok((film, stats))
+}
+
+/// Adds samples `samples` of every pixel of rows `rows` to `sums` (one
+/// per pixel of the band, top row first), each sample where and as
+/// [`render_pixel`] takes it: so after passes over `0..spp` in order,
+/// `sums / spp` is exactly [`render_rows`]' image of those rows (the same
+/// additions in the same order), and after fewer, the image so far. What a
+/// progressive view renders pass by pass.
+///
+/// # Errors
+/// [`RenderError::Rows`] as [`render_rows`], and for samples beyond the
+/// scene's `spp` or a `sums` of the wrong size; [`RenderError`] when the
+/// threads cannot be had.
+pub fn add_samples(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::Range<u32>, samples: std::ops::Range<u32>, sums: &mut [[f64; 3]]) -> Result<RenderStats, RenderError> {
+    let (w, h) = (scene.render.width, scene.render.height);
+    let spp = scene.render.spp.max(1);
+    let pixels = u64::from(w) * u64::from(rows.end.saturating_sub(rows.start));
+    if rows.start >= rows.end || rows.end > h || scene.render.integrator == crate::scene::IntegratorKind::Raster || samples.end > spp || sums.len() as u64 != pixels {
+        return Err(RenderError::Rows(format!(
+            "samples {}..{} of rows {}..{} into {} sums: give rows within 0..{h}, samples within 0..{spp} and {pixels} sums, one a pixel (not for the raster integrator)",
+            samples.start,
+            samples.end,
+            rows.start,
+            rows.end,
+            sums.len()
+        )));
+    }
+    let packets = packets_for(scene, options.build());
+    let first = rows.start;
+    let mut stats = for_each_row(scene, sums, w as usize, options, |i, row, rays, stop| {
+        for (x, sum) in row.iter_mut().enumerate() {
+            if stop.now(x as u32) {
+                return;
+            }
+            let (x, y) = (x as u32, first + i);
+            let at = PixelSamples::new(scene, x, y);
+            let mut s = Color::from_array(*sum);
+            pixel_samples(scene, packets.as_ref(), (x, y), samples.clone(), |k| at.position(k), rays, |c| s += c);
+            *sum = s.to_array();
+        }
+    })?;
+    stats.samples = pixels * u64::from(samples.end.saturating_sub(samples.start));
+    Ok(stats)
 }
 
 /// Runs `work(y, row, rays)` for every row of `buffer` (rows of `row_len`

@@ -99,14 +99,34 @@ impl Components {
         let mut paths = Vec::new();
         for (name, film) in std::iter::once(("picture", &self.picture)).chain(self.images.iter().map(|c| (c.name.as_str(), &c.film))) {
             let path = dir.join(format!("{name}.{extension}"));
-            if name == "depth" && extension == "png" {
-                write_image(&normalised(film), &path, &OutputOptions { exposure: 0.0, tonemap: crate::film::Tonemap::Clamp, ..*options })?;
+            if extension == "png" {
+                let (film, options) = for_display(name, film, options);
+                write_image(&film, &path, &options)?;
             } else {
                 write_image(film, &path, options)?;
             }
             paths.push(path);
         }
         Ok(paths)
+    }
+
+    /// The 8-bit sRGB bytes (RGB, top row first) of `picture` or the
+    /// component `name` as its PNG file holds them; `None` for no such image.
+    #[must_use]
+    pub fn srgb8(&self, name: &str, options: &OutputOptions) -> Option<Vec<u8>> {
+        let film = if name == "picture" { &self.picture } else { self.get(name)? };
+        let (film, options) = for_display(name, film, options);
+        Some(crate::film::to_srgb8(&film, &options))
+    }
+}
+
+/// An image as an 8-bit file shows it: depth scaled so its farthest point
+/// is white, every other image at the render's exposure and tone map.
+fn for_display(name: &str, film: &Film, options: &OutputOptions) -> (Film, OutputOptions) {
+    if name == "depth" {
+        (normalised(film), OutputOptions { exposure: 0.0, tonemap: crate::film::Tonemap::Clamp, ..*options })
+    } else {
+        (film.clone(), *options)
     }
 }
 

@@ -54,6 +54,7 @@ pub const LANES: usize = 8;
 /// FMA, AVX-512 (which chooses surfaces in `f32`, `packet_avx512`).
 const PORTABLE: u8 = 0;
 const AVX2: u8 = 1;
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 const AVX512: u8 = 2;
 /// The most paths in a wavefront (the samples of one pixel traced together).
 const WAVE: usize = 64;

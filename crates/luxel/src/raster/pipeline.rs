@@ -35,7 +35,7 @@ use crate::math::{Mat4, Ray, Vec3};
 use crate::job::{in_pool, report, RenderError, RenderOptions, RenderStats};
 use crate::scene::Scene;
 use rayon::prelude::*;
-use std::time::Instant;
+use web_time::Instant;
 
 pub use crate::scene::raster_settings::{RasterSettings, Shading};
 
@@ -210,51 +210,94 @@ impl FragmentShader for SceneShader<'_> {
     }
 }
 
-/// The lecture's shaders over the scene: its triangles in `f32` through the
-/// classic camera-space vertex shader, the fragment shader's formula with
-/// each object's `ka`, `kd`, `ks`, `shininess` and the scene's lights.
+/// What the lecture's shaders are given for a scene: its triangles in
+/// `f32` (world space, so the model matrix is the identity), the camera's
+/// view and projection matrices, the lights the shader knows (point and
+/// directional) and each object's `ka·Ia`, `kd`, `ks`, shininess. Both
+/// `--glsl-exact` and a real GPU (the browser's WebGL2 view) draw from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LectureScene {
+    /// Corner positions, world space.
+    pub positions: Vec<[f32; 3]>,
+    /// Corner normals, world space.
+    pub normals: Vec<[f32; 3]>,
+    /// Triangles, counter-clockwise = front.
+    pub indices: Vec<[u32; 3]>,
+    /// Each triangle's index into `materials`.
+    pub triangle_material: Vec<u32>,
+    /// The view matrix (`m[row][col]`, column vectors).
+    pub v: gl_exact::Mat4f,
+    /// The projection matrix for the scene's image size.
+    pub p: gl_exact::Mat4f,
+    /// The point and directional lights (others have no place in the shader).
+    pub lights: Vec<LectureLight>,
+    /// One per scene material, ambient already times the ambient light.
+    pub materials: Vec<LectureMaterial>,
+}
+
+impl LectureScene {
+    /// The shader inputs for `scene`, its surfaces as [`tessellate`] makes
+    /// them at the scene's `[render] sphere_stacks`.
+    #[must_use]
+    pub fn of(scene: &Scene) -> Self {
+        let settings = scene.render.raster;
+        Self::from_triangles(scene, &tessellate(scene, settings.sphere_stacks, settings.shading != Shading::Phong))
+    }
+
+    fn from_triangles(scene: &Scene, tris: &SceneTriangles) -> Self {
+        let (w, h) = (scene.render.width, scene.render.height);
+        let to_f32 = |m: Mat4| -> gl_exact::Mat4f { std::array::from_fn(|r| std::array::from_fn(|c| m.row(r)[c] as f32)) };
+        let ambient = scene.ambient_light();
+        let lights = scene
+            .lights
+            .iter()
+            .filter_map(|l| {
+                let color = (l.color * l.intensity).as_vec3().to_array();
+                match &l.kind {
+                    LightKind::Point(pt) => Some(LectureLight::Point { position: pt.position.as_vec3().to_array(), color }),
+                    LightKind::Directional(d) => Some(LectureLight::Directional { direction: d.direction.as_vec3().to_array(), color }),
+                    _ => None,
+                }
+            })
+            .collect();
+        let materials = scene
+            .materials
+            .iter()
+            .map(|m| LectureMaterial {
+                ambient: (m.ambient * ambient).as_vec3().to_array(),
+                diffuse: m.diffuse.as_vec3().to_array(),
+                specular: m.specular.as_vec3().to_array(),
+                shininess: m.shininess as f32,
+            })
+            .collect();
+        Self {
+            positions: tris.positions.iter().map(|q| q.as_vec3().to_array()).collect(),
+            normals: tris.normals.iter().map(|q| q.as_vec3().to_array()).collect(),
+            indices: tris.triangles.clone(),
+            triangle_material: tris.faces.iter().map(|f| scene.objects[f.object as usize].material as u32).collect(),
+            v: to_f32(scene.camera.view_matrix()),
+            p: to_f32(scene.camera.projection_matrix(w, h)),
+            lights,
+            materials,
+        }
+    }
+}
+
+/// The lecture's shaders over the scene ([`LectureScene`]).
 fn draw_glsl_exact(scene: &Scene, tris: &SceneTriangles, build: crate::simd::Build) -> Vec<[f32; 4]> {
     let (w, h) = (scene.render.width, scene.render.height);
-    let to_f32 = |m: Mat4| -> gl_exact::Mat4f { std::array::from_fn(|r| std::array::from_fn(|c| m.row(r)[c] as f32)) };
-    let v = to_f32(scene.camera.view_matrix());
-    let p = to_f32(scene.camera.projection_matrix(w, h));
-    let positions: Vec<[f32; 3]> = tris.positions.iter().map(|q| q.as_vec3().to_array()).collect();
-    let normals: Vec<[f32; 3]> = tris.normals.iter().map(|q| q.as_vec3().to_array()).collect();
-    let ambient = scene.ambient_light();
-    let lights: Vec<LectureLight> = scene
-        .lights
-        .iter()
-        .filter_map(|l| {
-            let color = (l.color * l.intensity).as_vec3().to_array();
-            match &l.kind {
-                LightKind::Point(pt) => Some(LectureLight::Point { position: pt.position.as_vec3().to_array(), color }),
-                LightKind::Directional(d) => Some(LectureLight::Directional { direction: d.direction.as_vec3().to_array(), color }),
-                _ => None,
-            }
-        })
-        .collect();
-    let materials: Vec<LectureMaterial> = scene
-        .materials
-        .iter()
-        .map(|m| LectureMaterial {
-            ambient: (m.ambient * ambient).as_vec3().to_array(),
-            diffuse: m.diffuse.as_vec3().to_array(),
-            specular: m.specular.as_vec3().to_array(),
-            shininess: m.shininess as f32,
-        })
-        .collect();
-    let triangle_material: Vec<u32> = tris.faces.iter().map(|f| scene.objects[f.object as usize].material as u32).collect();
+    let lecture = LectureScene::from_triangles(scene, tris);
     let identity = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
     let frame = gl_exact::Frame {
-        positions: &positions,
-        normals: &normals,
-        indices: &tris.triangles,
+        positions: &lecture.positions,
+        normals: &lecture.normals,
+        indices: &lecture.indices,
         m: identity,
-        v,
-        mvp: gl_exact::mul(&p, &v),
-        lights: &lights,
-        materials: &materials,
-        triangle_material: &triangle_material,
+        v: lecture.v,
+        mvp: gl_exact::mul(&lecture.p, &lecture.v),
+        lights: &lecture.lights,
+        materials: &lecture.materials,
+        triangle_material: &lecture.triangle_material,
         width: w,
         height: h,
         build,

@@ -117,6 +117,67 @@ impl Document {
 }
 
 impl Document {
+    /// The scene text as written, with the value at `key` (as
+    /// [`Document::set`] takes it) changed to `value` (a TOML value) and
+    /// nothing else changed — comments, order and layout kept: a written
+    /// value's text is replaced; a key not written is added as `key =
+    /// value` at the end of its table (inside an inline table's braces).
+    /// What a slider does to the scene text in the browser.
+    ///
+    /// # Errors
+    /// What is wrong: a value that is not TOML, a path that does not reach
+    /// a written table (the table must be in the file), or a JSON document.
+    pub fn edited(&self, key: &str, value: &str) -> Result<String, String> {
+        if format_of(Path::new(&self.file)) == SourceFormat::Json {
+            return Err(format!("{} is JSON: only TOML scene text is edited in place", self.file));
+        }
+        let value = value.trim();
+        if !matches!(parse_toml(&format!("v = {value}")), Ok(Node { value: Value::Table(e), .. }) if e.len() == 1) {
+            return Err(format!("`{value}` is not a TOML value; write e.g. 64, [1, 0, 0] or \"blinn-phong\""));
+        }
+        let segments: Vec<&str> = key.split('.').collect();
+        let mut node = &self.root;
+        for (depth, seg) in segments.iter().enumerate() {
+            let here = segments[..depth].join(".");
+            let within = if here.is_empty() { "the scene".to_string() } else { format!("`{here}`") };
+            let last = depth + 1 == segments.len();
+            node = match &node.value {
+                Value::Table(entries) => match entries.iter().find(|e| e.key == *seg) {
+                    Some(e) => &e.node,
+                    None if last && depth > 0 => return Ok(self.with_key_added(node, seg, value)),
+                    None => return Err(format!("{within} has no `{seg}` in the file: write it there first")),
+                },
+                Value::Array(items) => {
+                    let i: usize = seg.parse().map_err(|_| format!("{within} is an array: address its elements by index, e.g. {here}.0"))?;
+                    items.get(i).ok_or_else(|| format!("{within} has {} element(s); index {i} is out of range", items.len()))?
+                }
+                other => return Err(format!("{within} is {}, not a table or array, so it has no `{seg}`", other.type_name())),
+            };
+        }
+        let span = node.span.clone();
+        Ok(format!("{}{value}{}", &self.src[..span.start], &self.src[span.end..]))
+    }
+
+    /// The source with `key = value` added at the end of `table`.
+    fn with_key_added(&self, table: &Node, key: &str, value: &str) -> String {
+        let bare = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let key = if bare { key.to_string() } else { format!("{key:?}") };
+        let Value::Table(entries) = &table.value else { unreachable!("a table") };
+        let src = &self.src;
+        if src[table.span.clone()].starts_with('{') {
+            // An inline table: before its closing brace.
+            let close = table.span.end - 1;
+            let sep = if entries.is_empty() { "" } else { ", " };
+            let body = src[..close].trim_end();
+            return format!("{body}{sep}{key} = {value}{}{}", &src[body.len()..close], &src[close..]);
+        }
+        // A table under a header: after the line of its last value.
+        let end = entries.iter().map(|e| e.node.span.end.max(e.key_span.end)).max().unwrap_or(table.span.end);
+        let line_end = src[end..].find('\n').map_or(src.len(), |i| end + i);
+        format!("{}\n{key} = {value}{}", &src[..line_end], &src[line_end..])
+    }
+
+
     /// The value at a dot-separated `key` path (as [`Document::set`] takes
     /// it), as JSON.
     ///
@@ -218,6 +279,29 @@ mod tests {
     use super::*;
 
     const SRC: &str = "[materials.teal]\nshininess = 2\n[[lights]]\ntype = \"ambient\"\n[[lights]]\ntype = \"spot\"\nouter_angle = 30\n";
+
+    #[test]
+    fn edited_changes_only_the_value_and_adds_missing_keys_to_their_table() {
+        let src = "# the lecture's teal\n[materials.teal]\nshininess = 2 # soft\n\n[[lights]]\ntype = \"ambient\"\n[[lights]]\ntype = \"spot\"\nposition = { x = 1 }\n";
+        let doc = Document::parse(src, "s.toml", SourceFormat::Toml).unwrap();
+        assert_eq!(doc.edited("materials.teal.shininess", "64").unwrap(), src.replace("shininess = 2 #", "shininess = 64 #"));
+        let added = doc.edited("materials.teal.specular", "[0.5, 0.5, 0.5]").unwrap();
+        assert_eq!(added, src.replace("# soft\n", "# soft\nspecular = [0.5, 0.5, 0.5]\n"));
+        let spot = doc.edited("lights.1.outer_angle", "30").unwrap();
+        assert!(spot.ends_with("position = { x = 1 }\nouter_angle = 30\n"), "{spot}");
+        let inline = doc.edited("lights.1.position.y", "2").unwrap();
+        assert!(inline.contains("position = { x = 1, y = 2 }"), "{inline}");
+        // Each edit reads back as the value it set.
+        for (key, value, text) in [("materials.teal.shininess", "64", doc.edited("materials.teal.shininess", "64").unwrap()), ("lights.1.outer_angle", "30", spot)] {
+            let back = Document::parse(&text, "s.toml", SourceFormat::Toml).unwrap();
+            assert_eq!(back.get(key).unwrap(), serde_json::from_str::<serde_json::Value>(value).unwrap());
+        }
+        assert!(doc.edited("materials.teal.shininess", "6 4").unwrap_err().contains("not a TOML value"));
+        assert!(doc.edited("materials.steel.shininess", "4").unwrap_err().contains("no `steel`"));
+        assert!(doc.edited("lights.7.intensity", "4").unwrap_err().contains("out of range"));
+        let json = Document::parse("{\"render\": {\"spp\": 1}}", "s.json", SourceFormat::Json).unwrap();
+        assert!(json.edited("render.spp", "4").is_err());
+    }
 
     #[test]
     fn set_changes_existing_and_adds_missing_values() {
