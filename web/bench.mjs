@@ -65,9 +65,9 @@ for (const [name, text] of [['default scene', DEFAULT], ['UV sphere, 158 stacks'
 
 // One engine, one thread, against the native engine on one thread.
 const cases = [
-  ['default scene, phong, 480×270, 16 spp', DEFAULT.replace('width = 960', 'width = 480').replace('height = 540', 'height = 270')],
-  ['default scene, path, 240×135, 16 spp', DEFAULT.replace('width = 960', 'width = 240').replace('height = 540', 'height = 135').replace('integrator = "phong"', 'integrator = "path"')],
-  ['whitted.toml, 320×240', readFileSync(join(REPO, 'scenes/whitted.toml'), 'utf8')],
+  ['default scene, phong', DEFAULT.replace('width = 960', 'width = 480').replace('height = 540', 'height = 270')],
+  ['default scene, path', DEFAULT.replace('width = 960', 'width = 240').replace('height = 540', 'height = 135').replace('integrator = "phong"', 'integrator = "path"')],
+  ['scenes/whitted.toml', readFileSync(join(REPO, 'scenes/whitted.toml'), 'utf8')],
 ];
 for (const [name, text] of cases) {
   const info = await page.evaluate(async (t) => { await window.luxel.submit(t); await window.luxel.idle(); return window.luxel.info(); }, text);

@@ -3,7 +3,7 @@
 // draws with exactly the matrices `luxel render --integrator raster
 // --glsl-exact` uses; dragging orbits the camera about its target, the
 // wheel zooms.
-import { vertex, fragment, MAX_LIGHTS, MAX_MATERIALS } from './shaders.js';
+import { sources, MAX_LIGHTS, MAX_MATERIALS } from './shaders.js';
 
 export const SHADINGS = ['flat', 'gouraud', 'phong'];
 
@@ -13,9 +13,7 @@ export class GlView {
     const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true, alpha: false });
     if (!gl) throw new Error('this browser has no WebGL2');
     this.gl = gl;
-    this.program = link(gl, vertex, fragment);
-    this.u = {};
-    for (const name of ['MVP', 'V', 'M', 'Shading', 'LightCount', 'Lights', 'Materials', 'BlinnPhong']) this.u[name] = gl.getUniformLocation(this.program, name);
+    this.programs = new Map();
     this.vao = gl.createVertexArray();
     this.buffers = [gl.createBuffer(), gl.createBuffer(), gl.createBuffer(), gl.createBuffer()];
     this.shading = 2;
@@ -70,10 +68,25 @@ export class GlView {
     return { v, mvp: multiply(this.lecture.projection, v) };
   }
 
+  /// The program for the current shading, highlight and light count, and its uniforms.
+  #program(lights) {
+    const key = `${this.shading} ${this.blinnPhong} ${lights}`;
+    if (!this.programs.has(key)) {
+      const { vertex, fragment } = sources({ shading: this.shading, blinnPhong: this.blinnPhong, lights });
+      const program = link(this.gl, vertex, fragment);
+      const u = { program };
+      for (const name of ['MVP', 'V', 'M', 'Lights', 'Materials']) u[name] = this.gl.getUniformLocation(program, name);
+      this.programs.set(key, u);
+    }
+    return this.programs.get(key);
+  }
+
   draw() {
     const gl = this.gl;
     if (!this.lecture) return;
     const { v, mvp } = this.#matrices();
+    const n = Math.min(MAX_LIGHTS, this.lecture.lights.length / 8);
+    const u = this.#program(n);
     gl.viewport(0, 0, this.canvas.width, this.canvas.height);
     const bg = this.background ?? [0, 0, 0];
     gl.clearColor(bg[0], bg[1], bg[2], 1);
@@ -83,16 +96,13 @@ export class GlView {
     gl.enable(gl.CULL_FACE);
     gl.cullFace(gl.BACK);
     gl.frontFace(gl.CCW);
-    gl.useProgram(this.program);
-    gl.uniformMatrix4fv(this.u.MVP, false, mvp);
-    gl.uniformMatrix4fv(this.u.V, false, v);
-    gl.uniformMatrix4fv(this.u.M, false, new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]));
-    gl.uniform1i(this.u.Shading, this.shading);
-    gl.uniform1i(this.u.BlinnPhong, this.blinnPhong ? 1 : 0);
+    gl.useProgram(u.program);
+    gl.uniformMatrix4fv(u.MVP, false, mvp);
+    gl.uniformMatrix4fv(u.V, false, v);
+    gl.uniformMatrix4fv(u.M, false, new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]));
     // Lights to camera space, in f32 as the vertex shader would: a point's
     // position V·(p, 1), a direction toward the light −V·(d, 0).
     const src = this.lecture.lights;
-    const n = Math.min(MAX_LIGHTS, src.length / 8);
     const lights = new Float32Array(8 * MAX_LIGHTS);
     for (let i = 0; i < n; i++) {
       const [kind, x, y, z, r, g, b] = src.subarray(8 * i, 8 * i + 7);
@@ -100,8 +110,7 @@ export class GlView {
       const s = kind === 0 ? 1 : -1;
       lights.set([kind, s * c[0], s * c[1], s * c[2], r, g, b, 0], 8 * i);
     }
-    gl.uniform1i(this.u.LightCount, n);
-    gl.uniform4fv(this.u.Lights, lights);
+    gl.uniform4fv(u.Lights, lights);
     const mats = this.lecture.materials;
     const m = Math.min(MAX_MATERIALS, mats.length / 13);
     const materials = new Float32Array(12 * MAX_MATERIALS);
@@ -109,7 +118,7 @@ export class GlView {
       const k = mats.subarray(13 * i, 13 * i + 10);
       materials.set([k[0], k[1], k[2], k[9], k[3], k[4], k[5], 0, k[6], k[7], k[8], 0], 12 * i);
     }
-    gl.uniform4fv(this.u.Materials, materials);
+    gl.uniform4fv(u.Materials, materials);
     gl.bindVertexArray(this.vao);
     gl.drawElements(gl.TRIANGLES, this.count, gl.UNSIGNED_INT, 0);
   }

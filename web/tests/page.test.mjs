@@ -196,6 +196,7 @@ test("the explain panel's numbers are `luxel explain --json`'s at the clicked pi
   // The directional, point and spot lights' terms (the ambient one is ka·Ia).
   assert.equal(cli.lights.length, 3);
   assert.equal(cli.object.name, 'sphere α=2');
+  await page.screenshot({ path: join(OUT, 'playground-explain.png') });
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -229,4 +230,57 @@ test('`luxel serve SCENE` opens that scene with the files it reads', async () =>
   } finally {
     own.stop();
   }
+});
+
+test('the WebGL2 view switches between flat, Gouraud and Phong shading and to Blinn-Phong, each frame its own', async () => {
+  const { page, errors } = await open(chrome, server.url);
+  const frame = () => page.evaluate(() => { window.luxel.gl.draw(); const p = window.luxel.gl.pixels(); let h = 0; for (let i = 0; i < p.length; i++) h = (h * 31 + p[i]) >>> 0; return h; });
+  const seen = new Map();
+  for (const shading of ['0', '1', '2']) {
+    for (const blinn of [false, true]) {
+      await page.selectOption('#gl-shading', shading);
+      await page.setChecked('#gl-blinn', blinn);
+      seen.set(`${shading} ${blinn}`, await frame());
+    }
+  }
+  assert.equal(new Set(seen.values()).size, 6, JSON.stringify([...seen]));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a dropped OBJ file becomes the scene, framed and lit', async () => {
+  const { page, errors } = await open(chrome, server.url);
+  const obj = uvSphereObj('mesh_uv_S16_L32');
+  await page.evaluate(async (text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'ball.obj', { type: 'text/plain' }));
+    document.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, obj);
+  await page.waitForFunction(() => window.luxel.text().includes('file = "ball.obj"'));
+  await page.evaluate(() => window.luxel.idle());
+  const text = await page.evaluate(() => window.luxel.text());
+  writeFileSync(join(OUT, 'ball.obj'), obj);
+  assert.deepEqual(await compare(page, nativeRender(text, 'ball'), 'engine').then((d) => d.differing), 0);
+  const info = await page.evaluate(() => window.luxel.info());
+  assert.ok(info.lights.length >= 1);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the path integrator renders pass by pass to the native image, and a light turned from point to spot renders as natively', async () => {
+  const { page, errors } = await open(chrome, server.url);
+  await page.selectOption('#light', 'bulb');
+  await page.selectOption('#light-type', 'spot');
+  await page.evaluate(() => window.luxel.idle());
+  let text = await page.evaluate(() => window.luxel.text());
+  assert.match(text, /name = "bulb"\ntype = "spot"/);
+  assert.deepEqual(await compare(page, nativeRender(text, 'small-bulb-spot'), 'engine'), exact(480, 270));
+  await page.selectOption('#integrator', 'path');
+  await page.evaluate(() => window.luxel.idle());
+  text = await page.evaluate(() => window.luxel.text());
+  assert.match(text, /integrator = "path"/);
+  assert.match(await page.locator('#progress').textContent(), /^4\/4 samples a pixel/);
+  assert.deepEqual(await compare(page, nativeRender(text, 'small-path'), 'engine'), exact(480, 270));
+  assert.deepEqual(errors, []);
+  await page.close();
 });
