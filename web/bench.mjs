@@ -56,11 +56,14 @@ falloff = "none"
 for (const [name, text] of [['default scene', DEFAULT], ['UV sphere, 158 stacks', SPHERE]]) {
   await page.evaluate((t) => window.luxel.submit(t), text);
   await page.evaluate(() => window.luxel.idle());
-  const rounds = [];
-  for (let round = 0; round < 3; round++) rounds.push(await page.evaluate(() => window.luxel.gl.measure(60)));
-  const med = (k) => +rounds.map((r) => r[k]).sort((a, b) => a - b)[1].toFixed(1);
   const triangles = await page.evaluate(() => window.luxel.gl.triangles);
-  results.webgl.push({ scene: name, triangles, size: '960×540', fps_animated: med('animated'), fps_throughput: med('throughput') });
+  for (const scale of [1, 0.5]) {
+    const rounds = [];
+    for (let round = 0; round < 3; round++) rounds.push(await page.evaluate((s) => window.luxel.gl.measure(60, s), scale));
+    const med = (k) => +rounds.map((r) => r[k]).sort((a, b) => a - b)[1].toFixed(1);
+    const size = scale === 1 ? '960×540 (still)' : '480×270 (while the camera moves)';
+    results.webgl.push({ scene: name, triangles, size, fps_animated: med('animated'), fps_throughput: med('throughput') });
+  }
 }
 
 // One engine, one thread, against the native engine on one thread.

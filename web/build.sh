@@ -16,7 +16,9 @@ WANT=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print
 HAVE=$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)
 if [ "$HAVE" != "$WANT" ]; then
   echo "installing wasm-bindgen-cli $WANT (found: ${HAVE:-none})" >&2
-  cargo install wasm-bindgen-cli --version "=$WANT"
+  # Without TLS: the CLI downloads nothing here (its default feature only
+  # serves the test runner's webdriver downloads), and it builds in half the time.
+  cargo install wasm-bindgen-cli --version "=$WANT" --no-default-features
 fi
 cargo build -p luxel-web --target wasm32-unknown-unknown --release
 rm -rf web/pkg

@@ -2,7 +2,9 @@
 // lecture's shaders (src/shaders.js), WebGL2. Until the camera is moved it
 // draws with exactly the matrices `luxel render --integrator raster
 // --glsl-exact` uses; dragging orbits the camera about its target, the
-// wheel zooms.
+// wheel zooms. While the camera moves, frames are drawn at half the
+// resolution (a quarter of the fragments: what keeps a software GPU at
+// the display's rate), and the full frame again once it stops.
 import { sources, MAX_LIGHTS, MAX_MATERIALS } from './shaders.js';
 
 export const SHADINGS = ['flat', 'gouraud', 'phong'];
@@ -23,11 +25,22 @@ export class GlView {
     this.#controls();
   }
 
+  /// Draws at `scale` times the scene's resolution from now on.
+  #scale(scale) {
+    if (!this.info) return;
+    const w = Math.max(1, Math.round(this.info.width * scale));
+    const h = Math.max(1, Math.round(this.info.height * scale));
+    if (this.canvas.width !== w || this.canvas.height !== h) {
+      this.canvas.width = w;
+      this.canvas.height = h;
+    }
+  }
+
   /// Takes the engine's lecture inputs (Engine.lecture) and the scene's info.
   setScene(lecture, info) {
     const gl = this.gl;
-    this.canvas.width = info.width;
-    this.canvas.height = info.height;
+    this.info = info;
+    this.#scale(1);
     gl.bindVertexArray(this.vao);
     const attribute = (i, data, size) => {
       gl.bindBuffer(gl.ARRAY_BUFFER, this.buffers[i]);
@@ -43,7 +56,6 @@ export class GlView {
     this.count = lecture.indices.length;
     this.triangles = this.count / 3;
     this.lecture = lecture;
-    this.info = info;
     this.background = info.background;
     // The scene's own camera until the user moves it (and again when the scene's camera changes).
     const cam = JSON.stringify(info.camera);
@@ -134,15 +146,17 @@ export class GlView {
     return out;
   }
 
-  /// Frames per second: `frames` frames drawn as the page draws them,
-  /// one an animation frame while the camera turns (the browser caps this
-  /// at the display's rate), and `frames` drawn back to back with the GPU
-  /// finished once at the end (what the GPU can draw).
-  async measure(frames = 60) {
+  /// Frames per second at `scale` times the scene's resolution: `frames`
+  /// frames drawn as the page draws them, one an animation frame while the
+  /// camera turns (the browser caps this at the display's rate), and
+  /// `frames` drawn back to back with the GPU finished once at the end.
+  async measure(frames = 60, scale = 1) {
     const pixel = new Uint8Array(4);
     const finish = () => this.gl.readPixels(0, 0, 1, 1, this.gl.RGBA, this.gl.UNSIGNED_BYTE, pixel);
     this.#startOrbit();
+    this.#scale(scale);
     const yaw = this.orbit.yaw;
+    this.draw();
     finish();
     let t0 = performance.now();
     for (let i = 0; i < frames; i++) {
@@ -160,6 +174,7 @@ export class GlView {
     finish();
     const throughput = frames / ((performance.now() - t0) / 1000);
     this.orbit.yaw = yaw;
+    this.#scale(1);
     this.draw();
     return { animated, throughput };
   }
@@ -174,22 +189,30 @@ export class GlView {
 
   #controls() {
     let last = null;
+    let settle = null;
+    // Half resolution while the camera moves; the full frame when it stops.
+    const moving = () => { clearTimeout(settle); this.#scale(0.5); };
+    const still = (after) => { clearTimeout(settle); settle = setTimeout(() => { this.#scale(1); this.draw(); }, after); };
+    const redraw = () => requestAnimationFrame(() => this.draw());
     this.canvas.addEventListener('pointerdown', (e) => { last = [e.clientX, e.clientY]; this.canvas.setPointerCapture(e.pointerId); });
-    this.canvas.addEventListener('pointerup', () => { last = null; });
+    this.canvas.addEventListener('pointerup', () => { last = null; still(0); });
     this.canvas.addEventListener('pointermove', (e) => {
       if (!last) return;
       this.#startOrbit();
+      moving();
       const [dx, dy] = [e.clientX - last[0], e.clientY - last[1]];
       last = [e.clientX, e.clientY];
       this.orbit.yaw -= dx * 0.01;
       this.orbit.pitch = Math.max(-1.5, Math.min(1.5, this.orbit.pitch + dy * 0.01));
-      requestAnimationFrame(() => this.draw());
+      redraw();
     });
     this.canvas.addEventListener('wheel', (e) => {
       e.preventDefault();
       this.#startOrbit();
+      moving();
       this.orbit.distance *= Math.exp(e.deltaY * 0.001);
-      requestAnimationFrame(() => this.draw());
+      redraw();
+      still(250);
     }, { passive: false });
     this.canvas.addEventListener('dblclick', () => { this.orbit = null; this.draw(); });
   }

@@ -138,12 +138,21 @@ fn documentation_pictures_script_runs() {
         .status()
         .unwrap();
     assert!(status.success());
-    // Every picture the docs show is made by the script, and is a real image.
+    // Every picture the docs show is made by the script (the page's
+    // screenshots by the browser tests), and is a real image.
     let docs = std::fs::read_to_string(repo().join("docs/seeing-the-lighting.md")).unwrap() + &std::fs::read_to_string(repo().join("README.md")).unwrap();
     let mut referenced = 0;
     for part in docs.split("](").skip(1) {
         let target = &part[..part.find(')').unwrap()];
         let Some(name) = target.strip_prefix("images/").or_else(|| target.strip_prefix("docs/images/")) else { continue };
+        if name.starts_with("playground-") {
+            // Screenshots of the browser page: the browser tests take them.
+            let tests = std::fs::read_to_string(repo().join("web/tests/page.test.mjs")).unwrap();
+            assert!(tests.contains(&format!("'{name}'")), "the docs show {target}, which web/tests does not take");
+            assert!(repo().join("docs/images").join(name).exists(), "{target} is not committed");
+            referenced += 1;
+            continue;
+        }
         let made = dir.join(name);
         assert!(made.exists(), "the docs show {target}, which the script does not make");
         assert!(repo().join("docs/images").join(name).exists(), "{target} is not committed");

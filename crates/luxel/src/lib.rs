@@ -21,7 +21,7 @@
 //! | reflection (`reflect(d, n)`) and refraction (Snell, total internal reflection), recursively | [`integrators::whitted`], [`math::refract`] |
 //! | the Fresnel equations | [`materials::fresnel`] |
 //! | textures: images and checkerboards | [`textures`] |
-//! | the rendering equation by path tracing (NEE, MIS, Russian roulette) | [`integrators::path`]; eight samples at a time in SIMD lanes for scenes of flat Lambertian surfaces and area lights: [`integrators::packet`] |
+//! | the rendering equation by path tracing (NEE, MIS, Russian roulette) | [`integrators::path`]; eight samples at a time in SIMD lanes for scenes of flat Lambertian surfaces and area lights, in RGB or spectrally: [`integrators::packet`] |
 //! | BRDFs: Lambert, normalised Phong and Blinn-Phong, GGX, glTF metallic-roughness, mirror, dielectric | [`materials::bsdf`] and one module each |
 //! | area lights and environment maps | [`lights::AreaLight`], [`lights::EnvironmentMap`] |
 //! | low-discrepancy sampling (Owen-scrambled Sobol) | [`sampling::Sampler`], in lanes [`sampling::LaneSampler`] |

@@ -98,13 +98,13 @@ pub fn spectral_sample(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), ra
     (wl, l)
 }
 
-/// The packet form of `scene` when its integrator is `path` (in RGB), the packets
+/// The packet form of `scene` when its integrator is `path` (in RGB or spectral), the packets
 /// cover it ([`PacketScene::new`]) and the processor has AVX2 (the portable
 /// build of the packets is slower than tracing one sample at a time) and
 /// `build` is its AVX2 one, else `None`.
 #[must_use]
 pub fn packets_for(scene: &Scene, build: crate::simd::Build) -> Option<PacketScene> {
-    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.render.spectral && !scene.camera.blurs() && scene.camera.moves.is_none() && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
+    (scene.render.integrator == crate::scene::IntegratorKind::Path && !scene.camera.blurs() && scene.camera.moves.is_none() && build.avx2()).then(|| PacketScene::new(scene).map(|p| p.with_build(build))).flatten()
 }
 
 /// Calls `sink` with the radiance of each of samples `samples` of pixel

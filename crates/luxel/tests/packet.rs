@@ -78,6 +78,18 @@ fn packets_trace_the_cornell_box_as_the_path_integrator_does() {
 }
 
 #[test]
+fn packets_trace_the_spectral_cornell_box_as_the_path_integrator_does() {
+    // Four wavelengths a path: each lane draws its sample's wavelengths and
+    // evaluates every colour's spectrum there, as the scalar integrator does.
+    for (width, spp) in [(24, 11), (8, 70)] {
+        let mut scene = cornell(width, spp);
+        scene.render.spectral = true;
+        assert!(packets_for(&scene, Build::best()).is_some() || !Build::best().avx2());
+        assert_agree(&scene);
+    }
+}
+
+#[test]
 fn packets_trace_triangles_and_triangle_lights_as_the_path_integrator_does() {
     // The ceiling light as two triangles, and a triangle in the room
     // (meshes: `packets_give_each_mesh_its_own_material`).

@@ -29,7 +29,12 @@
 //!   point, spot, directional or environment lights, black background).
 //!
 //! That is the Cornell box class of scene (`luxel bench render` says which
-//! way a scene was traced). Lane `l` of a packet is a sample with the
+//! way a scene was traced), in RGB or spectrally: a path carries three
+//! channels or its four wavelengths (`C` = 3 or 4), each surface's `kd`
+//! and emission made into spectra once ([`Albedo`], [`Illuminant`]) and
+//! evaluated at a path's wavelengths (its sample's, drawn as
+//! [`crate::render::spectral_sample`] draws them) once, when it starts
+//! (at most [`MAX_TINTS`] distinct colours). Lane `l` of a packet is a sample with the
 //! numbers [`crate::sampling::Sampler`] would give it, so an image depends
 //! only on (seed, pixel, sample) as before, whatever the packets or
 //! threads. The results differ from [`super::path`]'s only in rounding: a
@@ -45,6 +50,7 @@ use crate::materials::Model;
 use crate::math::Vec3;
 use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, LaneSampler};
 use crate::scene::Scene;
+use crate::spectrum::{Albedo, Illuminant, SampledSpectrum, SampledWavelengths};
 use std::f64::consts::FRAC_1_PI;
 use std::ops::Range;
 
@@ -75,6 +81,8 @@ pub(super) type Mask = [bool; LANES];
 pub(super) type Ids = [u64; LANES];
 /// A vector per lane, as three coordinate arrays.
 pub(super) type Vec3s = [Lanes; 3];
+/// A path's `C` channels per lane: RGB (3) or four wavelengths.
+type Channels<const C: usize> = [Lanes; C];
 
 /// Lane `l` of `v`.
 #[inline(always)]
@@ -104,6 +112,37 @@ pub(super) struct Planar {
     pub(super) limit: f64,
 }
 
+/// `rgb` in a path's `C` channels: as it is (C = 3), or the spectrum
+/// `spectral` gives at the path's wavelengths (C = 4; called only then).
+#[inline(always)]
+fn channels<const C: usize>(rgb: Color, spectral: impl FnOnce() -> SampledSpectrum) -> [f64; C] {
+    if C == 3 {
+        std::array::from_fn(|c| rgb[c])
+    } else {
+        let v = spectral();
+        std::array::from_fn(|c| v[c])
+    }
+}
+
+/// The most distinct colours (reflectances and emissions) a spectral scene
+/// may have to be traced in packets.
+pub const MAX_TINTS: usize = 8;
+
+/// A colour of the scene as a spectrum, made once: each path evaluates
+/// every one at its wavelengths when it starts ([`Tints`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Tint {
+    Reflectance(Albedo),
+    Light(Illuminant),
+}
+
+/// Each of a path's [`Tint`]s at its wavelengths, and the wavelengths.
+#[derive(Clone, Copy, Debug)]
+struct Tints {
+    wavelengths: SampledWavelengths,
+    at: [SampledSpectrum; MAX_TINTS],
+}
+
 /// What shading needs of a primitive.
 #[derive(Clone, Copy, Debug)]
 struct Surface {
@@ -114,6 +153,9 @@ struct Surface {
     /// Whether the surface reflects nothing (the path ends there).
     black: bool,
     emission: Color,
+    /// `kd` and `emission` among the scene's [`Tint`]s.
+    kd_tint: u8,
+    emission_tint: u8,
     two_sided_emission: bool,
     /// The area of the emitter the primitive belongs to, for the MIS weight
     /// of a path that hits it; 0 where it is not a sampled emitter.
@@ -132,17 +174,19 @@ struct Emitter {
     normal: Vec3,
     area: f64,
     emission: Color,
+    /// `emission` among the scene's [`Tint`]s.
+    tint: u8,
     two_sided: bool,
 }
 
 /// The states of a wavefront of paths: those alive first, in order; and
 /// each sample's result once its path has ended.
 #[derive(Clone, Copy, Debug)]
-struct Paths {
+struct Paths<const C: usize> {
     o: [[f64; WAVE]; 3],
     d: [[f64; WAVE]; 3],
-    beta: [[f64; WAVE]; 3],
-    radiance: [[f64; WAVE]; 3],
+    beta: [[f64; WAVE]; C],
+    radiance: [[f64; WAVE]; C],
     prev_point: [[f64; WAVE]; 3],
     prev_pdf: [f64; WAVE],
     exclude: [u64; WAVE],
@@ -150,36 +194,38 @@ struct Paths {
     /// Which sample of the wavefront the path is.
     sample: [u8; WAVE],
     /// The radiance of each sample whose path has ended.
-    result: [[f64; 3]; WAVE],
+    result: [[f64; C]; WAVE],
 }
 
-impl Default for Paths {
+impl<const C: usize> Default for Paths<C> {
     fn default() -> Self {
         Self {
             o: [[0.0; WAVE]; 3],
             d: [[0.0; WAVE]; 3],
-            beta: [[0.0; WAVE]; 3],
-            radiance: [[0.0; WAVE]; 3],
+            beta: [[0.0; WAVE]; C],
+            radiance: [[0.0; WAVE]; C],
             prev_point: [[0.0; WAVE]; 3],
             prev_pdf: [0.0; WAVE],
             exclude: [NONE; WAVE],
             key: [0; WAVE],
             sample: [0; WAVE],
-            result: [[0.0; 3]; WAVE],
+            result: [[0.0; C]; WAVE],
         }
     }
 }
 
-impl Paths {
+impl<const C: usize> Paths<C> {
     /// Path `i` (sample `i` of the wavefront) leaves the camera at `o`
     /// along the unit `d`; `key` names its sample for the sampler.
     fn start(&mut self, i: usize, o: Vec3, d: Vec3, key: u64) {
         for a in 0..3 {
             self.o[a][i] = o[a];
             self.d[a][i] = d[a];
-            self.beta[a][i] = 1.0;
-            self.radiance[a][i] = 0.0;
             self.prev_point[a][i] = o[a];
+        }
+        for c in 0..C {
+            self.beta[c][i] = 1.0;
+            self.radiance[c][i] = 0.0;
         }
         self.prev_pdf[i] = 0.0;
         self.exclude[i] = NONE;
@@ -189,18 +235,18 @@ impl Paths {
 
     /// Sample `sample`'s path has ended with radiance `c`.
     #[inline(always)]
-    fn finish(&mut self, sample: u8, c: Vec3) {
-        self.result[sample as usize] = c.to_array();
+    fn finish(&mut self, sample: u8, c: [f64; C]) {
+        self.result[sample as usize] = c;
     }
 }
 
 /// Eight paths of a wavefront in lanes (fewer at its end: the rest are dead).
 #[derive(Clone, Copy, Debug)]
-struct Packet {
+struct Packet<const C: usize> {
     o: Vec3s,
     d: Vec3s,
-    beta: Vec3s,
-    radiance: Vec3s,
+    beta: Channels<C>,
+    radiance: Channels<C>,
     prev_point: Vec3s,
     prev_pdf: Lanes,
     exclude: Ids,
@@ -209,19 +255,20 @@ struct Packet {
     alive: Mask,
 }
 
-impl Packet {
+impl<const C: usize> Packet<C> {
     /// Paths `from .. from + lanes` (`lanes` ≤ [`LANES`]) of `paths`; the
     /// lanes past them are copies of whatever follows, and dead. (Whole
     /// lanes are copied: a copy of a varying length is a `memcpy` call.)
     #[inline(always)]
-    fn load(paths: &Paths, from: usize, lanes: usize) -> Self {
+    fn load(paths: &Paths<C>, from: usize, lanes: usize) -> Self {
         let lanes8 = |a: &[f64; WAVE]| -> Lanes { a[from..from + LANES].try_into().unwrap() };
         let v = |a: &[[f64; WAVE]; 3]| -> Vec3s { [lanes8(&a[0]), lanes8(&a[1]), lanes8(&a[2])] };
+        let ch = |a: &[[f64; WAVE]; C]| -> Channels<C> { std::array::from_fn(|c| lanes8(&a[c])) };
         Packet {
             o: v(&paths.o),
             d: v(&paths.d),
-            beta: v(&paths.beta),
-            radiance: v(&paths.radiance),
+            beta: ch(&paths.beta),
+            radiance: ch(&paths.radiance),
             prev_point: v(&paths.prev_point),
             prev_pdf: lanes8(&paths.prev_pdf),
             exclude: paths.exclude[from..from + LANES].try_into().unwrap(),
@@ -233,14 +280,16 @@ impl Packet {
 
     /// Writes all eight lanes back to paths `from .. from + 8`.
     #[inline(always)]
-    fn store_all(&self, paths: &mut Paths, from: usize) {
+    fn store_all(&self, paths: &mut Paths<C>, from: usize) {
         let r = from..from + LANES;
         for a in 0..3 {
             paths.o[a][r.clone()].copy_from_slice(&self.o[a]);
             paths.d[a][r.clone()].copy_from_slice(&self.d[a]);
-            paths.beta[a][r.clone()].copy_from_slice(&self.beta[a]);
-            paths.radiance[a][r.clone()].copy_from_slice(&self.radiance[a]);
             paths.prev_point[a][r.clone()].copy_from_slice(&self.prev_point[a]);
+        }
+        for c in 0..C {
+            paths.beta[c][r.clone()].copy_from_slice(&self.beta[c]);
+            paths.radiance[c][r.clone()].copy_from_slice(&self.radiance[c]);
         }
         paths.prev_pdf[r.clone()].copy_from_slice(&self.prev_pdf);
         paths.exclude[r.clone()].copy_from_slice(&self.exclude);
@@ -250,13 +299,15 @@ impl Packet {
 
     /// Writes lane `l` back as path `i`.
     #[inline(always)]
-    fn store(&self, l: usize, paths: &mut Paths, i: usize) {
+    fn store(&self, l: usize, paths: &mut Paths<C>, i: usize) {
         for a in 0..3 {
             paths.o[a][i] = self.o[a][l];
             paths.d[a][i] = self.d[a][l];
-            paths.beta[a][i] = self.beta[a][l];
-            paths.radiance[a][i] = self.radiance[a][l];
             paths.prev_point[a][i] = self.prev_point[a][l];
+        }
+        for c in 0..C {
+            paths.beta[c][i] = self.beta[c][l];
+            paths.radiance[c][i] = self.radiance[c][l];
         }
         paths.prev_pdf[i] = self.prev_pdf[l];
         paths.exclude[i] = self.exclude[l];
@@ -278,6 +329,8 @@ pub struct PacketScene {
     #[cfg(target_arch = "x86_64")]
     pairs: [Vec<super::packet_avx512::PlanarPair>; 2],
     surfaces: Vec<Surface>,
+    /// The distinct colours of surfaces and emitters, as spectra.
+    tints: Vec<Tint>,
     emitters: Vec<Emitter>,
     max_depth: u32,
     rr_depth: u32,
@@ -288,6 +341,8 @@ pub struct PacketScene {
     unused: u64,
     /// Which build of the lane loops traces the packets.
     build: crate::simd::Build,
+    /// Whether paths carry four wavelengths (`[render] spectral`).
+    spectral: bool,
 }
 
 impl PacketScene {
@@ -310,6 +365,16 @@ impl PacketScene {
         }
         let mut planar = Vec::new();
         let mut surfaces = Vec::new();
+        let tints = std::cell::RefCell::new(Vec::new());
+        // The index of `t` among the distinct tints (added if new).
+        let tint = |t: Tint| -> u8 {
+            let mut all = tints.borrow_mut();
+            let i = all.iter().position(|&u| u == t).unwrap_or_else(|| {
+                all.push(t);
+                all.len() - 1
+            });
+            i.min(255) as u8
+        };
         let mut corners = Vec::new();
         let mut first_primitive = Vec::with_capacity(scene.objects.len());
         for (index, object) in scene.objects.iter().enumerate() {
@@ -339,6 +404,8 @@ impl PacketScene {
                     kd,
                     black: crate::color::luminance(kd) <= 0.0,
                     emission: m.emission,
+                    kd_tint: tint(Tint::Reflectance(Albedo::of(kd))),
+                    emission_tint: tint(Tint::Light(Illuminant::of(m.emission))),
                     two_sided_emission: m.two_sided_emission,
                     emitter_area: 0.0,
                 });
@@ -371,7 +438,7 @@ impl PacketScene {
             };
             let primitive = first_primitive[e.object];
             surfaces[primitive as usize].emitter_area = e.area;
-            emitters.push(Emitter { primitive, origin, edge_u, edge_v, triangle, normal, area: e.area, emission: m.emission, two_sided: m.two_sided_emission });
+            emitters.push(Emitter { primitive, origin, edge_u, edge_v, triangle, normal, area: e.area, emission: m.emission, tint: tint(Tint::Light(Illuminant::of(m.emission))), two_sided: m.two_sided_emission });
         }
         // A corner within 1e-9 of the scene's size of a plane counts as on
         // it: a segment that crosses the plane by less than that is grazing
@@ -393,6 +460,10 @@ impl PacketScene {
             let all: Vec<(u64, Planar)> = planar.iter().enumerate().map(|(k, p)| (k as u64, *p)).collect();
             [PlanarPair::pairs(&all), PlanarPair::pairs(&occluders)]
         };
+        let tints = tints.into_inner();
+        if scene.render.spectral && tints.len() > MAX_TINTS {
+            return None;
+        }
         Some(Self {
             build: crate::simd::Build::best(),
             #[cfg(target_arch = "x86_64")]
@@ -400,11 +471,13 @@ impl PacketScene {
             planar,
             occluders,
             surfaces,
+            tints,
             // Each emitter's third number, and the BSDF's first.
             unused: (0..emitters.len()).fold(1 << (3 * emitters.len()), |m, k| m | 1 << (3 * k + 2)),
             emitters,
             max_depth: scene.render.max_depth,
             rr_depth: scene.render.rr_depth,
+            spectral: scene.render.spectral,
         })
     }
 
@@ -432,40 +505,60 @@ impl PacketScene {
     /// Runs the AVX2 or AVX-512 build where the processor has it.
     #[allow(unsafe_code)]
     pub fn pixel(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
+        if self.spectral {
+            self.pixel_in::<4>(scene, xy, samples, place, rays, sink);
+        } else {
+            self.pixel_in::<3>(scene, xy, samples, place, rays, sink);
+        }
+    }
+
+    /// [`Self::pixel`] with paths of `C` channels, in the best build.
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    fn pixel_in<const C: usize>(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
         #[cfg(target_arch = "x86_64")]
         if self.build.avx2() {
             if avx512() {
                 // SAFETY: the processor has the features `pixel_avx512` is compiled for.
-                return unsafe { self.pixel_avx512(scene, xy, samples, place, rays, sink) };
+                return unsafe { self.pixel_avx512::<C>(scene, xy, samples, place, rays, sink) };
             }
             // SAFETY: the processor has the features `pixel_avx2` is compiled for.
-            return unsafe { self.pixel_avx2(scene, xy, samples, place, rays, sink) };
+            return unsafe { self.pixel_avx2::<C>(scene, xy, samples, place, rays, sink) };
         }
-        self.pixel_lanes::<PORTABLE>(scene, xy, samples, place, rays, sink);
+        self.pixel_lanes::<PORTABLE, C>(scene, xy, samples, place, rays, sink);
     }
 
     /// [`Self::pixel_lanes`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn pixel_avx2(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
-        self.pixel_lanes::<AVX2>(scene, xy, samples, place, rays, sink);
+    fn pixel_avx2<const C: usize>(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
+        self.pixel_lanes::<AVX2, C>(scene, xy, samples, place, rays, sink);
     }
 
     /// [`Self::pixel_lanes`] compiled for AVX-512: eight `f64` lanes are
     /// one register, and there are 32 of them.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
-    fn pixel_avx512(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
-        self.pixel_lanes::<AVX512>(scene, xy, samples, place, rays, sink);
+    fn pixel_avx512<const C: usize>(&self, scene: &Scene, xy: (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, sink: impl FnMut(Color)) {
+        self.pixel_lanes::<AVX512, C>(scene, xy, samples, place, rays, sink);
     }
 
     /// [`Self::pixel`]: the samples' camera rays, then their paths as
     /// wavefronts of up to 64.
     #[inline(always)]
-    fn pixel_lanes<const BUILD: u8>(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(Color)) {
+    fn pixel_lanes<const BUILD: u8, const C: usize>(&self, scene: &Scene, (x, y): (u32, u32), samples: Range<u32>, place: impl Fn(u32) -> (f64, f64), rays: &mut RayCount, mut sink: impl FnMut(Color)) {
         let (w, h) = (scene.render.width, scene.render.height);
         let sampler = LaneSampler::new(scene.render.sampler, scene.render.seed, x, y);
-        let mut paths = Paths::default();
+        let mut paths = Paths::<C>::default();
+        // Each sample's wavelengths and the scene's colours there: a
+        // spectral render's only (RGB renders neither fill nor read them).
+        let mut store: [Tints; WAVE];
+        let tints: &mut [Tints] = if C == 4 {
+            store = [Tints { wavelengths: SampledWavelengths::at([550.0; 4]), at: [SampledSpectrum::ZERO; MAX_TINTS] }; WAVE];
+            &mut store
+        } else {
+            &mut []
+        };
         let mut first = samples.start;
         while first < samples.end {
             let n = ((samples.end - first) as usize).min(WAVE);
@@ -475,10 +568,28 @@ impl PacketScene {
                 let ray = scene.camera.ray(at.0, at.1, w, h);
                 // (Camera rays are unit length.)
                 paths.start(i, ray.origin, ray.dir, sampler.key(s));
+                if C == 4 {
+                    // The sample's wavelengths, as `render::spectral_sample` draws them.
+                    let (_, u_lambda) = crate::sampling::time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+                    let wl = SampledWavelengths::sample(u_lambda);
+                    tints[i].wavelengths = wl;
+                    for (at, t) in tints[i].at.iter_mut().zip(&self.tints) {
+                        *at = match t {
+                            Tint::Reflectance(a) => wl.albedo_of(a),
+                            Tint::Light(e) => wl.illuminant_of(e),
+                        };
+                    }
+                }
             }
-            self.trace_wave::<BUILD>(&mut paths, n, &sampler, rays);
+            self.trace_wave::<BUILD, C>(&mut paths, tints, n, &sampler, rays);
             for i in 0..n {
-                let c = Vec3::from_array(paths.result[i]);
+                let r = &paths.result[i];
+                let c = if C == 3 {
+                    Vec3::new(r[0], r[1], r[2])
+                } else {
+                    let v = SampledSpectrum::new(r[0], r[1], r[2], r.get(3).copied().unwrap_or(0.0));
+                    tints[i].wavelengths.to_rgb(v)
+                };
                 if c.is_finite() {
                     sink(c);
                 } else {
@@ -497,7 +608,7 @@ impl PacketScene {
     /// their sample's slot. Every path at a depth has drawn the same
     /// dimensions, so one run of dimensions serves all.
     #[inline(always)]
-    fn trace_wave<const BUILD: u8>(&self, paths: &mut Paths, n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
+    fn trace_wave<const BUILD: u8, const C: usize>(&self, paths: &mut Paths<C>, tints: &[Tints], n: usize, sampler: &LaneSampler, rays: &mut RayCount) {
         let mut count = n;
         let mut dim = 0u32;
         let mut u = [[0.0; LANES]; MAX_NUMBERS];
@@ -512,7 +623,7 @@ impl PacketScene {
                 let lanes = (count - from).min(LANES);
                 let mut packet = Packet::load(paths, from, lanes);
                 sampler.fill(dim, &packet.key, &mut u[..numbers], self.unused);
-                self.bounce::<BUILD>(&mut packet, depth, &u, rays);
+                self.bounce::<BUILD, C>(&mut packet, tints, depth, &u, rays);
                 // Survivors go back packed (never ahead of where they were read).
                 if still == from && lanes == LANES && packet.alive == [true; LANES] {
                     packet.store_all(paths, from);
@@ -524,7 +635,7 @@ impl PacketScene {
                         packet.store(l, paths, still);
                         still += 1;
                     } else {
-                        paths.finish(packet.sample[l], lane(&packet.radiance, l));
+                        paths.finish(packet.sample[l], std::array::from_fn(|c| packet.radiance[c][l]));
                     }
                 }
             }
@@ -532,7 +643,7 @@ impl PacketScene {
             dim += numbers as u32;
         }
         for i in 0..count {
-            let c = Vec3::new(paths.radiance[0][i], paths.radiance[1][i], paths.radiance[2][i]);
+            let c = std::array::from_fn(|c| paths.radiance[c][i]);
             paths.finish(paths.sample[i], c);
         }
     }
@@ -540,11 +651,12 @@ impl PacketScene {
     /// One bounce of a packet at depth `depth`, with this depth's numbers `u`.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn bounce<const BUILD: u8>(&self, pk: &mut Packet, depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
+    fn bounce<const BUILD: u8, const C: usize>(&self, pk: &mut Packet<C>, tints: &[Tints], depth: u32, u: &[Lanes; MAX_NUMBERS], rays: &mut RayCount) {
         // Per-lane values of the vertex.
         let mut point = [[0.0; LANES]; 3];
         let mut n = [[0.0; LANES]; 3];
-        let mut kd = [[0.0; LANES]; 3];
+        let mut kd = [[0.0; LANES]; C];
+        let tints_of = |l: usize| &tints[pk.sample[l] as usize];
         let id = self.nearest::<BUILD>(&pk.o, &pk.d, &pk.exclude, &pk.alive);
         // Gather the surfaces hit; add what they emit toward the path.
         for l in 0..LANES {
@@ -566,19 +678,24 @@ impl PacketScene {
                     let pdf = if cos == 0.0 { 0.0 } else { to.length_squared() / (cos * s.emitter_area) };
                     power_heuristic(pk.prev_pdf[l], pdf)
                 };
-                let sum = lane(&pk.radiance, l) + lane(&pk.beta, l) * s.emission * w;
-                set_lane(&mut pk.radiance, l, sum);
+                let e = channels::<C>(s.emission, || tints_of(l).at[s.emission_tint as usize]);
+                for c in 0..C {
+                    pk.radiance[c][l] += pk.beta[c][l] * e[c] * w;
+                }
             }
             pk.alive[l] &= !s.black & (depth < self.max_depth);
             set_lane(&mut point, l, p);
             set_lane(&mut n, l, if cos_o < 0.0 { -s.normal } else { s.normal });
-            set_lane(&mut kd, l, s.kd);
+            let kd_l = channels::<C>(s.kd, || tints_of(l).at[s.kd_tint as usize]);
+            for c in 0..C {
+                kd[c][l] = kd_l[c];
+            }
         }
         if depth == self.max_depth {
             return;
         }
         for (k, e) in self.emitters.iter().enumerate() {
-            self.next_event::<BUILD>(e, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
+            self.next_event::<BUILD, C>(e, tints, &pk.sample, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
         }
         // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
         // `Bsdf::sample`, though Lambert is the only lobe).
@@ -591,8 +708,9 @@ impl PacketScene {
             let pdf = if cos > 0.0 { cos * FRAC_1_PI } else { 0.0 };
             // f cos / pdf = (kd / π) cos / (cos / π) = kd.
             pk.alive[l] &= pdf > 0.0;
-            let b = lane(&pk.beta, l) * lane(&kd, l);
-            set_lane(&mut pk.beta, l, b);
+            for c in 0..C {
+                pk.beta[c][l] *= kd[c][l];
+            }
             set_lane(&mut pk.d, l, wi);
             pk.prev_pdf[l] = pdf;
         }
@@ -600,10 +718,13 @@ impl PacketScene {
         if depth >= self.rr_depth {
             let u = &u[b0 + 3];
             for l in 0..LANES {
-                let b = lane(&pk.beta, l);
-                let q = (1.0 - b.max_element()).max(0.05);
+                // As `max_element` takes it: x.max(y.max(z)).
+                let brightest = (0..C - 1).rev().fold(pk.beta[C - 1][l], |m, c| pk.beta[c][l].max(m));
+                let q = (1.0 - brightest).max(0.05);
                 pk.alive[l] &= u[l] >= q;
-                set_lane(&mut pk.beta, l, b / (1.0 - q));
+                for c in 0..C {
+                    pk.beta[c][l] /= 1.0 - q;
+                }
             }
         }
         pk.o = point;
@@ -669,11 +790,33 @@ impl PacketScene {
     /// power heuristic against BSDF sampling where the shadow ray is clear.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn next_event<const BUILD: u8>(&self, e: &Emitter, point: &Vec3s, n: &Vec3s, kd: &Vec3s, beta: &Vec3s, id: &Ids, alive: &Mask, u: [&Lanes; 2], radiance: &mut Vec3s, rays: &mut RayCount) {
+    fn next_event<const BUILD: u8, const C: usize>(
+        &self,
+        e: &Emitter,
+        tints: &[Tints],
+        sample: &[u8; LANES],
+        point: &Vec3s,
+        n: &Vec3s,
+        kd: &Channels<C>,
+        beta: &Channels<C>,
+        id: &Ids,
+        alive: &Mask,
+        u: [&Lanes; 2],
+        radiance: &mut Channels<C>,
+        rays: &mut RayCount,
+    ) {
         let mut to_light = [[0.0; LANES]; 3];
         let mut dist = [0.0; LANES];
-        let mut add = [[0.0; LANES]; 3];
+        let mut add = [[0.0; LANES]; C];
         let mut valid = [false; LANES];
+        // The emitter's light in each lane's channels.
+        let mut le = [[0.0; LANES]; C];
+        for l in 0..LANES {
+            let v = channels::<C>(e.emission, || tints[sample[l] as usize].at[e.tint as usize]);
+            for c in 0..C {
+                le[c][l] = v[c];
+            }
+        }
         for l in 0..LANES {
             let (p, nl) = (lane(point, l), lane(n, l));
             let (a, b) = if e.triangle {
@@ -698,15 +841,17 @@ impl PacketScene {
             let weight = g * (d2 * d2) / (d8 + (g * FRAC_1_PI) * (g * FRAC_1_PI));
             valid[l] = alive[l] & (facing != 0.0) & (d2 > 0.0) & (c > 0.0) & (e.two_sided | (facing < 0.0));
             set_lane(&mut to_light, l, to);
-            set_lane(&mut add, l, lane(kd, l) * FRAC_1_PI * e.emission * weight * lane(beta, l));
+            for c in 0..C {
+                add[c][l] = kd[c][l] * FRAC_1_PI * le[c][l] * weight * beta[c][l];
+            }
             dist[l] = if valid[l] { 1.0 } else { -1.0 };
         }
         rays.shadow += valid.iter().filter(|&&v| v).count() as u64;
         self.occlude::<BUILD>(e.primitive, point, &to_light, id, &mut dist);
         for l in 0..LANES {
             let clear = dist[l] > 0.0;
-            for a in 0..3 {
-                radiance[a][l] += if clear { add[a][l] } else { 0.0 };
+            for c in 0..C {
+                radiance[c][l] += if clear { add[c][l] } else { 0.0 };
             }
         }
     }

@@ -33,7 +33,7 @@ pub mod wavelengths;
 
 pub use dispersion::Dispersion;
 pub use named::Spectrum;
-pub use wavelengths::SampledWavelengths;
+pub use wavelengths::{Albedo, Illuminant, SampledWavelengths};
 
 use crate::color::{luminance, Color};
 use glam::DVec4;

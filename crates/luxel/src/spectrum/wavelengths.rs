@@ -119,14 +119,70 @@ impl SampledWavelengths {
         0.5 + x / (2.0 * SampledSpectrum::new(q.x.sqrt(), q.y.sqrt(), q.z.sqrt(), q.w.sqrt()))
     }
 
-    /// The reflectance spectrum of `rgb` (each channel clamped to [0, 1]):
-    /// a grey is flat, exactly.
+    /// A reflectance spectrum, made once, at these wavelengths.
     #[inline]
-    fn albedo(&self, rgb: Color) -> SampledSpectrum {
-        if rgb.x == rgb.y && rgb.y == rgb.z {
-            return SampledSpectrum::splat(rgb.x.clamp(0.0, 1.0));
+    #[must_use]
+    pub fn albedo_of(&self, a: &Albedo) -> SampledSpectrum {
+        match *a {
+            Albedo::Flat(v) => SampledSpectrum::splat(v),
+            Albedo::Sigmoid(c) => self.sigmoid(c),
         }
-        self.sigmoid(rgb_table::coefficients(rgb))
+    }
+
+    /// An RGB illuminant's spectrum, made once, at these wavelengths.
+    #[inline]
+    #[must_use]
+    pub fn illuminant_of(&self, e: &Illuminant) -> SampledSpectrum {
+        if e.scale == 0.0 {
+            return SampledSpectrum::ZERO;
+        }
+        self.albedo_of(&e.albedo) * self.d65 * e.scale
+    }
+}
+
+/// The reflectance spectrum of an RGB colour (each channel clamped to
+/// [0, 1]): a grey is flat, exactly; any other colour its sigmoid
+/// polynomial from the table. Made once for a colour that many paths use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Albedo {
+    /// The same value at every wavelength.
+    Flat(f64),
+    /// `S(c₀t² + c₁t + c₂)`, t = (λ − 360) / 470.
+    Sigmoid([f64; 3]),
+}
+
+impl Albedo {
+    /// The spectrum of `rgb`.
+    #[must_use]
+    pub fn of(rgb: Color) -> Self {
+        if rgb.x == rgb.y && rgb.y == rgb.z {
+            Albedo::Flat(rgb.x.clamp(0.0, 1.0))
+        } else {
+            Albedo::Sigmoid(rgb_table::coefficients(rgb))
+        }
+    }
+}
+
+/// pbrt-v4's and Mitsuba's RGB illuminant: the reflectance of `rgb / 2m`
+/// (m the largest channel) scaled by `2m`, times D65 — so white `[1, 1, 1]`
+/// is exactly D65. Made once for a colour that many paths use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Illuminant {
+    albedo: Albedo,
+    /// 2m; 0 for black.
+    scale: f64,
+}
+
+impl Illuminant {
+    /// The illuminant of `rgb`.
+    #[must_use]
+    pub fn of(rgb: Color) -> Self {
+        let m = rgb.max_element();
+        if !(m > 0.0) {
+            return Self { albedo: Albedo::Flat(0.0), scale: 0.0 };
+        }
+        let scale = 2.0 * m;
+        Self { albedo: Albedo::of(rgb / scale), scale }
     }
 }
 
@@ -135,20 +191,13 @@ impl Basis for SampledWavelengths {
 
     #[inline]
     fn reflectance(&self, rgb: Color) -> SampledSpectrum {
-        self.albedo(rgb)
+        self.albedo_of(&Albedo::of(rgb))
     }
 
-    /// pbrt-v4's and Mitsuba's RGB illuminant: the reflectance of
-    /// `rgb / 2m` (m the largest channel) scaled by `2m`, times D65 — so
-    /// white `[1, 1, 1]` is exactly D65.
+    /// [`Illuminant`].
     #[inline]
     fn illuminant(&self, rgb: Color) -> SampledSpectrum {
-        let m = rgb.max_element();
-        if !(m > 0.0) {
-            return SampledSpectrum::ZERO;
-        }
-        let scale = 2.0 * m;
-        self.albedo(rgb / scale) * self.d65 * scale
+        self.illuminant_of(&Illuminant::of(rgb))
     }
 
     #[inline]
