@@ -569,16 +569,7 @@ impl PacketScene {
                 // (Camera rays are unit length.)
                 paths.start(i, ray.origin, ray.dir, sampler.key(s));
                 if C == 4 {
-                    // The sample's wavelengths, as `render::spectral_sample` draws them.
-                    let (_, u_lambda) = crate::sampling::time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
-                    let wl = SampledWavelengths::sample(u_lambda);
-                    tints[i].wavelengths = wl;
-                    for (at, t) in tints[i].at.iter_mut().zip(&self.tints) {
-                        *at = match t {
-                            Tint::Reflectance(a) => wl.albedo_of(a),
-                            Tint::Light(e) => wl.illuminant_of(e),
-                        };
-                    }
+                    tints[i] = self.tints_of_sample(scene, (x, y), s);
                 }
             }
             self.trace_wave::<BUILD, C>(&mut paths, tints, n, &sampler, rays);
@@ -587,8 +578,7 @@ impl PacketScene {
                 let c = if C == 3 {
                     Vec3::new(r[0], r[1], r[2])
                 } else {
-                    let v = SampledSpectrum::new(r[0], r[1], r[2], r.get(3).copied().unwrap_or(0.0));
-                    tints[i].wavelengths.to_rgb(v)
+                    spectral_rgb(&tints[i].wavelengths, SampledSpectrum::new(r[0], r[1], r[2], r.get(3).copied().unwrap_or(0.0)))
                 };
                 if c.is_finite() {
                     sink(c);
@@ -599,6 +589,23 @@ impl PacketScene {
             }
             first += n as u32;
         }
+    }
+
+    /// Sample `s` of pixel `xy`'s wavelengths, drawn as
+    /// `render::spectral_sample` draws them, and the scene's colours there.
+    /// (Out of line: once a path, and kept out of the lane loops' registers.)
+    #[inline(never)]
+    fn tints_of_sample(&self, scene: &Scene, (x, y): (u32, u32), s: u32) -> Tints {
+        let (_, u_lambda) = crate::sampling::time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
+        let wavelengths = SampledWavelengths::sample(u_lambda);
+        let mut at = [SampledSpectrum::ZERO; MAX_TINTS];
+        for (at, t) in at.iter_mut().zip(&self.tints) {
+            *at = match t {
+                Tint::Reflectance(a) => wavelengths.albedo_of(a),
+                Tint::Light(e) => wavelengths.illuminant_of(e),
+            };
+        }
+        Tints { wavelengths, at }
     }
 
     /// The bounce loop of [`super::path`] over a wavefront of paths: at each
@@ -855,6 +862,12 @@ impl PacketScene {
             }
         }
     }
+}
+
+/// A spectral sample's linear sRGB (out of line, as [`PacketScene::tints_of_sample`]).
+#[inline(never)]
+fn spectral_rgb(wavelengths: &SampledWavelengths, v: SampledSpectrum) -> Color {
+    wavelengths.to_rgb(v)
 }
 
 /// Whether the processor has the AVX-512 features `pixel_avx512` is compiled for.
