@@ -7,8 +7,6 @@
 // the display's rate), and the full frame again once it stops.
 import { sources, MAX_LIGHTS, MAX_MATERIALS } from './shaders.js';
 
-export const SHADINGS = ['flat', 'gouraud', 'phong'];
-
 export class GlView {
   constructor(canvas) {
     this.canvas = canvas;
@@ -63,7 +61,7 @@ export class GlView {
       this.cameraKey = cam;
       this.orbit = null;
     }
-    this.dropped = Math.max(0, lecture.lights.length / 8 - MAX_LIGHTS) + Math.max(0, lecture.materials.length / 13 - MAX_MATERIALS);
+    this.dropped = Math.max(0, lecture.lights.length / 8 - MAX_LIGHTS) + Math.max(0, lecture.materials.length / 12 - MAX_MATERIALS);
     this.draw();
   }
 
@@ -123,13 +121,9 @@ export class GlView {
       lights.set([kind, s * c[0], s * c[1], s * c[2], r, g, b, 0], 8 * i);
     }
     gl.uniform4fv(u.Lights, lights);
-    const mats = this.lecture.materials;
-    const m = Math.min(MAX_MATERIALS, mats.length / 13);
+    // The engine gives the materials in the shader's layout, 12 floats each.
     const materials = new Float32Array(12 * MAX_MATERIALS);
-    for (let i = 0; i < m; i++) {
-      const k = mats.subarray(13 * i, 13 * i + 10);
-      materials.set([k[0], k[1], k[2], k[9], k[3], k[4], k[5], 0, k[6], k[7], k[8], 0], 12 * i);
-    }
+    materials.set(this.lecture.materials.subarray(0, materials.length));
     gl.uniform4fv(u.Materials, materials);
     gl.bindVertexArray(this.vao);
     gl.drawElements(gl.TRIANGLES, this.count, gl.UNSIGNED_INT, 0);

@@ -96,7 +96,7 @@ function showError(e) {
     box.textContent = '';
   } else {
     box.hidden = false;
-    box.textContent = e.message + (e.diagnostics ? '' : '');
+    box.textContent = e.message;
     for (const d of e.diagnostics ?? []) if (d.line) bad.add(d.line);
     status('the scene has an error: the image is the last good one');
   }
@@ -331,6 +331,4 @@ window.luxel = {
   gl,
   submit,
   dropFiles,
-  enginePixels: () => { const c = $('engine'); return Array.from(c.getContext('2d').getImageData(0, 0, c.width, c.height).data); },
-  glPixels: () => { gl.draw(); return Array.from(gl.pixels()); },
 };

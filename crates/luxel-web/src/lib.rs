@@ -411,10 +411,11 @@ impl Lecture {
     pub fn projection(&self) -> Vec<f32> {
         column_major(&self.0.p)
     }
-    /// The materials, 13 floats each: `ka·Ia` (3), `kd` (3), `ks` (3), shininess, then 0, 0, 0.
+    /// The materials as the shader's `vec4`s, 12 floats each: `ka·Ia` and
+    /// the shininess, `kd` and 0, `ks` and 0.
     #[must_use]
     pub fn materials(&self) -> Vec<f32> {
-        self.0.materials.iter().flat_map(|m| m.ambient.into_iter().chain(m.diffuse).chain(m.specular).chain([m.shininess, 0.0, 0.0, 0.0])).collect()
+        self.0.materials.iter().flat_map(|m| m.ambient.into_iter().chain([m.shininess]).chain(m.diffuse).chain([0.0]).chain(m.specular).chain([0.0])).collect()
     }
     /// The lights, 8 floats each: kind (0 point, 1 directional), position
     /// or direction (3), colour × intensity (3), 0.
@@ -555,7 +556,10 @@ mod tests {
         let l = engine.lecture();
         assert_eq!(l.positions().len(), l.normals().len());
         assert_eq!(l.corner_materials().len() * 3, l.positions().len());
-        assert_eq!(l.materials().len(), 13 * engine.scene.materials.len());
+        assert_eq!(l.materials().len(), 12 * engine.scene.materials.len());
+        let (m, mats) = (&engine.scene.materials[0], l.materials());
+        assert_eq!(mats[3], m.shininess as f32, "α beside ka·Ia");
+        assert_eq!(mats[4..7], m.diffuse.as_vec3().to_array(), "kd in the second vec4");
         // The default scene's point and directional lights.
         assert_eq!(l.lights().len(), 8 * 2);
         let v = engine.scene.camera.view_matrix();

@@ -159,7 +159,7 @@ pub fn render(scene: &Scene, options: &RenderOptions<'_>) -> Result<(Film, Rende
 /// [`RenderError::Rows`] for rows outside the image or the rasteriser.
 pub fn render_rows(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::Range<u32>) -> Result<(Film, RenderStats), RenderError> {
     let (w, h) = (scene.render.width, scene.render.height);
-    if rows.start >= rows.end || rows.end > h || scene.render.integrator == crate::scene::IntegratorKind::Raster {
+    if !is_band(scene, &rows) {
         return Err(RenderError::Rows(format!(
             "rows {}..{} of a {w}×{h} image by the {} integrator: give a non-empty range within 0..{h} (the raster integrator renders whole frames)",
             rows.start,
@@ -182,6 +182,12 @@ pub fn render_rows(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::R
     Ok((film, stats))
 }
 
+/// Whether `rows` is a non-empty band of the image that a ray-traced
+/// render gives row by row (the rasteriser draws whole frames).
+fn is_band(scene: &Scene, rows: &std::ops::Range<u32>) -> bool {
+    rows.start < rows.end && rows.end <= scene.render.height && scene.render.integrator != crate::scene::IntegratorKind::Raster
+}
+
 /// Adds samples `samples` of every pixel of rows `rows` to `sums` (one
 /// per pixel of the band, top row first), each sample where and as
 /// [`render_pixel`] takes it: so after passes over `0..spp` in order,
@@ -197,7 +203,7 @@ pub fn add_samples(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::R
     let (w, h) = (scene.render.width, scene.render.height);
     let spp = scene.render.spp.max(1);
     let pixels = u64::from(w) * u64::from(rows.end.saturating_sub(rows.start));
-    if rows.start >= rows.end || rows.end > h || scene.render.integrator == crate::scene::IntegratorKind::Raster || samples.end > spp || sums.len() as u64 != pixels {
+    if !is_band(scene, &rows) || samples.end > spp || sums.len() as u64 != pixels {
         return Err(RenderError::Rows(format!(
             "samples {}..{} of rows {}..{} into {} sums: give rows within 0..{h}, samples within 0..{spp} and {pixels} sums, one a pixel (not for the raster integrator)",
             samples.start,

@@ -136,6 +136,16 @@ enum Tint {
     Light(Illuminant),
 }
 
+/// The index of `t` among the distinct `tints`, added if new (`None`
+/// past 256 of them).
+fn tint_index(tints: &mut Vec<Tint>, t: Tint) -> Option<u8> {
+    let i = tints.iter().position(|&u| u == t).unwrap_or_else(|| {
+        tints.push(t);
+        tints.len() - 1
+    });
+    u8::try_from(i).ok()
+}
+
 /// Each of a path's [`Tint`]s at its wavelengths, and the wavelengths.
 #[derive(Clone, Copy, Debug)]
 struct Tints {
@@ -365,16 +375,7 @@ impl PacketScene {
         }
         let mut planar = Vec::new();
         let mut surfaces = Vec::new();
-        let tints = std::cell::RefCell::new(Vec::new());
-        // The index of `t` among the distinct tints (added if new).
-        let tint = |t: Tint| -> u8 {
-            let mut all = tints.borrow_mut();
-            let i = all.iter().position(|&u| u == t).unwrap_or_else(|| {
-                all.push(t);
-                all.len() - 1
-            });
-            i.min(255) as u8
-        };
+        let mut tints = Vec::new();
         let mut corners = Vec::new();
         let mut first_primitive = Vec::with_capacity(scene.objects.len());
         for (index, object) in scene.objects.iter().enumerate() {
@@ -390,6 +391,10 @@ impl PacketScene {
             if object.transform.is_some() || object.motion.is_some() || !lambertian {
                 return None;
             }
+            // What every primitive of the object shares.
+            let kd = m.diffuse * Energy::of(m, m.diffuse, m.specular).scale();
+            let kd_tint = tint_index(&mut tints, Tint::Reflectance(Albedo::of(kd)))?;
+            let emission_tint = tint_index(&mut tints, Tint::Light(Illuminant::of(m.emission)))?;
             let mut add = |origin: Vec3, edge_u: Vec3, edge_v: Vec3, limit: f64| {
                 corners.extend([origin, origin + edge_u, origin + edge_v]);
                 if limit > 1.0 {
@@ -398,14 +403,13 @@ impl PacketScene {
                 let p = Planar::new(origin, edge_u, edge_v, limit);
                 let normal = p.normal;
                 planar.push(p);
-                let kd = m.diffuse * Energy::of(m, m.diffuse, m.specular).scale();
                 surfaces.push(Surface {
                     normal: normal.normalize(),
                     kd,
                     black: crate::color::luminance(kd) <= 0.0,
                     emission: m.emission,
-                    kd_tint: tint(Tint::Reflectance(Albedo::of(kd))),
-                    emission_tint: tint(Tint::Light(Illuminant::of(m.emission))),
+                    kd_tint,
+                    emission_tint,
                     two_sided_emission: m.two_sided_emission,
                     emitter_area: 0.0,
                 });
@@ -438,7 +442,7 @@ impl PacketScene {
             };
             let primitive = first_primitive[e.object];
             surfaces[primitive as usize].emitter_area = e.area;
-            emitters.push(Emitter { primitive, origin, edge_u, edge_v, triangle, normal, area: e.area, emission: m.emission, tint: tint(Tint::Light(Illuminant::of(m.emission))), two_sided: m.two_sided_emission });
+            emitters.push(Emitter { primitive, origin, edge_u, edge_v, triangle, normal, area: e.area, emission: m.emission, tint: surfaces[primitive as usize].emission_tint, two_sided: m.two_sided_emission });
         }
         // A corner within 1e-9 of the scene's size of a plane counts as on
         // it: a segment that crosses the plane by less than that is grazing
@@ -460,7 +464,6 @@ impl PacketScene {
             let all: Vec<(u64, Planar)> = planar.iter().enumerate().map(|(k, p)| (k as u64, *p)).collect();
             [PlanarPair::pairs(&all), PlanarPair::pairs(&occluders)]
         };
-        let tints = tints.into_inner();
         if scene.render.spectral && tints.len() > MAX_TINTS {
             return None;
         }
