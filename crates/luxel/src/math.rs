@@ -66,6 +66,37 @@ pub fn sin_cos_turns(u: f64) -> (f64, f64) {
     if k & 2 == 0 { (s, c) } else { (-s, -c) }
 }
 
+/// `ln x` in each lane, for positive, finite, normal `x`. Branch-free
+/// (x = 2ᵉ·m with m in [√½, √2), then ln m = 2 atanh s with
+/// s = (m − 1)/(m + 1), |s| ≤ 0.172, by its series to s²³, whose truncation
+/// is below 10⁻¹⁷), so the lanes stay in one SIMD register where libm's
+/// `ln` is a call per lane; within 4 ulp of `f64::ln` (test `ln_lanes_is_ln`).
+#[inline(always)]
+#[must_use]
+pub fn ln_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
+    // ln 2 in two parts, the first with zeros in its low bits, so e·LN2_HI is exact.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    const SQRT_HALF: u64 = 0x3fe6_a09e_667f_3bcd;
+    // 2⁵² as a double: `from_bits(TWO52 | k) − 2⁵²` is the integer k < 2⁵²
+    // (SSE2 and AVX2 have no 64-bit integer to double conversion).
+    const TWO52: u64 = 0x4330_0000_0000_0000;
+    let mut out = [0.0; N];
+    for i in 0..N {
+        // Offset the bits so that the exponent field counts from √½, not 1.
+        let bits = x[i].to_bits().wrapping_add(0x3ff0_0000_0000_0000 - SQRT_HALF);
+        let e = f64::from_bits(TWO52 | (bits >> 52)) - (4_503_599_627_370_496.0 + 1023.0);
+        let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) + SQRT_HALF);
+        let s = (m - 1.0) / (m + 1.0);
+        let z = s * s;
+        let series = 1.0 / 3.0
+            + z * (1.0 / 5.0 + z * (1.0 / 7.0 + z * (1.0 / 9.0 + z * (1.0 / 11.0 + z * (1.0 / 13.0 + z * (1.0 / 15.0 + z * (1.0 / 17.0 + z * (1.0 / 19.0 + z * (1.0 / 21.0 + z * (1.0 / 23.0))))))))));
+        let ln_m = 2.0 * s + 2.0 * s * z * series;
+        out[i] = e * LN2_HI + (ln_m + e * LN2_LO);
+    }
+    out
+}
+
 /// GLSL `reflect(i, n) = i − 2·dot(n, i)·n`: the incident vector `i`
 /// mirrored about the plane with unit normal `n`.
 ///
@@ -120,6 +151,22 @@ pub fn surface_epsilon(p: Vec3) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn ln_lanes_is_ln() {
+        let mut worst = 0.0f64;
+        let mut x: f64 = 1e-300;
+        while x < 1e300 {
+            for v in [x, x * 1.000_000_1, x * std::f64::consts::SQRT_2 * (1.0 - 1e-9), x * std::f64::consts::SQRT_2 * (1.0 + 1e-9), x * 1.9999, 1.0 + x.min(1e-3)] {
+                let (got, want) = (super::ln_lanes([v])[0], v.ln());
+                let ulp = f64::EPSILON * want.abs().max(f64::MIN_POSITIVE);
+                worst = worst.max((got - want).abs() / ulp);
+            }
+            x *= 1.37;
+        }
+        assert!(worst <= 4.0, "{worst} ulp");
+        assert_eq!(super::ln_lanes([1.0, 2.0, 0.5, std::f64::consts::E]), [0.0, std::f64::consts::LN_2, -std::f64::consts::LN_2, 1.0]);
+    }
+
 
     #[test]
     fn sin_cos_turns_matches_the_library() {

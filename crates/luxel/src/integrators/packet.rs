@@ -153,6 +153,11 @@ struct Tints {
     at: [SampledSpectrum; MAX_TINTS],
 }
 
+impl Tints {
+    /// Where a wavefront's paths are yet to draw theirs.
+    const UNSET: Self = Self { wavelengths: SampledWavelengths::UNSET, at: [SampledSpectrum::ZERO; MAX_TINTS] };
+}
+
 /// What shading needs of a primitive.
 #[derive(Clone, Copy, Debug)]
 struct Surface {
@@ -557,7 +562,7 @@ impl PacketScene {
         // spectral render's only (RGB renders neither fill nor read them).
         let mut store: [Tints; WAVE];
         let tints: &mut [Tints] = if C == 4 {
-            store = [Tints { wavelengths: SampledWavelengths::at([550.0; 4]), at: [SampledSpectrum::ZERO; MAX_TINTS] }; WAVE];
+            store = [Tints::UNSET; WAVE];
             &mut store
         } else {
             &mut []
@@ -571,18 +576,23 @@ impl PacketScene {
                 let ray = scene.camera.ray(at.0, at.1, w, h);
                 // (Camera rays are unit length.)
                 paths.start(i, ray.origin, ray.dir, sampler.key(s));
-                if C == 4 {
-                    tints[i] = self.tints_of_sample(scene, (x, y), s);
-                }
+            }
+            // A loop of its own: the samples' spectra are independent, so
+            // their long chains (a logarithm, square roots) overlap.
+            if C == 4 {
+                self.tints_of_samples(scene, (x, y), first, &mut tints[..n]);
             }
             self.trace_wave::<BUILD, C>(&mut paths, tints, n, &sampler, rays);
+            let mut rgb = [Color::ZERO; WAVE];
             for i in 0..n {
                 let r = &paths.result[i];
-                let c = if C == 3 {
+                rgb[i] = if C == 3 {
                     Vec3::new(r[0], r[1], r[2])
                 } else {
-                    spectral_rgb(&tints[i].wavelengths, SampledSpectrum::new(r[0], r[1], r[2], r.get(3).copied().unwrap_or(0.0)))
+                    tints[i].wavelengths.to_rgb(SampledSpectrum::new(r[0], r[1], r[2], r.get(3).copied().unwrap_or(0.0)))
                 };
+            }
+            for &c in &rgb[..n] {
                 if c.is_finite() {
                     sink(c);
                 } else {
@@ -594,21 +604,28 @@ impl PacketScene {
         }
     }
 
-    /// Sample `s` of pixel `xy`'s wavelengths, drawn as
-    /// `render::spectral_sample` draws them, and the scene's colours there.
-    /// (Out of line: once a path, and kept out of the lane loops' registers.)
-    #[inline(never)]
-    fn tints_of_sample(&self, scene: &Scene, (x, y): (u32, u32), s: u32) -> Tints {
-        let (_, u_lambda) = crate::sampling::time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
-        let wavelengths = SampledWavelengths::sample(u_lambda);
-        let mut at = [SampledSpectrum::ZERO; MAX_TINTS];
-        for (at, t) in at.iter_mut().zip(&self.tints) {
-            *at = match t {
-                Tint::Reflectance(a) => wavelengths.albedo_of(a),
-                Tint::Light(e) => wavelengths.illuminant_of(e),
-            };
+    /// Samples `first ..`'s wavelengths (one for each of `tints`), drawn as
+    /// `render::spectral_sample` draws them, and the scene's colours there,
+    /// eight samples at a time.
+    #[inline(always)]
+    fn tints_of_samples(&self, scene: &Scene, (x, y): (u32, u32), first: u32, tints: &mut [Tints]) {
+        for (c, chunk) in tints.chunks_mut(LANES).enumerate() {
+            let s0 = first + (c * LANES) as u32;
+            let mut u = [0.0; LANES];
+            for (i, u) in u.iter_mut().enumerate() {
+                *u = crate::sampling::time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s0 + i as u32).1;
+            }
+            let wavelengths = SampledWavelengths::sample_many(u);
+            for (t, wavelengths) in chunk.iter_mut().zip(wavelengths) {
+                t.wavelengths = wavelengths;
+                for (at, tint) in t.at.iter_mut().zip(&self.tints) {
+                    *at = match tint {
+                        Tint::Reflectance(a) => wavelengths.albedo_of(a),
+                        Tint::Light(e) => wavelengths.illuminant_of(e),
+                    };
+                }
+            }
         }
-        Tints { wavelengths, at }
     }
 
     /// The bounce loop of [`super::path`] over a wavefront of paths: at each
@@ -865,12 +882,6 @@ impl PacketScene {
             }
         }
     }
-}
-
-/// A spectral sample's linear sRGB (out of line, as [`PacketScene::tints_of_sample`]).
-#[inline(never)]
-fn spectral_rgb(wavelengths: &SampledWavelengths, v: SampledSpectrum) -> Color {
-    wavelengths.to_rgb(v)
 }
 
 /// Whether the processor has the AVX-512 features `pixel_avx512` is compiled for.

@@ -83,6 +83,7 @@ impl Sampler {
 /// in the shutter and its wavelengths: a pair of dimensions of their own,
 /// outside the path's (which are the same whether or not a render is
 /// spectral or blurred), stratified across the pixel's samples.
+#[inline(always)]
 #[must_use]
 pub fn time_and_wavelength(kind: SamplerKind, seed: u64, x: u32, y: u32, s: u32) -> (f64, f64) {
     match kind {

@@ -11,7 +11,8 @@ use crate::math::Vec3;
 /// integral against ȳ is divided by, so that a flat spectrum of 1 has Y = 1.
 pub const Y_INTEGRAL: f64 = 106.856_915;
 
-/// Linear interpolation in a table of samples at `LAMBDA_MIN + i·step`.
+/// Linear interpolation in a table of samples at `LAMBDA_MIN + i·step`
+/// (0 outside it).
 #[inline]
 fn lerp(table: &[f32], step: f64, lambda: f64) -> f64 {
     let x = (lambda - LAMBDA_MIN) / step;
@@ -23,27 +24,56 @@ fn lerp(table: &[f32], step: f64, lambda: f64) -> f64 {
     f64::from(table[i]) * (1.0 - f) + f64::from(table[i + 1]) * f
 }
 
+/// `(x̄, ȳ, z̄, D65)` at every nanometre from 360 to 830 nm, D65 interpolated
+/// from its 5 nm table and scaled to luminance 1: what a spectral path looks
+/// up at each of its wavelengths, one row lerped for all four.
+static OBSERVER: [[f64; 4]; 471] = observer_table();
+
+const fn observer_table() -> [[f64; 4]; 471] {
+    let mut t = [[0.0; 4]; 471];
+    let mut i = 0;
+    while i < 471 {
+        let k = if i / 5 < 93 { i / 5 } else { 93 };
+        let f = (i - 5 * k) as f64 / 5.0;
+        let d65 = (D65[k] as f64 * (1.0 - f) + D65[k + 1] as f64 * f) * D65_SCALE;
+        t[i] = [X_BAR[i] as f64, Y_BAR[i] as f64, Z_BAR[i] as f64, d65];
+        i += 1;
+    }
+    t
+}
+
+/// `(x̄, ȳ, z̄, D65)` at `lambda` nm (0 outside 360–830), linearly
+/// interpolated. Branch-free, so that a path's four wavelengths run in lanes.
+#[inline(always)]
+#[must_use]
+pub fn observer(lambda: f64) -> [f64; 4] {
+    let x = lambda - LAMBDA_MIN;
+    let inside = (0.0..=470.0).contains(&x);
+    let x = if inside { x } else { 0.0 };
+    // (Through `i32`: SIMD units convert doubles to 32-bit integers only.)
+    let k = (x as i32).min(469);
+    let (a, b, f) = (&OBSERVER[k as usize], &OBSERVER[k as usize + 1], x - f64::from(k));
+    let mut v = [0.0; 4];
+    for c in 0..4 {
+        v[c] = if inside { a[c] * (1.0 - f) + b[c] * f } else { 0.0 };
+    }
+    v
+}
+
 /// The colour-matching functions `(x̄, ȳ, z̄)` at `lambda` nm (0 outside 360–830).
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn xyz_bar(lambda: f64) -> Vec3 {
-    // The tables are at every nanometre: one place in all three.
-    let x = lambda - LAMBDA_MIN;
-    if !(x >= 0.0) || x > (X_BAR.len() - 1) as f64 {
-        return Vec3::ZERO;
-    }
-    let i = (x as usize).min(X_BAR.len() - 2);
-    let f = x - i as f64;
-    let at = |t: &[f32; 471]| f64::from(t[i]) * (1.0 - f) + f64::from(t[i + 1]) * f;
-    Vec3::new(at(&X_BAR), at(&Y_BAR), at(&Z_BAR))
+    let v = observer(lambda);
+    Vec3::new(v[0], v[1], v[2])
 }
 
 /// The D65 illuminant at `lambda` nm, scaled so that its luminance is 1
 /// (`∫ D65 ȳ dλ = Y_INTEGRAL`).
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn d65(lambda: f64) -> f64 {
-    lerp(&D65, 5.0, lambda) * D65_SCALE
+    observer(lambda)[3]
 }
 
 /// The F2 (cool white fluorescent) illuminant at `lambda` nm, relative
@@ -59,7 +89,7 @@ pub fn f2(lambda: f64) -> f64 {
 const D65_SCALE: f64 = Y_INTEGRAL / 10_567.077;
 
 /// CIE XYZ to linear sRGB (IEC 61966-2-1, D65 white).
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn xyz_to_srgb(xyz: Vec3) -> Color {
     Color::new(

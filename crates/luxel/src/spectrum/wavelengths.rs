@@ -10,10 +10,10 @@
 //! the shape of the observer's sensitivity, so little of the budget is spent
 //! where the eye sees nothing.
 
-use super::cie::{d65, xyz_bar, xyz_to_srgb, LAMBDA_MAX, LAMBDA_MIN, Y_INTEGRAL};
+use super::cie::{observer, xyz_to_srgb, LAMBDA_MAX, LAMBDA_MIN, Y_INTEGRAL};
 use super::{rgb_table, Basis, Dispersion, SampledSpectrum, Spectrum};
 use crate::color::Color;
-use crate::math::Vec3;
+use crate::math::{ln_lanes, Vec3};
 
 const A: f64 = 0.0072;
 const MU: f64 = 538.0;
@@ -25,18 +25,27 @@ const ENDS: (f64, f64) = (-0.856_910_625_469_828, 0.970_591_346_940_269_8);
 #[inline]
 #[must_use]
 pub fn sample_visible(u: f64) -> f64 {
-    sample_with_pdf(u).0
+    sample_with_pdf([u]).0[0]
 }
 
-/// [`sample_visible`] and its density: with `y = tanh(a (λ − μ))`, the
-/// density `a sech² / (hi − lo)` is `a (1 − y²) / (hi − lo)`, so only the
-/// inverse (one logarithm) is computed.
-#[inline]
-fn sample_with_pdf(u: f64) -> (f64, f64) {
+/// [`sample_visible`] and its density in each lane: with
+/// `y = tanh(a (λ − μ))`, the density `a sech² / (hi − lo)` is
+/// `a (1 − y²) / (hi − lo)`, so only the inverse (one logarithm) is computed.
+#[inline(always)]
+fn sample_with_pdf<const N: usize>(u: [f64; N]) -> ([f64; N], [f64; N]) {
+    // (Loops, not `map`: LLVM does not always inline an array's `map`.)
     let (lo, hi) = ENDS;
-    let y = lo + u * (hi - lo);
-    let lambda = (MU + 0.5 * ((1.0 + y) / (1.0 - y)).ln() / A).clamp(LAMBDA_MIN, LAMBDA_MAX);
-    (lambda, A * (1.0 - y * y) / (hi - lo))
+    let (mut lambda, mut pdf) = ([0.0; N], [0.0; N]);
+    for i in 0..N {
+        let y = lo + u[i] * (hi - lo);
+        lambda[i] = (1.0 + y) / (1.0 - y);
+        pdf[i] = A * (1.0 - y * y) / (hi - lo);
+    }
+    let ln = ln_lanes(lambda);
+    for i in 0..N {
+        lambda[i] = (MU + 0.5 * ln[i] / A).clamp(LAMBDA_MIN, LAMBDA_MAX);
+    }
+    (lambda, pdf)
 }
 
 /// The density of [`sample_visible`] at `lambda` nm.
@@ -62,19 +71,40 @@ pub struct SampledWavelengths {
     d65: SampledSpectrum,
     /// Each as the sigmoid polynomials' variable `t = (λ − 360) / 470`.
     t: SampledSpectrum,
+    /// What a value of 1 at each adds to the sample's XYZ: the observer
+    /// over the density and the four (`to_xyz`'s weights).
+    xyz: [Vec3; 4],
 }
 
 impl SampledWavelengths {
+    /// Wavelengths not drawn yet (all zero): storage for them.
+    pub const UNSET: Self = Self { lambda: [0.0; 4], pdf: [0.0; 4], d65: SampledSpectrum::ZERO, t: SampledSpectrum::ZERO, xyz: [Vec3::ZERO; 4] };
+
     /// The wavelengths for the number `u` in [0, 1).
+    #[inline(always)]
     #[must_use]
     pub fn sample(u: f64) -> Self {
-        let mut lambda = [0.0; 4];
-        let mut pdf = [0.0; 4];
-        for i in 0..4 {
-            let ui = u + i as f64 * 0.25;
-            (lambda[i], pdf[i]) = sample_with_pdf(if ui >= 1.0 { ui - 1.0 } else { ui });
+        Self::sample_many([u])[0]
+    }
+
+    /// [`Self::sample`] for each of `N` numbers, their logarithms in lanes
+    /// together (the tracer in packets draws a wavefront's at once).
+    #[inline(always)]
+    #[must_use]
+    pub fn sample_many<const N: usize>(u: [f64; N]) -> [Self; N] {
+        let (mut lambda, mut pdf) = ([[0.0; 4]; N], [[0.0; 4]; N]);
+        for k in 0..4 {
+            let mut uk = [0.0; N];
+            for i in 0..N {
+                let v = u[i] + k as f64 * 0.25;
+                uk[i] = if v >= 1.0 { v - 1.0 } else { v };
+            }
+            let (l, p) = sample_with_pdf(uk);
+            for i in 0..N {
+                (lambda[i][k], pdf[i][k]) = (l[i], p[i]);
+            }
         }
-        Self::with_pdf(lambda, pdf)
+        std::array::from_fn(|i| Self::with_pdf(lambda[i], pdf[i]))
     }
 
     /// Four given wavelengths (nm), each counted with density 1: a path at
@@ -85,34 +115,43 @@ impl SampledWavelengths {
     }
 
     /// `lambda` drawn with densities `pdf`, with what the upsampling needs of them.
+    #[inline(always)]
     fn with_pdf(lambda: [f64; 4], pdf: [f64; 4]) -> Self {
         let t = (SampledSpectrum::from_array(lambda) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN);
-        Self { lambda, pdf, d65: SampledSpectrum::from_array(lambda.map(d65)), t }
+        let (mut d65, mut xyz) = ([0.0; 4], [Vec3::ZERO; 4]);
+        for i in 0..4 {
+            let v = observer(lambda[i]);
+            d65[i] = v[3];
+            let w = if pdf[i] > 0.0 { 1.0 / (pdf[i] * 4.0 * Y_INTEGRAL) } else { 0.0 };
+            xyz[i] = Vec3::new(v[0], v[1], v[2]) * w;
+        }
+        Self { lambda, pdf, d65: SampledSpectrum::from_array(d65), t, xyz }
     }
 
     /// The CIE XYZ a spectral sample estimates: each wavelength's value
     /// weighed by the observer over its density, averaged.
     #[must_use]
+    #[inline(always)]
     pub fn to_xyz(&self, v: SampledSpectrum) -> Vec3 {
         let v = v.to_array();
         let mut xyz = Vec3::ZERO;
         for i in 0..4 {
-            if self.pdf[i] > 0.0 && v[i] != 0.0 {
-                xyz += xyz_bar(self.lambda[i]) * (v[i] / self.pdf[i]);
-            }
+            // (So that a wavelength the observer does not see adds nothing, even where `v` is infinite.)
+            xyz += if v[i] != 0.0 && self.xyz[i] != Vec3::ZERO { self.xyz[i] * v[i] } else { Vec3::ZERO };
         }
-        xyz / (4.0 * Y_INTEGRAL)
+        xyz
     }
 
     /// [`Self::to_xyz`] in linear sRGB.
     #[must_use]
+    #[inline(always)]
     pub fn to_rgb(&self, v: SampledSpectrum) -> Color {
         xyz_to_srgb(self.to_xyz(v))
     }
 
     /// A sigmoid polynomial's values at the four wavelengths (`S` of
     /// [`super::sigmoid::sigmoid`] in lanes; coefficients from the table are finite).
-    #[inline]
+    #[inline(always)]
     fn sigmoid(&self, c: [f64; 3]) -> SampledSpectrum {
         let x = (self.t * c[0] + c[1]) * self.t + c[2];
         let q = 1.0 + x * x;
@@ -120,7 +159,7 @@ impl SampledWavelengths {
     }
 
     /// A reflectance spectrum, made once, at these wavelengths.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn albedo_of(&self, a: &Albedo) -> SampledSpectrum {
         match *a {
@@ -130,7 +169,7 @@ impl SampledWavelengths {
     }
 
     /// An RGB illuminant's spectrum, made once, at these wavelengths.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn illuminant_of(&self, e: &Illuminant) -> SampledSpectrum {
         if e.scale == 0.0 {
