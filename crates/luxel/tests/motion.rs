@@ -299,3 +299,108 @@ fn a_moving_mesh_at_a_key_time_renders_as_that_keys_transform() {
     let moved = early.pixels().iter().zip(a.pixels()).filter(|(p, q)| (p[0] - q[0]).abs() > 1e-2).count();
     assert!(moved > 100, "{moved}");
 }
+
+/// A floor and a wall under a lamp (a quad) and a glowing ball, path
+/// traced; the lamp's placement is `lamp` (a `transform = …` line), the
+/// ball is `ball` (its centre, radius and placement) and the shutter `shutter`.
+fn moving_lamps(lamp: &str, ball: &str, shutter: &str, spp: u32) -> luxel::scene::Scene {
+    common::scene(&format!(
+        r#"
+        [render]
+        width = 24
+        height = 24
+        spp = {spp}
+        integrator = "path"
+        max_depth = 3
+        [camera]
+        position = [0, 1.5, 5]
+        look_at = [0, 0.5, 0]
+        fov = 50
+        shutter = {shutter}
+        [materials.white]
+        diffuse = 0.8
+        [materials.lamp]
+        diffuse = 0
+        emission = [6, 5, 4]
+        [materials.glow]
+        diffuse = 0
+        emission = [1, 2, 3]
+        [[objects]]
+        type = "quad"
+        origin = [-3, 0, -3]
+        edge_u = [0, 0, 6]
+        edge_v = [6, 0, 0]
+        material = "white"
+        [[objects]]
+        type = "quad"
+        origin = [-3, 0, -1]
+        edge_u = [6, 0, 0]
+        edge_v = [0, 3, 0]
+        material = "white"
+        [[objects]]
+        type = "quad"
+        origin = [-0.25, 0, -0.25]
+        edge_u = [0.5, 0, 0]
+        edge_v = [0, 0, 0.5]
+        material = "lamp"
+        {lamp}
+        [[objects]]
+        type = "sphere"
+        material = "glow"
+        {ball}
+        "#
+    ))
+}
+
+/// The lamp slides, turns and grows (its area doubles); the ball rolls
+/// and grows too.
+const LAMP_KEYS: &str = "transform = [{ time = 0, translate = [-1, 2, 0] }, { time = 1, translate = [1, 2.2, 0.5], rotate = [0, 40, 0], scale = 1.41421356 }]";
+const BALL_KEYS: &str = "center = [0, 0, 0]\nradius = 0.2\ntransform = [{ time = 0, translate = [1, 0.3, 0.5] }, { time = 1, translate = [-1, 0.5, 0.5], rotate = [0, 0, 90], scale = 1.5 }]";
+
+#[test]
+fn moving_area_lights_are_sampled_where_they_are_at_each_instant() {
+    let scene = moving_lamps(LAMP_KEYS, BALL_KEYS, "[0, 1]", 4);
+    // Both are sampled (the lamp by area, the ball by its cone), in object space.
+    assert_eq!(scene.emitters.len(), 2);
+    assert!(scene.emitters.iter().all(|e| e.motion.is_some()));
+    // At a key's instant the moving lamps light the room as still ones placed there do.
+    for (t, lamp, ball) in [
+        (0.0, "transform = { translate = [-1, 2, 0] }", "center = [1, 0.3, 0.5]\nradius = 0.2"),
+        (1.0, "transform = { translate = [1, 2.2, 0.5], rotate = [0, 40, 0], scale = 1.41421356 }", "center = [-1, 0.5, 0.5]\nradius = 0.3"),
+    ] {
+        let moving = common::render_with(&moving_lamps(LAMP_KEYS, BALL_KEYS, &format!("[{t}, {t}]"), 16), None);
+        // (A still sphere is sampled only untransformed: its centre and radius moved instead.)
+        let still = common::render_with(&moving_lamps(lamp, ball, "[0, 0]", 16), None);
+        let diff = moving.pixels().iter().zip(still.pixels()).map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).abs() / (1.0 + q[c].abs())).fold(0.0f32, f32::max)).fold(0.0, f32::max);
+        assert!(diff < 1e-4, "t = {t}: {diff}");
+    }
+}
+
+#[test]
+fn moving_area_lights_blur_into_the_mean_of_their_instants() {
+    // Light is linear in time: the blurred image's mean, per channel, is
+    // the mean over instants of the still scenes' there (the keys turn
+    // about one axis, so each instant's placement is the keys' values
+    // interpolated). The light-sampling densities must use each instant's
+    // placement and area (the lamp's area doubles) for this to hold.
+    let mean = |f: &luxel::film::Film| {
+        let n = f.pixels().len() as f64;
+        [0, 1, 2].map(|c| f.pixels().iter().map(|p| f64::from(p[c])).sum::<f64>() / n)
+    };
+    let got = mean(&common::render_with(&moving_lamps(LAMP_KEYS, BALL_KEYS, "[0, 1]", 1024), None));
+    let n = 16;
+    let mut want = [0.0; 3];
+    for i in 0..n {
+        let t = (f64::from(i) + 0.5) / f64::from(n);
+        let lerp = |a: f64, b: f64| a + (b - a) * t;
+        let lamp = format!("transform = {{ translate = [{}, {}, {}], rotate = [0, {}, 0], scale = {} }}", lerp(-1.0, 1.0), lerp(2.0, 2.2), lerp(0.0, 0.5), lerp(0.0, 40.0), lerp(1.0, 1.414_213_56));
+        let ball = format!("center = [{}, {}, 0.5]\nradius = {}", lerp(1.0, -1.0), lerp(0.3, 0.5), 0.2 * lerp(1.0, 1.5));
+        let m = mean(&common::render_with(&moving_lamps(&lamp, &ball, "[0, 0]", 64), None));
+        for c in 0..3 {
+            want[c] += m[c] / f64::from(n);
+        }
+    }
+    for c in 0..3 {
+        assert!((got[c] - want[c]).abs() < 0.015 * want[c], "channel {c}: blurred {got:?}, mean of instants {want:?}");
+    }
+}

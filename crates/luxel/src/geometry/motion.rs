@@ -90,6 +90,13 @@ impl Keyframe {
         Ray::new(r * (ray.origin - self.translate) / self.scale, r * ray.dir / self.scale).at_time(ray.time)
     }
 
+    /// An object-space point in world space: `R S p + T`.
+    #[inline]
+    #[must_use]
+    pub fn point_to_world(&self, p: Vec3) -> Vec3 {
+        self.rotation * (p * self.scale) + self.translate
+    }
+
     /// An object-space normal in world space (unit length): `R S⁻¹ n`.
     #[inline]
     #[must_use]

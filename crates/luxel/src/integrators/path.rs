@@ -143,7 +143,7 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
         // Light the surface gives off toward the path.
         if material.emission != Color::ZERO && (material.two_sided_emission || hit.normal.dot(wo) > 0.0) {
             let w = match (prev.delta, scene.emitter_of(hit.object)) {
-                (false, Some(e)) => power_heuristic(prev.pdf, e.pdf(prev.point, hit.point, hit.normal)),
+                (false, Some(e)) => power_heuristic(prev.pdf, e.pdf(prev.point, hit.point, hit.normal, ray.time)),
                 _ => 1.0,
             };
             tally.add(beta * basis.illuminant(material.emission) * w, Source::Emitter(hit.object), bounce, split);
@@ -272,7 +272,7 @@ fn direct<B: Basis>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::
     }
     for e in &scene.emitters {
         let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
-        let Some(s) = e.sample(scene.meshes(), p, u) else { continue };
+        let Some(s) = e.sample(scene.meshes(), p, u, v.time) else { continue };
         let to = s.point - p;
         let dist = to.length();
         let wi = to / dist;

@@ -4,7 +4,10 @@
 //! `two_sided_emission = true`. The `path` integrator samples them: quads,
 //! triangles and meshes by area, spheres by the solid angle they subtend.
 //! Boxes, planes and transformed spheres that emit are found by the paths
-//! that hit them (not sampled).
+//! that hit them (not sampled). An emitter may move (keyframes): quads,
+//! triangles and spheres scaled alike on every axis are sampled where they
+//! are at the shading point's instant; moving meshes, like boxes, are found
+//! by the paths that hit them.
 //!
 //! ```toml
 //! [materials.lamp]
@@ -19,7 +22,7 @@
 //! material = "lamp"
 //! ```
 
-use crate::geometry::{Meshes, Object, Shape, Sphere};
+use crate::geometry::{Keyframe, Meshes, Motion, Object, Shape, Sphere};
 use crate::math::{Ray, Vec3};
 use crate::sampling::{uniform_cone, Frame};
 
@@ -57,8 +60,10 @@ pub struct AreaLight {
     pub object: usize,
     /// Its sampling shape.
     pub shape: EmitterShape,
-    /// Its area, m².
+    /// Its area, m² (for a moving emitter, its area in object space).
     pub area: f64,
+    /// Its keyframes, where it moves: `shape` is then in object space.
+    pub motion: Option<Motion>,
 }
 
 /// A point sampled on an emitter, seen from a shading point.
@@ -77,6 +82,7 @@ impl AreaLight {
     #[must_use]
     pub fn new(index: usize, object: &Object, meshes: &Meshes) -> Option<Self> {
         let world = |p: Vec3| object.transform.as_ref().map_or(p, |t| t.point_to_world(p));
+        let moves = object.motion.is_some();
         let (shape, area) = match &object.shape {
             Shape::Quad(q) => {
                 let (o, a, b) = (world(q.origin), world(q.origin + q.edge_u), world(q.origin + q.edge_v));
@@ -87,8 +93,10 @@ impl AreaLight {
                 let c = [world(t.a), world(t.b), world(t.c)];
                 (EmitterShape::Triangle(c), 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).length())
             }
-            Shape::Sphere(s) if object.transform.is_none() => (EmitterShape::Sphere(*s), 4.0 * std::f64::consts::PI * s.radius * s.radius),
-            Shape::Mesh(_) => {
+            Shape::Sphere(s) if object.transform.is_none() && object.motion.as_ref().is_none_or(|m| m.keys().iter().all(|k| k.scale.x == k.scale.y && k.scale.y == k.scale.z)) => {
+                (EmitterShape::Sphere(*s), 4.0 * std::f64::consts::PI * s.radius * s.radius)
+            }
+            Shape::Mesh(_) if !moves => {
                 let mut triangles = Vec::new();
                 let mut cdf = Vec::new();
                 let mut total = 0.0;
@@ -104,20 +112,43 @@ impl AreaLight {
             }
             _ => return None,
         };
-        (area > 0.0).then_some(Self { object: index, shape, area })
+        (area > 0.0).then(|| Self { object: index, shape, area, motion: object.motion.clone() })
+    }
+
+    /// A moving emitter's shape and area where `key` places it.
+    fn placed(&self, key: &Keyframe) -> (EmitterShape, f64) {
+        match &self.shape {
+            EmitterShape::Parallelogram { origin, u, v, .. } => {
+                let o = key.point_to_world(*origin);
+                let (u, v) = (key.point_to_world(*origin + *u) - o, key.point_to_world(*origin + *v) - o);
+                (EmitterShape::Parallelogram { origin: o, u, v, normal: u.cross(v).normalize() }, u.cross(v).length())
+            }
+            EmitterShape::Triangle(c) => {
+                let c = c.map(|p| key.point_to_world(p));
+                (EmitterShape::Triangle(c), 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).length())
+            }
+            // (Scaled alike on every axis: `new` takes no other moving sphere.)
+            EmitterShape::Sphere(s) => {
+                let radius = s.radius * key.scale.x.abs();
+                (EmitterShape::Sphere(Sphere { center: key.point_to_world(s.center), radius }), 4.0 * std::f64::consts::PI * radius * radius)
+            }
+            EmitterShape::Mesh { .. } => unreachable!("moving meshes are not sampled"),
+        }
     }
 
     /// A point on the emitter for the shading point `from`, from three
-    /// uniform numbers.
+    /// uniform numbers; a moving emitter where it is at instant `time`.
     #[must_use]
-    pub fn sample(&self, meshes: &Meshes, from: Vec3, u: [f64; 3]) -> Option<EmitterSample> {
+    pub fn sample(&self, meshes: &Meshes, from: Vec3, u: [f64; 3], time: f64) -> Option<EmitterSample> {
+        let moved = self.motion.as_ref().map(|m| self.placed(&m.at(time)));
+        let (shape, area) = moved.as_ref().map_or((&self.shape, self.area), |(s, a)| (s, *a));
         let by_area = |point: Vec3, normal: Vec3| {
             let d = point - from;
             let dist2 = d.length_squared();
             let cos = normal.dot(-d.normalize()).abs();
-            (cos > 0.0 && dist2 > 0.0).then(|| EmitterSample { point, normal, pdf: dist2 / (cos * self.area) })
+            (cos > 0.0 && dist2 > 0.0).then(|| EmitterSample { point, normal, pdf: dist2 / (cos * area) })
         };
-        match &self.shape {
+        match shape {
             EmitterShape::Parallelogram { origin, u: eu, v: ev, normal } => by_area(*origin + *eu * u[0] + *ev * u[1], *normal),
             EmitterShape::Triangle(c) => {
                 let (p, n) = triangle_point(c, u[0], u[1]);
@@ -151,10 +182,12 @@ impl AreaLight {
     }
 
     /// The solid-angle density with which [`AreaLight::sample`] picks
-    /// `point` (normal `normal`) from `from`.
+    /// `point` (normal `normal`) from `from` at instant `time`.
     #[must_use]
-    pub fn pdf(&self, from: Vec3, point: Vec3, normal: Vec3) -> f64 {
-        if let EmitterShape::Sphere(s) = &self.shape {
+    pub fn pdf(&self, from: Vec3, point: Vec3, normal: Vec3, time: f64) -> f64 {
+        let moved = self.motion.as_ref().map(|m| self.placed(&m.at(time)));
+        let (shape, area) = moved.as_ref().map_or((&self.shape, self.area), |(s, a)| (s, *a));
+        if let EmitterShape::Sphere(s) = shape {
             let d2 = (s.center - from).length_squared();
             let r2 = s.radius * s.radius;
             if d2 > r2 {
@@ -164,7 +197,7 @@ impl AreaLight {
         }
         let d = point - from;
         let cos = normal.dot(-d.normalize()).abs();
-        if cos == 0.0 { 0.0 } else { d.length_squared() / (cos * self.area) }
+        if cos == 0.0 { 0.0 } else { d.length_squared() / (cos * area) }
     }
 }
 

@@ -31,13 +31,6 @@ impl Reader<'_> {
         }
         let shape = self.shape(&f, kind);
         let material = self.material_ref(&f, &mut out.materials);
-        if let (Some(m), true) = (material, keyframed) {
-            if out.materials[m].emission != Color::ZERO {
-                let span = f.get("transform").map(|n| n.span.clone()).unwrap_or_default();
-                self.err(&span, format!("{what}: an emitting object cannot move yet"), Some("keep area lights still, or move a point or spot light's object instead".into()));
-                return None;
-            }
-        }
         if keyframed && motion.is_none() {
             return None;
         }
@@ -47,7 +40,7 @@ impl Reader<'_> {
 
     /// A `type = "mesh"` entry: one object per part of the model file.
     /// A keyframed `motion` makes each part a moving mesh (an instance in
-    /// its own space); emitting parts cannot move.
+    /// its own space).
     pub(super) fn mesh_object(&mut self, f: &Fields<'_>, name: String, transform: Option<Transform>, motion: Option<Motion>, base: &Path, out: &mut Built) -> Option<()> {
         let Some(file_node) = f.get("file") else {
             self.missing(f, "file", "\"models/bunny.ply\"");
@@ -88,11 +81,6 @@ impl Reader<'_> {
             };
             let object = out.objects.len() as u32;
             if let Some(m) = &motion {
-                if out.materials[material].emission != Color::ZERO {
-                    let span = f.get("transform").map(|n| n.span.clone()).unwrap_or_default();
-                    self.err(&span, format!("{}: an emitting mesh cannot move yet (part \"{}\")", f.what, mesh.name), Some("keep area lights still".into()));
-                    return None;
-                }
                 let instance = match crate::scene::instance::Instance::new(&mesh) {
                     Ok(i) => i,
                     Err(m) => {
