@@ -354,7 +354,7 @@ fn moving_lamps(lamp: &str, ball: &str, shutter: &str, spp: u32) -> luxel::scene
 
 /// The lamp slides, turns and grows (its area doubles); the ball rolls
 /// and grows too.
-const LAMP_KEYS: &str = "transform = [{ time = 0, translate = [-1, 2, 0] }, { time = 1, translate = [1, 2.2, 0.5], rotate = [0, 40, 0], scale = 1.41421356 }]";
+const LAMP_KEYS: &str = "transform = [{ time = 0, translate = [-1, 2, 0] }, { time = 1, translate = [1, 2.2, 0.5], rotate = [0, 40, 0], scale = 1.4142135623730951 }]";
 const BALL_KEYS: &str = "center = [0, 0, 0]\nradius = 0.2\ntransform = [{ time = 0, translate = [1, 0.3, 0.5] }, { time = 1, translate = [-1, 0.5, 0.5], rotate = [0, 0, 90], scale = 1.5 }]";
 
 #[test]
@@ -366,7 +366,7 @@ fn moving_area_lights_are_sampled_where_they_are_at_each_instant() {
     // At a key's instant the moving lamps light the room as still ones placed there do.
     for (t, lamp, ball) in [
         (0.0, "transform = { translate = [-1, 2, 0] }", "center = [1, 0.3, 0.5]\nradius = 0.2"),
-        (1.0, "transform = { translate = [1, 2.2, 0.5], rotate = [0, 40, 0], scale = 1.41421356 }", "center = [-1, 0.5, 0.5]\nradius = 0.3"),
+        (1.0, "transform = { translate = [1, 2.2, 0.5], rotate = [0, 40, 0], scale = 1.4142135623730951 }", "center = [-1, 0.5, 0.5]\nradius = 0.3"),
     ] {
         let moving = common::render_with(&moving_lamps(LAMP_KEYS, BALL_KEYS, &format!("[{t}, {t}]"), 16), None);
         // (A still sphere is sampled only untransformed: its centre and radius moved instead.)
@@ -393,7 +393,7 @@ fn moving_area_lights_blur_into_the_mean_of_their_instants() {
     for i in 0..n {
         let t = (f64::from(i) + 0.5) / f64::from(n);
         let lerp = |a: f64, b: f64| a + (b - a) * t;
-        let lamp = format!("transform = {{ translate = [{}, {}, {}], rotate = [0, {}, 0], scale = {} }}", lerp(-1.0, 1.0), lerp(2.0, 2.2), lerp(0.0, 0.5), lerp(0.0, 40.0), lerp(1.0, 1.414_213_56));
+        let lamp = format!("transform = {{ translate = [{}, {}, {}], rotate = [0, {}, 0], scale = {} }}", lerp(-1.0, 1.0), lerp(2.0, 2.2), lerp(0.0, 0.5), lerp(0.0, 40.0), lerp(1.0, std::f64::consts::SQRT_2));
         let ball = format!("center = [{}, {}, 0.5]\nradius = {}", lerp(1.0, -1.0), lerp(0.3, 0.5), 0.2 * lerp(1.0, 1.5));
         let m = mean(&common::render_with(&moving_lamps(&lamp, &ball, "[0, 0]", 64), None));
         for c in 0..3 {
