@@ -14,7 +14,7 @@
 //! `transform` does (applied in that order), and a `time` in seconds.
 
 use super::{Aabb, Transform};
-use crate::math::{Mat4, Ray, Vec3};
+use crate::math::{sin_cos_turns, Mat4, Ray, Vec3};
 use glam::{DQuat, EulerRot};
 
 /// A point or direction given at keyframes, linear between them and held
@@ -108,11 +108,10 @@ impl Keyframe {
 /// Keyframes, in increasing time (at least two).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motion {
+    /// Each rotation on its predecessor's hemisphere.
     keys: Vec<Keyframe>,
     /// Per pair of keys, the slerp's angle θ and 1 / sin θ (0 where the
-    /// rotations are so close that the lerp, normalised, is used); the
-    /// second key's rotation is stored on the first one's hemisphere, so
-    /// each turn takes the short way.
+    /// rotations are so close that the lerp, normalised, is used).
     arcs: Vec<(f64, f64)>,
 }
 
@@ -120,15 +119,22 @@ impl Motion {
     /// The motion through `keys`; `None` unless there are two or more,
     /// in strictly increasing time, each one invertible.
     #[must_use]
-    pub fn new(keys: Vec<Keyframe>) -> Option<Self> {
+    pub fn new(mut keys: Vec<Keyframe>) -> Option<Self> {
         let ok = keys.len() >= 2 && keys.windows(2).all(|w| w[1].time > w[0].time) && keys.iter().all(|k| Transform::from_matrix(k.matrix()).is_some());
         if !ok {
             return None;
         }
+        // Each rotation on its predecessor's hemisphere (q and −q are the
+        // same rotation), so that each turn takes the short way.
+        for i in 1..keys.len() {
+            if keys[i - 1].rotation.dot(keys[i].rotation) < 0.0 {
+                keys[i].rotation = -keys[i].rotation;
+            }
+        }
         let arcs = keys
             .windows(2)
             .map(|w| {
-                let d = w[0].rotation.dot(w[1].rotation).abs().min(1.0);
+                let d = w[0].rotation.dot(w[1].rotation).min(1.0);
                 if d > 0.9995 { (0.0, 0.0) } else { (d.acos(), 1.0 / d.acos().sin()) }
             })
             .collect();
@@ -160,9 +166,14 @@ impl Motion {
         if scale.x * scale.y * scale.z == 0.0 {
             return k[0];
         }
-        let rb = if a.rotation.dot(b.rotation) < 0.0 { -b.rotation } else { b.rotation };
+        let rb = b.rotation;
         let rotation = match self.arcs[i - 1] {
-            (theta, inv_sin) if inv_sin > 0.0 => a.rotation * (((1.0 - f) * theta).sin() * inv_sin) + rb * ((f * theta).sin() * inv_sin),
+            // (The sines by `sin_cos_turns`'s polynomials: libm's `sin` was a
+            // third of this function's time.)
+            (theta, inv_sin) if inv_sin > 0.0 => {
+                let turns = theta * (0.5 * std::f64::consts::FRAC_1_PI);
+                a.rotation * (sin_cos_turns((1.0 - f) * turns).0 * inv_sin) + rb * (sin_cos_turns(f * turns).0 * inv_sin)
+            }
             _ => a.rotation.lerp(rb, f).normalize(),
         };
         Keyframe { time, scale, rotation, translate: a.translate.lerp(b.translate, f) }
