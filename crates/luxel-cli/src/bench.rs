@@ -40,6 +40,11 @@ enum BenchCommand {
         /// 4-wide, one-triangle-at-a-time `f64` BVH it replaced, the reference).
         #[arg(long, default_value = "bvh8", value_parser = ["bvh8", "bvh4-f64"])]
         layout: String,
+        /// Also write both ray sets to this file (for tools/embree-bench:
+        /// "LUXRAYS1", the two counts as u64, then each ray's origin and
+        /// direction as six little-endian f32).
+        #[arg(long)]
+        save_rays: Option<PathBuf>,
     },
     /// Write a benchmark mesh: a displaced geodesic sphere of about N
     /// triangles, or with --uv-sphere the UV sphere of ../shared/reference/gl.
@@ -121,7 +126,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             errln!("{}: {} triangles, {} vertices → {}", mesh.name, mesh.triangles.len(), mesh.positions.len(), output.display());
             Ok(())
         }
-        BenchCommand::Rays { mesh, threads, incoherent, width, layout } => rays(mesh, *threads, *incoherent, width, layout),
+        BenchCommand::Rays { mesh, threads, incoherent, width, layout, save_rays } => rays(mesh, *threads, *incoherent, width, layout, save_rays.as_deref()),
         BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => raster(mesh, *res, (*frames, *runs), *threads, luxel::simd::Build::chosen(*portable)),
         BenchCommand::Render { scene, overrides, reference, time, portable } => {
             let mut scene = load_scene(scene.as_deref())?;
@@ -189,7 +194,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     }
 }
 
-fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width: &str, layout: &str) -> Result<(), Failure> {
+fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width: &str, layout: &str, save_rays: Option<&std::path::Path>) -> Result<(), Failure> {
     if threads == Some(0) {
         return Err(Failure::Input("error: --threads must be at least 1".into()));
     }
@@ -201,7 +206,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
     let load_seconds = load_start.elapsed().as_secs_f64();
     let pool = luxel::render::thread_pool(threads).map_err(|e| Failure::Run(e.to_string()))?;
     let n = pool.current_num_threads();
-    pool.install(|| {
+    pool.install(|| -> Result<(), Failure> {
         let build_start = Instant::now();
         let scene = luxel::scene::scene_from_model(model, &path.display().to_string());
         let build = build_start.elapsed().as_secs_f64();
@@ -210,6 +215,18 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
         let mesh_bytes = scene.meshes().bytes() as f64 / tris as f64;
         let primary = bench::primary_rays(&scene, 1920, 1080);
         let random = bench::incoherent_rays(&scene, incoherent, 1);
+        if let Some(file) = save_rays {
+            let mut bytes = b"LUXRAYS1".to_vec();
+            for set in [&primary, &random] {
+                bytes.extend((set.len() as u64).to_le_bytes());
+            }
+            for r in primary.iter().chain(&random) {
+                for v in [r.origin.x, r.origin.y, r.origin.z, r.dir.x, r.dir.y, r.dir.z] {
+                    bytes.extend((v as f32).to_le_bytes());
+                }
+            }
+            write_atomically(file, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string())).map_err(|e| Failure::Run(format!("error: {e}")))?;
+        }
         let per = |t: &bench::Throughput| format!("{:6.2} Mrays/s ({:.2}/thread)", t.mrays(), t.mrays() / n as f64);
         if layout == "bvh4-f64" {
             let start = Instant::now();
@@ -223,7 +240,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
                 let (c, a) = (reference.closest(&scene, set), reference.any(&scene, set));
                 outln!("{name:>18}: closest-hit {}, any-hit {}; {} rays, {:.1}% hit", per(&c), per(&a), c.rays, 100.0 * c.hits as f64 / c.rays.max(1) as f64);
             }
-            return;
+            return Ok(());
         }
         let w = match width {
             "8" => bench::Width::Packet,
@@ -240,8 +257,8 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
             let h = bench::hit_records(&scene, set);
             outln!("{name:>18}: closest-hit {}, any-hit {}, with hit records {}; {} rays, {:.1}% hit", per(&c), per(&a), per(&h), c.rays, 100.0 * c.hits as f64 / c.rays.max(1) as f64);
         }
-    });
-    Ok(())
+        Ok(())
+    })
 }
 
 fn parse_res(s: &str) -> Result<(u32, u32), String> {
