@@ -511,6 +511,24 @@ mod tests {
         Ray::new(o, (target - o).normalize())
     }
 
+    #[test]
+    fn the_collapse_keeps_every_leaf_once_and_fills_its_nodes() {
+        let (mut meshes, _) = soup(20_000, 0);
+        let accel = Accel::new(&mut meshes, &[], Build::PORTABLE);
+        // Each four-triangle block is one node's child, once.
+        let mut seen = vec![0u32; accel.tris.len()];
+        for n in &accel.nodes {
+            for k in (0..WIDTH).filter(|&k| n.used(k) && n.child[k] & LEAF != 0) {
+                seen[(n.child[k] & INDEX) as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+        // A subtree whose leaves fit in the free slots is opened rather than
+        // made a node of its own: most nodes are close to full.
+        let (_, _, fill) = accel.expected_work();
+        assert!(fill > 5.0, "{fill} children a node");
+    }
+
     /// Every build of the aggregate agrees with testing every primitive.
     #[test]
     fn single_rays_match_brute_force() {

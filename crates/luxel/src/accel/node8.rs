@@ -2,7 +2,7 @@
 //! so one AVX2 instruction sequence tests a ray against all eight, and the
 //! collapse of the binary build tree into such nodes.
 
-use crate::geometry::bvh::{wide_slots, Node};
+use crate::geometry::bvh::{leaf_counts, wide_slots, Node};
 use crate::geometry::Aabb;
 
 /// Children per node.
@@ -192,8 +192,13 @@ pub(crate) fn collapse(df: &[Node], mut leaf: impl FnMut(&Node) -> ChildRef) -> 
     }
     let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node8)
     let mut slots: Vec<usize> = Vec::with_capacity(WIDTH);
+    let leaves = leaf_counts(df);
+    // The largest box first, except that a subtree whose leaves all fit in
+    // the free slots is opened before anything (it would otherwise become
+    // a node of its own with few children).
+    let priority = |c: usize, free: usize| if leaves[c] as usize <= free + 1 { f32::INFINITY } else { df[c].bounds().half_area() };
     while let Some((i, at)) = work.pop() {
-        wide_slots(df, i, WIDTH, &mut slots);
+        wide_slots(df, i, WIDTH, &mut slots, priority);
         let mut n8 = Node8::EMPTY;
         for (k, &c) in slots.iter().enumerate() {
             let child = if df[c].count == 0 {

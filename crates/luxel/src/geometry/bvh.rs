@@ -400,7 +400,7 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
     let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node4)
     let mut slots = Vec::with_capacity(4);
     while let Some((i, at)) = work.pop() {
-        wide_slots(df, i, 4, &mut slots);
+        wide_slots(df, i, 4, &mut slots, |c, _| df[c].bounds().half_area());
         let mut n4 = Node4::EMPTY;
         for (k, &c) in slots.iter().enumerate() {
             let child = if df[c].count == 0 {
@@ -467,23 +467,48 @@ struct Place<'a> {
 
 /// The children of a `width`-wide node made from binary interior node `i`
 /// of the depth-first tree `df`, into `slots`: its two children, then the
-/// interior child of largest surface area opened, and again, until there
-/// are `width` or only leaves.
-pub(crate) fn wide_slots(df: &[Node], i: usize, width: usize, slots: &mut Vec<usize>) {
+/// interior child of highest `priority(child, free slots)` opened, and
+/// again, until there are `width` or only leaves.
+pub(crate) fn wide_slots(df: &[Node], i: usize, width: usize, slots: &mut Vec<usize>, priority: impl Fn(usize, usize) -> f32) {
     let children = |i: usize| [i + 1, df[i].offset as usize];
     slots.clear();
     slots.extend(children(i));
     while slots.len() < width {
+        let free = width - slots.len();
         let best = slots
             .iter()
             .enumerate()
             .filter(|(_, &c)| df[c].count == 0)
-            .max_by(|a, b| df[*a.1].bounds().half_area().total_cmp(&df[*b.1].bounds().half_area()))
+            .map(|(k, &c)| (k, priority(c, free)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(k, _)| k);
         let Some(k) = best else { break };
         let c = slots.swap_remove(k);
         slots.extend(children(c));
     }
+}
+
+/// The number of leaves under each node of the depth-first tree `df`.
+/// (Entries the tree does not reach count 0.)
+pub(crate) fn leaf_counts(df: &[Node]) -> Vec<u32> {
+    let interior = |i: usize| df[i].count == 0;
+    // Children follow their parent: a forward pass finds what the root
+    // reaches, a backward one counts each node's children before it.
+    let mut reached = vec![false; df.len()];
+    if let Some(r) = reached.first_mut() {
+        *r = true;
+    }
+    for i in 0..df.len() {
+        if reached[i] && interior(i) {
+            reached[i + 1] = true;
+            reached[df[i].offset as usize] = true;
+        }
+    }
+    let mut n = vec![0u32; df.len()];
+    for i in (0..df.len()).rev().filter(|&i| reached[i]) {
+        n[i] = if interior(i) { n[i + 1] + n[df[i].offset as usize] } else { 1 };
+    }
+    n
 }
 
 /// Builds the subtree over `items` (reordered in place), whose bounds and
