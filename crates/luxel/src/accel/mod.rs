@@ -216,23 +216,44 @@ impl Accel {
     /// only with a bound below every hit found so far, so its last answer
     /// is the nearest object hit.
     #[inline]
+    #[allow(unsafe_code)]
     pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64, object: impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
         #[cfg(target_arch = "x86_64")]
         if self.build.avx2() {
-            return self.build.run(|| self.closest_in::<node8::BoxRayAvx2>(ray, t_min, t_max, object));
+            // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
+            return unsafe { self.closest_avx2(ray, t_min, t_max, object) };
         }
         self.closest_in::<BoxRay>(ray, t_min, t_max, object)
+    }
+
+    /// [`Self::closest`] compiled for AVX2 and FMA: a function of its own
+    /// (not a closure in [`Build::run`], which LLVM left out of line), so
+    /// that the traversal, its box test and the caller's `object` test
+    /// are all inlined into it.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn closest_avx2(&self, ray: &Ray, t_min: f64, t_max: f64, object: impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
+        self.closest_in::<node8::BoxRayAvx2>(ray, t_min, t_max, object)
     }
 
     /// Whether anything lies along `ray` with `t_min < t < t_max`, and the
     /// first primitive found. `object(i, t_max)` tests object `i`.
     #[inline]
+    #[allow(unsafe_code)]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64, object: impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         #[cfg(target_arch = "x86_64")]
         if self.build.avx2() {
-            return self.build.run(|| self.any_in::<node8::BoxRayAvx2>(ray, t_min, t_max, object));
+            // SAFETY: as in `closest`.
+            return unsafe { self.any_avx2(ray, t_min, t_max, object) };
         }
         self.any_in::<BoxRay>(ray, t_min, t_max, object)
+    }
+
+    /// [`Self::any`] compiled for AVX2 and FMA (as [`Self::closest_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn any_avx2(&self, ray: &Ray, t_min: f64, t_max: f64, object: impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+        self.any_in::<node8::BoxRayAvx2>(ray, t_min, t_max, object)
     }
 
     #[inline(always)]
