@@ -72,77 +72,109 @@ impl Accel {
     /// `active`, each within `(t_min, t_max[j])`. `object(j, i, t_max)`
     /// tests object `i` against ray `j` (see [`Accel::closest`]). The
     /// same hits as [`Accel::closest`] gives each ray.
-    pub fn closest8(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
-        self.build.run(|| {
-            let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
-            let near = self.packet_closest(rays, u32::from(active), t_min, t_max, &tri, &mut object, false);
-            std::array::from_fn(|j| {
-                if active & (1 << j) == 0 {
-                    return None;
-                }
-                let found = self.finish(near[j], &tri[j], t_max[j], || {
-                    let retraced = self.packet_closest(rays, 1 << j, t_min, t_max, &tri, &mut object, true);
-                    retraced[j]
-                });
-                self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
-            })
+    #[allow(unsafe_code)]
+    pub fn closest8(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+        #[cfg(target_arch = "x86_64")]
+        if self.build.avx2() {
+            // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
+            return unsafe { self.closest8_avx2(rays, active, t_min, t_max, object) };
+        }
+        self.closest8_in(rays, active, t_min, t_max, object)
+    }
+
+    /// [`Self::closest8`] compiled for AVX2 and FMA (see [`Accel::closest`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn closest8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+        self.closest8_in(rays, active, t_min, t_max, object)
+    }
+
+    #[inline(always)]
+    fn closest8_in(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+        let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
+        let near = self.packet_closest(rays, u32::from(active), t_min, t_max, &tri, &mut object, false);
+        std::array::from_fn(|j| {
+            if active & (1 << j) == 0 {
+                return None;
+            }
+            let found = self.finish(near[j], &tri[j], t_max[j], || {
+                let retraced = self.packet_closest(rays, 1 << j, t_min, t_max, &tri, &mut object, true);
+                retraced[j]
+            });
+            self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
         })
     }
 
     /// Whether anything lies along each of up to eight rays (those in
     /// `active`) within `(t_min, t_max[j])`, and the first primitive found.
     /// `object(j, i, t_max)` tests object `i` against ray `j`.
-    pub fn any8(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
-        self.build.run(|| {
-            let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
-            let mut out = [None; PACKET];
-            let mut open = u32::from(active);
-            if !self.nodes.is_empty() {
-                let lanes = Lanes::new(rays);
-                let hi: [f32; PACKET] = std::array::from_fn(|j| reach(t_max[j]));
-                let lo = below(t_min);
-                let mut stack = Stack::<(u32, u32), STACK>::new();
-                let (mut node, mut rays_in) = (0u32, open);
-                'walk: loop {
-                    let n = &self.nodes[node as usize];
-                    for k in (0..WIDTH).filter(|&k| n.used(k)) {
-                        let (mut m, _) = lanes.enter(n, k, rays_in & open, lo, &hi);
-                        if m == 0 {
-                            continue;
-                        }
-                        let c = n.child[k];
-                        if c & LEAF == 0 {
-                            stack.push((c, m));
-                            continue;
-                        }
-                        while m != 0 {
-                            let j = m.trailing_zeros() as usize;
-                            m &= m - 1;
-                            if let Some(p) = self.leaf_any(c, &tri[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
-                                out[j] = Some(p);
-                                open &= !(1 << j);
-                            }
-                        }
-                        if open == 0 {
-                            break 'walk;
+    #[allow(unsafe_code)]
+    pub fn any8(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+        #[cfg(target_arch = "x86_64")]
+        if self.build.avx2() {
+            // SAFETY: as in `closest8`.
+            return unsafe { self.any8_avx2(rays, active, t_min, t_max, object) };
+        }
+        self.any8_in(rays, active, t_min, t_max, object)
+    }
+
+    /// [`Self::any8`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn any8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+        self.any8_in(rays, active, t_min, t_max, object)
+    }
+
+    #[inline(always)]
+    fn any8_in(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+        let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
+        let mut out = [None; PACKET];
+        let mut open = u32::from(active);
+        if !self.nodes.is_empty() {
+            let lanes = Lanes::new(rays);
+            let hi: [f32; PACKET] = std::array::from_fn(|j| reach(t_max[j]));
+            let lo = below(t_min);
+            let mut stack = Stack::<(u32, u32), STACK>::new();
+            let (mut node, mut rays_in) = (0u32, open);
+            'walk: loop {
+                let n = &self.nodes[node as usize];
+                for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                    let (mut m, _) = lanes.enter(n, k, rays_in & open, lo, &hi);
+                    if m == 0 {
+                        continue;
+                    }
+                    let c = n.child[k];
+                    if c & LEAF == 0 {
+                        stack.push((c, m));
+                        continue;
+                    }
+                    while m != 0 {
+                        let j = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        if let Some(p) = self.leaf_any(c, &tri[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
+                            out[j] = Some(p);
+                            open &= !(1 << j);
                         }
                     }
-                    loop {
-                        let Some((c, m)) = stack.pop() else { break 'walk };
-                        if m & open != 0 {
-                            (node, rays_in) = (c, m);
-                            break;
-                        }
+                    if open == 0 {
+                        break 'walk;
+                    }
+                }
+                loop {
+                    let Some((c, m)) = stack.pop() else { break 'walk };
+                    if m & open != 0 {
+                        (node, rays_in) = (c, m);
+                        break;
                     }
                 }
             }
-            for j in 0..PACKET {
-                if open & (1 << j) != 0 {
-                    out[j] = self.unbounded_any(t_max[j], &mut |i, t| object(j, i, t));
-                }
+        }
+        for j in 0..PACKET {
+            if open & (1 << j) != 0 {
+                out[j] = self.unbounded_any(t_max[j], &mut |i, t| object(j, i, t));
             }
-            out
-        })
+        }
+        out
     }
 
     /// The tree part of a packet's closest-hit query, for the rays in `active`.
