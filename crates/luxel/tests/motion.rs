@@ -404,3 +404,35 @@ fn moving_area_lights_blur_into_the_mean_of_their_instants() {
         assert!((got[c] - want[c]).abs() < 0.015 * want[c], "channel {c}: blurred {got:?}, mean of instants {want:?}");
     }
 }
+
+#[test]
+fn a_moving_models_own_lights_move_with_it() {
+    // A glTF file of three spot lights (KHR_lights_punctual), turned a
+    // quarter about y and moved over the shutter, against the file placed
+    // still where its keys put it: half way, slerp turns it 45°.
+    let Some(file) = common::shared("testdata/gltf/lights/atteneder/Spot/LightsSpot.gltf") else { return };
+    let scene = |transform: &str| {
+        let toml = format!(
+            "[camera]\nposition = [0, 2, 9]\nshutter = [0, 1]\n[[objects]]\ntype = \"mesh\"\nfile = {:?}\ntransform = {transform}\n",
+            file.display().to_string()
+        );
+        scene_with_files("moving-model-lights", &toml, &[])
+    };
+    let moving = scene("[{ time = 0 }, { time = 1, translate = [1, 2, 0], rotate = [0, 90, 0] }]");
+    assert!(moving.warnings.iter().all(|w| !w.contains("lights")), "{:?}", moving.warnings);
+    for (time, still) in [(0.0, "{ translate = [0, 0, 0] }"), (0.5, "{ translate = [0.5, 1, 0], rotate = [0, 45, 0] }"), (1.0, "{ translate = [1, 2, 0], rotate = [0, 90, 0] }")] {
+        let still = scene(still);
+        assert_eq!(moving.lights.len(), still.lights.len());
+        assert!(!still.lights.is_empty());
+        for (m, s) in moving.lights.iter().zip(&still.lights) {
+            let (luxel::lights::LightKind::Spot(a), luxel::lights::LightKind::Spot(b)) = (m.kind_at(time), &s.kind) else { panic!("spot lights") };
+            assert!((a.position - b.position).length() < 1e-9 && (a.direction - b.direction).length() < 1e-9, "t = {time}: {:?} {:?} against {:?} {:?}", a.position, a.direction, b.position, b.direction);
+            // What the integrators see: the light arriving at a point.
+            let p = luxel::math::Vec3::new(0.3, -0.5, 0.2);
+            let (x, y) = (m.incident_at(p, time).unwrap(), s.incident(p).unwrap());
+            assert!((x.l - y.l).length() < 1e-9 && (x.intensity.as_vec3() - y.intensity.as_vec3()).length() < 1e-9 * y.intensity.as_vec3().length().max(1.0));
+        }
+    }
+    // And the rasteriser's shader lights are the opening's.
+    assert_eq!(moving.lights[0].kind_at(0.0), scene("{ translate = [0, 0, 0] }").lights[0].kind);
+}

@@ -94,7 +94,14 @@ impl Keyframe {
     #[inline]
     #[must_use]
     pub fn point_to_world(&self, p: Vec3) -> Vec3 {
-        self.rotation * (p * self.scale) + self.translate
+        self.vector_to_world(p) + self.translate
+    }
+
+    /// An object-space vector (a direction of travel) in world space: `R S v`.
+    #[inline]
+    #[must_use]
+    pub fn vector_to_world(&self, v: Vec3) -> Vec3 {
+        self.rotation * (v * self.scale)
     }
 
     /// An object-space normal in world space (unit length): `R S⁻¹ n`.

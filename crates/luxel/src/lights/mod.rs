@@ -61,13 +61,18 @@ pub struct Light {
 }
 
 /// A moving light's keyframed position (point and spot lights) and
-/// direction (directional and spot lights).
+/// direction (directional and spot lights), and the keyframes of the model
+/// file that carries it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LightMoves {
     /// Where it is over time.
     pub position: Option<crate::geometry::Track>,
     /// Which way it shines over time (normalised when used).
     pub direction: Option<crate::geometry::Track>,
+    /// The moving model the light belongs to (a glTF file's punctual
+    /// light): its position and direction are then in the model's frame,
+    /// placed where the model's keyframes put it at each instant.
+    pub carried: Option<crate::geometry::Motion>,
 }
 
 /// The closed set of light kinds.
@@ -133,14 +138,30 @@ impl Light {
     pub fn incident_at(&self, p: Vec3, time: f64) -> Option<Incident> {
         match &self.moves {
             None => self.incident(p),
-            Some(m) => self.incident_of(&self.kind_at(m, time), p),
+            Some(m) => self.incident_of(&self.kind_moved(m, time), p),
         }
     }
 
-    /// The light's kind with its position and direction at `time`.
-    fn kind_at(&self, m: &LightMoves, time: f64) -> LightKind {
-        let position = |p: Vec3| m.position.as_ref().map_or(p, |t| t.at(time));
-        let direction = |d: Vec3| m.direction.as_ref().and_then(|t| t.at(time).try_normalize()).unwrap_or(d);
+    /// The light's kind with its position and direction at `time` (where
+    /// its keyframes, or its moving model's, put it).
+    #[must_use]
+    pub fn kind_at(&self, time: f64) -> LightKind {
+        match &self.moves {
+            None => self.kind.clone(),
+            Some(m) => self.kind_moved(m, time),
+        }
+    }
+
+    fn kind_moved(&self, m: &LightMoves, time: f64) -> LightKind {
+        let key = m.carried.as_ref().map(|c| c.at(time));
+        let position = |p: Vec3| {
+            let p = m.position.as_ref().map_or(p, |t| t.at(time));
+            key.map_or(p, |k| k.point_to_world(p))
+        };
+        let direction = |d: Vec3| {
+            let d = m.direction.as_ref().and_then(|t| t.at(time).try_normalize()).unwrap_or(d);
+            key.and_then(|k| k.vector_to_world(d).try_normalize()).unwrap_or(d)
+        };
         match &self.kind {
             LightKind::Point(pt) => LightKind::Point(PointLight { position: position(pt.position), ..*pt }),
             LightKind::Directional(d) => LightKind::Directional(DirectionalLight { direction: direction(d.direction) }),

@@ -253,7 +253,7 @@ impl LectureScene {
             .iter()
             .filter_map(|l| {
                 let color = (l.color * l.intensity).as_vec3().to_array();
-                match &l.kind {
+                match l.kind_at(scene.camera.shutter[0]) {
                     LightKind::Point(pt) => Some(LectureLight::Point { position: pt.position.as_vec3().to_array(), color }),
                     LightKind::Directional(d) => Some(LectureLight::Directional { direction: d.direction.as_vec3().to_array(), color }),
                     _ => None,

@@ -28,7 +28,7 @@ impl Reader<'_> {
         if !(position_ok && direction_ok) {
             return None;
         }
-        let moves = (position_track.is_some() || direction_track.is_some()).then(|| Box::new(LightMoves { position: position_track, direction: direction_track }));
+        let moves = (position_track.is_some() || direction_track.is_some()).then(|| Box::new(LightMoves { position: position_track, direction: direction_track, carried: None }));
         let light_kind = match kind {
             "ambient" => Some(LightKind::Ambient(AmbientLight)),
             "directional" => direction.map(|direction| LightKind::Directional(DirectionalLight { direction })),

@@ -102,12 +102,12 @@ impl Reader<'_> {
             };
             out.objects.push(Object { name: format!("{name}: {}", mesh.name), shape: Shape::Mesh(range), material, transform: None, motion: None });
         }
-        if motion.is_some() && !model.lights.is_empty() {
-            out.warnings.push(format!("{}: the lights of {} stay where the model's first placement would put them; only its meshes move", f.what, path.display()));
-        }
         for mut light in model.lights {
             if let Some(t) = &transform {
                 light = light.transformed(t);
+            }
+            if let Some(m) = &motion {
+                light.moves = Some(Box::new(crate::lights::LightMoves { position: None, direction: None, carried: Some(m.clone()) }));
             }
             out.lights.push(light);
         }
