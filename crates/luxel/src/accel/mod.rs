@@ -308,23 +308,24 @@ impl Accel {
             let (mask, enter) = r.boxes.enter(n, near.lo, near.prune);
             // Leaves first, nearest first, each only while it is within reach.
             let leaves = mask & n.leaf_mask();
-            let mut order = [(0u32, 0f32); WIDTH];
-            let count = sorted(leaves, &enter, &mut order);
-            for &(k, t) in &order[..count] {
-                if t > near.prune {
-                    break;
+            let mut inner = mask & !leaves;
+            if leaves != 0 {
+                let prune = near.prune;
+                let mut order = [(0u32, 0f32); WIDTH];
+                let count = sorted::<B>(leaves, &enter, &mut order);
+                for &(k, t) in &order[..count] {
+                    if t > near.prune {
+                        break;
+                    }
+                    near.leaf(self, n.child[k as usize], &r.tri, object, exact);
                 }
-                near.leaf(self, n.child[k as usize], &r.tri, object, exact);
+                // A hit may have brought some interior children out of reach.
+                if near.prune < prune {
+                    inner &= B::within(&enter, near.prune);
+                }
             }
-            // Then the interior children still within reach: the nearest
-            // next, the others deferred far to near.
-            let mut inner = 0u32;
-            let mut m = mask & !leaves;
-            while m != 0 {
-                let k = m.trailing_zeros() as usize;
-                m &= m - 1;
-                inner |= u32::from(enter[k] <= near.prune) << k;
-            }
+            // Then the interior children: the nearest next, the others
+            // deferred far to near.
             if inner != 0 && inner & (inner - 1) == 0 {
                 node = n.child[inner.trailing_zeros() as usize];
                 continue;
@@ -333,7 +334,7 @@ impl Accel {
             while inner != 0 {
                 let k = inner.trailing_zeros() as usize;
                 inner &= inner - 1;
-                stack.insert(floor, (n.child[k], enter[k]), |lower, upper| lower.1 >= upper.1);
+                stack.insert(floor, (n.child[k], B::dist(&enter, k)), |lower, upper| lower.1 >= upper.1);
             }
             // Pop the nearest deferred node still within reach.
             loop {
@@ -470,12 +471,12 @@ impl Nearest {
 /// The children in `mask` by entry distance, nearest first, into `out`;
 /// returns how many.
 #[inline(always)]
-fn sorted(mut mask: u32, enter: &[f32; WIDTH], out: &mut [(u32, f32); WIDTH]) -> usize {
+fn sorted<B: BoxTest>(mut mask: u32, enter: &B::Dist, out: &mut [(u32, f32); WIDTH]) -> usize {
     let mut n = 0;
     while mask != 0 {
         let k = mask.trailing_zeros();
         mask &= mask - 1;
-        let e = (k, enter[k as usize]);
+        let e = (k, B::dist(enter, k as usize));
         let mut j = n;
         while j > 0 && out[j - 1].1 > e.1 {
             out[j] = out[j - 1];

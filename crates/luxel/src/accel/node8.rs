@@ -75,11 +75,23 @@ pub trait BoxTest: Copy {
     /// Prepares a ray with `f32` origin and reciprocal direction.
     fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self;
 
+    /// The eight entry distances, as the build holds them (in a register
+    /// for AVX2: reading a lane back from memory just after the vector was
+    /// stored stalls the load on processors that cannot forward part of a
+    /// wide store).
+    type Dist: Copy;
+
     /// Which children the ray enters within `[t_min, t_max]` (bit `k` for
     /// child `k`) and their entry distances. Conservative: the far side is
     /// widened by 2γ₃ (pbrt), so rounding never drops a box the ray meets;
     /// a NaN (0 · ∞ on a face plane) leaves the interval as it was.
-    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]);
+    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, Self::Dist);
+
+    /// Child `k`'s entry distance.
+    fn dist(d: &Self::Dist, k: usize) -> f32;
+
+    /// Bit `k` set where child `k`'s entry distance is at most `t`.
+    fn within(d: &Self::Dist, t: f32) -> u32;
 }
 
 /// The far side's widening.
@@ -95,6 +107,22 @@ pub struct BoxRay {
 }
 
 impl BoxTest for BoxRay {
+    type Dist = [f32; WIDTH];
+
+    #[inline(always)]
+    fn dist(d: &Self::Dist, k: usize) -> f32 {
+        d[k]
+    }
+
+    #[inline(always)]
+    fn within(d: &Self::Dist, t: f32) -> u32 {
+        let mut m = 0;
+        for (k, &e) in d.iter().enumerate() {
+            m |= u32::from(e <= t) << k;
+        }
+        m
+    }
+
     #[inline(always)]
     fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self {
         Self { origin, inv_dir, near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)) }
@@ -135,6 +163,22 @@ pub struct BoxRayAvx2 {
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 impl BoxTest for BoxRayAvx2 {
+    type Dist = std::arch::x86_64::__m256;
+
+    #[inline(always)]
+    fn dist(d: &Self::Dist, k: usize) -> f32 {
+        use std::arch::x86_64::{_mm256_castps256_ps128, _mm256_permutevar8x32_ps, _mm256_set1_epi32, _mm_cvtss_f32};
+        // SAFETY: as in `new`.
+        unsafe { _mm_cvtss_f32(_mm256_castps256_ps128(_mm256_permutevar8x32_ps(*d, _mm256_set1_epi32(k as i32)))) }
+    }
+
+    #[inline(always)]
+    fn within(d: &Self::Dist, t: f32) -> u32 {
+        use std::arch::x86_64::{_mm256_cmp_ps, _mm256_movemask_ps, _mm256_set1_ps, _CMP_LE_OQ};
+        // SAFETY: as in `new`.
+        unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(*d, _mm256_set1_ps(t))) as u32 }
+    }
+
     #[inline(always)]
     fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self {
         use std::arch::x86_64::_mm256_set1_ps;
@@ -143,7 +187,7 @@ impl BoxTest for BoxRayAvx2 {
     }
 
     #[inline(always)]
-    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]) {
+    fn enter(&self, n: &Node8, t_min: f32, t_max: f32) -> (u32, Self::Dist) {
         // SAFETY: as in `new`.
         unsafe { enter_avx2(self, n, t_min, t_max) }
     }
@@ -153,7 +197,7 @@ impl BoxTest for BoxRayAvx2 {
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 #[allow(unsafe_code)]
-fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]) {
+fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, std::arch::x86_64::__m256) {
     use std::arch::x86_64::*;
     let mut lo = _mm256_set1_ps(t_min);
     let mut hi = _mm256_set1_ps(t_max);
@@ -168,10 +212,7 @@ fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, [f32; 
         hi = _mm256_min_ps(t1, hi);
     }
     let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, hi)) as u32;
-    let mut out = [0f32; WIDTH];
-    // SAFETY: `out` holds eight f32.
-    unsafe { _mm256_storeu_ps(out.as_mut_ptr(), lo) };
-    (mask, out)
+    (mask, lo)
 }
 
 /// Collapses the depth-first binary tree `df` into 8-wide nodes, root

@@ -200,7 +200,7 @@ impl Accel {
             }
             // Leaves now, nearest first; interior children deferred far to near.
             let mut order = [(0u32, 0f32); WIDTH];
-            let count = sorted(hit, &enter, &mut order);
+            let count = sorted::<super::node8::BoxRay>(hit, &enter, &mut order);
             let floor = stack.len();
             for &(k, t) in &order[..count] {
                 let (c, mut m) = (n.child[k as usize], rays_k[k as usize]);
