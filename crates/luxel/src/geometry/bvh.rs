@@ -71,21 +71,40 @@ pub(crate) struct Binary {
 /// their own; `None` when nothing is left.
 pub(crate) fn build_binary(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Option<Binary> {
     use rayon::prelude::*;
-    let mut items: Vec<Item> = prims
-        .into_par_iter()
-        .filter(|(_, b)| !b.is_empty())
-        .map(|(id, b)| {
-            let bounds = b.padded();
-            Item { bounds, centroid: bounds.centroid(), id, alone: alone(id) }
-        })
-        .collect();
+    // An indexed map writes each item in place; the rare empty boxes are
+    // taken out after.
+    let mut items: Vec<Item> = prims.par_iter().map(|&(id, b)| Item::new(id, b.padded(), alone(id))).collect();
+    if prims.iter().any(|(_, b)| b.is_empty()) {
+        let keep: Vec<bool> = prims.iter().map(|(_, b)| !b.is_empty()).collect();
+        let mut k = keep.iter();
+        items.retain(|_| *k.next().unwrap_or(&false));
+    }
+    drop(prims);
     if items.is_empty() {
         return None;
     }
     let e = items.par_chunks(4096).map(Extent::of).reduce(|| Extent::EMPTY, |a, b| a.union(&b));
-    let mut nodes = vec![Node { min: [0.0; 3], offset: 0, max: [0.0; 3], count: 0 }; 2 * items.len() - 1];
+    let mut nodes = zeroed_nodes(2 * items.len() - 1);
     build_node(&mut items, e, 0, Place { out: &mut nodes, base: 0, first: 0 });
-    Some(Binary { nodes, order: items.par_iter().map(|i| i.id).collect() })
+    Some(Binary { nodes, order: items.par_iter().map(Item::id).collect() })
+}
+
+/// `n` nodes of zeros, from the allocator's zeroed memory: the pages are
+/// the kernel's zero pages until the build writes them (most slots of the
+/// 2n − 1 bound are never written), rather than filled one by one.
+#[allow(unsafe_code)]
+fn zeroed_nodes(n: usize) -> Vec<Node> {
+    let layout = std::alloc::Layout::array::<Node>(n).expect("a node array that fits in memory");
+    // SAFETY: `Node` is plain `f32`s and `u32`s, for which all-zero bytes
+    // are a valid value; the pointer comes from the global allocator with
+    // `Node`'s layout for `n` of them, as `Vec::from_raw_parts` requires.
+    unsafe {
+        let p = std::alloc::alloc_zeroed(layout).cast::<Node>();
+        if p.is_null() {
+            std::alloc::handle_alloc_error(layout);
+        }
+        Vec::from_raw_parts(p, n, n)
+    }
 }
 
 /// Marks an unused child slot.
@@ -138,13 +157,42 @@ pub struct Bvh {
     bounds: Aabb,
 }
 
+/// A primitive in the build: its box, and its id with [`ALONE`] set where
+/// it fills a leaf alone. 28 bytes (the centroid is the box's, when
+/// needed, as `min + max`: twice the centroid, which orders and bins the
+/// same way).
 #[derive(Clone, Copy)]
 struct Item {
     bounds: Aabb,
-    centroid: [f32; 3],
-    id: u32,
-    /// Whether the primitive fills a leaf alone.
-    alone: bool,
+    tagged: u32,
+}
+
+/// Marks an item that fills a leaf alone.
+const ALONE: u32 = 1 << 31;
+
+impl Item {
+    #[inline]
+    fn new(id: u32, bounds: Aabb, alone: bool) -> Self {
+        assert!(id & ALONE == 0, "primitive id {id} too large");
+        Self { bounds, tagged: id | if alone { ALONE } else { 0 } }
+    }
+
+    #[inline]
+    fn id(&self) -> u32 {
+        self.tagged & !ALONE
+    }
+
+    #[inline]
+    fn alone(&self) -> bool {
+        self.tagged & ALONE != 0
+    }
+
+    /// Twice the centroid.
+    #[inline(always)]
+    fn centroid2(&self) -> [f32; 3] {
+        let b = &self.bounds;
+        [b.min[0] + b.max[0], b.min[1] + b.max[1], b.min[2] + b.max[2]]
+    }
 }
 
 /// A ray prepared for box tests in `f32`.
@@ -418,7 +466,8 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
     nodes
 }
 
-/// The boxes of a set of items: of their bounds and of their centroids.
+/// The boxes of a set of items: of their bounds and of their centroids
+/// (doubled, as [`Item::centroid2`]).
 #[derive(Clone, Copy)]
 struct Extent {
     bounds: Aabb,
@@ -434,7 +483,10 @@ impl Extent {
 
     #[inline]
     fn with(self, i: &Item) -> Self {
-        Extent { bounds: grow(self.bounds, &i.bounds.min, &i.bounds.max), centroids: grow(self.centroids, &i.centroid, &i.centroid) }
+        Extent { bounds: grow(self.bounds, &i.bounds.min, &i.bounds.max), centroids: {
+                let c = i.centroid2();
+                grow(self.centroids, &c, &c)
+            } }
     }
 
     #[inline]
@@ -516,7 +568,7 @@ pub(crate) fn leaf_counts(df: &[Node]) -> Vec<u32> {
 /// root's is 0). Every node's bounds come from its parent's bins, so each
 /// level reads the items twice: to bin them and to partition them.
 fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
-    if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(|i| i.alone)) {
+    if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(Item::alone)) {
         at.out[0] = Node { min: e.bounds.min, max: e.bounds.max, offset: at.first, count: items.len() as u32 };
         return;
     }
@@ -531,7 +583,7 @@ fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
     let mid = items.len() / 2;
     if depth >= MEDIAN_DEPTH {
         let (axis, _) = widest(&e.centroids);
-        items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+        items.select_nth_unstable_by(mid, |a, b| a.centroid2()[axis].total_cmp(&b.centroid2()[axis]));
     }
     let (l, r) = (Extent::of(&items[..mid]), Extent::of(&items[mid..]));
     join(items, mid, (e, l, r), depth, at)
@@ -576,7 +628,7 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
         let mut counts = [0usize; BINS];
         let mut bins = [Extent::EMPTY; BINS];
         for it in items {
-            let b = bin_of(&it.centroid);
+            let b = bin_of(&it.centroid2());
             counts[b] += 1;
             bins[b] = bins[b].with(it);
         }
@@ -624,7 +676,7 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     if best == 0 {
         return None;
     }
-    let mid = partition(items, |it| bin_of(&it.centroid) < best);
+    let mid = partition(items, |it| bin_of(&it.centroid2()) < best);
     (mid > 0 && mid < items.len()).then_some((mid, best_left, right[best]))
 }
 
