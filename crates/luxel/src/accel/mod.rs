@@ -139,19 +139,27 @@ impl Accel {
         }
         order.extend((0..n_tri).filter(|&t| !seen[t as usize]));
         meshes.reorder(&order);
-        // The collapse numbers the triangle leaves; their blocks are then
+        // The triangle leaves numbered in node order; their blocks are then
         // filled in parallel.
+        let mut nodes = node8::collapse(&binary.nodes);
         let mut leaves = Vec::new();
-        let nodes = node8::collapse(&binary.nodes, |leaf| {
-            let ids = &binary.order[leaf.offset as usize..(leaf.offset + leaf.count) as usize];
-            // The build gives an object a leaf of its own.
-            if ids[0] >= n_tri {
-                assert_eq!(ids.len(), 1, "an object shares a leaf");
-                return LEAF | OBJECT | (ids[0] - n_tri);
+        for n in &mut nodes {
+            for k in 0..WIDTH {
+                if !n.used(k) || n.child[k] & LEAF == 0 {
+                    continue;
+                }
+                let leaf = &binary.nodes[(n.child[k] & INDEX) as usize];
+                let ids = &binary.order[leaf.offset as usize..(leaf.offset + leaf.count) as usize];
+                // The build gives an object a leaf of its own.
+                n.child[k] = if ids[0] >= n_tri {
+                    assert_eq!(ids.len(), 1, "an object shares a leaf");
+                    LEAF | OBJECT | (ids[0] - n_tri)
+                } else {
+                    leaves.push(ids);
+                    LEAF | (leaves.len() as u32 - 1)
+                };
             }
-            leaves.push(ids);
-            LEAF | (leaves.len() as u32 - 1)
-        });
+        }
         let meshes = &*meshes;
         let tris = leaves.par_iter().map(|ids| Tri4::new(meshes, ids)).collect();
         Self { nodes, tris, unbounded, bounds: binary.nodes[0].bounds(), build }

@@ -217,38 +217,76 @@ fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, std::a
 
 /// Collapses the depth-first binary tree `df` into 8-wide nodes, root
 /// first: each node takes its binary node's two children and keeps
-/// opening the interior child of largest surface area until it has eight.
-/// `leaf(node)` gives a binary leaf's reference. (Packing from the bottom
-/// up instead, each node taking its children's children while they fit,
-/// fills nodes better — 6.2 children a node against 4.0, 14 % less memory
-/// — but leaves two-child nodes near the root, which every ray visits:
+/// opening an interior child until it has eight — first a subtree whose
+/// leaves all fit in the free slots (it would otherwise become a node of
+/// its own with few children), else the one of largest surface area. A
+/// leaf child is `LEAF |` its binary node's index (the caller numbers the
+/// leaves). Subtrees of at most [`TASK_LEAVES`] leaves are collapsed in
+/// parallel, each into nodes of its own laid out together, then joined in
+/// order: the nodes are the same on any number of threads. (Packing from
+/// the bottom up instead, each node taking its children's children while
+/// they fit, leaves two-child nodes near the root, which every ray visits:
 /// the SAH's expected node visits rose from 13.9 to 19.9 a ray on the
 /// 1M-triangle mesh, so it was not kept.)
-pub(crate) fn collapse(df: &[Node], mut leaf: impl FnMut(&Node) -> ChildRef) -> Vec<Node8> {
+pub(crate) fn collapse(df: &[Node]) -> Vec<Node8> {
+    use rayon::prelude::*;
     let root = df[0];
-    let mut nodes = vec![Node8::EMPTY];
     if root.count > 0 {
-        nodes[0].set(0, &root.bounds(), leaf(&root));
-        return nodes;
+        let mut n = Node8::EMPTY;
+        n.set(0, &root.bounds(), LEAF);
+        return vec![n];
     }
-    let mut work = vec![(0usize, 0usize)]; // (binary interior node, its Node8)
-    let mut slots: Vec<usize> = Vec::with_capacity(WIDTH);
     let leaves = leaf_counts(df);
-    // The largest box first, except that a subtree whose leaves all fit in
-    // the free slots is opened before anything (it would otherwise become
-    // a node of its own with few children).
+    // The top of the tree, down to subtrees small enough to be tasks.
+    let mut tasks = Vec::new();
+    let mut nodes = collapse_from(df, &leaves, 0, &mut |c, slot| {
+        let task = leaves[c] as usize <= TASK_LEAVES;
+        if task {
+            tasks.push((slot, c));
+        }
+        task
+    });
+    let parts: Vec<Vec<Node8>> = tasks.par_iter().map(|&(_, c)| collapse_from(df, &leaves, c, &mut |_, _| false)).collect();
+    nodes.reserve_exact(parts.iter().map(Vec::len).sum());
+    for (&((at, k), _), part) in tasks.iter().zip(parts) {
+        let base = nodes.len() as u32;
+        nodes[at].child[k] = base;
+        nodes.extend(part.into_iter().map(|mut n| {
+            for c in &mut n.child {
+                if *c & LEAF == 0 {
+                    *c += base;
+                }
+            }
+            n
+        }));
+    }
+    nodes
+}
+
+/// Subtrees of at most this many leaves are collapsed as tasks of their own.
+const TASK_LEAVES: usize = 4096;
+
+/// The collapse of the subtree under binary interior node `top`, its root
+/// first and its interior references local; `defer(c, (node, slot))`
+/// says whether interior child `c` is left to the caller (its slot is
+/// then filled in later).
+fn collapse_from(df: &[Node], leaves: &[u32], top: usize, defer: &mut impl FnMut(usize, (usize, usize)) -> bool) -> Vec<Node8> {
+    let mut nodes = vec![Node8::EMPTY];
+    let mut work = vec![(top, 0usize)]; // (binary interior node, its Node8)
+    let mut slots: Vec<usize> = Vec::with_capacity(WIDTH);
     let priority = |c: usize, free: usize| if leaves[c] as usize <= free + 1 { f32::INFINITY } else { df[c].bounds().half_area() };
     while let Some((i, at)) = work.pop() {
         wide_slots(df, i, WIDTH, &mut slots, priority);
         let mut n8 = Node8::EMPTY;
         for (k, &c) in slots.iter().enumerate() {
-            let child = if df[c].count == 0 {
-                nodes.push(Node8::EMPTY);
-                let idx = nodes.len() - 1;
-                work.push((c, idx));
-                idx as u32
+            let child = if df[c].count > 0 {
+                LEAF | c as u32
+            } else if defer(c, (at, k)) {
+                0
             } else {
-                leaf(&df[c])
+                nodes.push(Node8::EMPTY);
+                work.push((c, nodes.len() - 1));
+                nodes.len() as u32 - 1
             };
             n8.set(k, &df[c].bounds(), child);
         }

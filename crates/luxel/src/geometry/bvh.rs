@@ -540,25 +540,32 @@ pub(crate) fn wide_slots(df: &[Node], i: usize, width: usize, slots: &mut Vec<us
     }
 }
 
-/// The number of leaves under each node of the depth-first tree `df`.
-/// (Entries the tree does not reach count 0.)
+/// The number of leaves under each node of the depth-first tree `df`
+/// (entries the tree does not reach count 0), counted from the root down
+/// through the nodes it reaches only, the two sides of the top in
+/// parallel: a subtree's entries are a range of their own (the first
+/// child's before the second's), so each side writes its own part.
 pub(crate) fn leaf_counts(df: &[Node]) -> Vec<u32> {
-    let interior = |i: usize| df[i].count == 0;
-    // Children follow their parent: a forward pass finds what the root
-    // reaches, a backward one counts each node's children before it.
-    let mut reached = vec![false; df.len()];
-    if let Some(r) = reached.first_mut() {
-        *r = true;
-    }
-    for i in 0..df.len() {
-        if reached[i] && interior(i) {
-            reached[i + 1] = true;
-            reached[df[i].offset as usize] = true;
-        }
+    fn under(df: &[Node], out: &mut [u32], i: usize, depth: usize) -> u32 {
+        let n = &df[i];
+        let count = if n.count > 0 {
+            1
+        } else {
+            let right = n.offset as usize;
+            let (first, second) = out[1..].split_at_mut(right - i - 1);
+            if depth < 8 {
+                let (a, b) = rayon::join(|| under(df, first, i + 1, depth + 1), || under(df, second, right, depth + 1));
+                a + b
+            } else {
+                under(df, first, i + 1, depth + 1) + under(df, second, right, depth + 1)
+            }
+        };
+        out[0] = count;
+        count
     }
     let mut n = vec![0u32; df.len()];
-    for i in (0..df.len()).rev().filter(|&i| reached[i]) {
-        n[i] = if interior(i) { n[i + 1] + n[df[i].offset as usize] } else { 1 };
+    if !df.is_empty() {
+        under(df, &mut n, 0, 0);
     }
     n
 }
