@@ -238,3 +238,55 @@ impl Meshes {
         self.positions.len() * 12 + self.normals.len() * 12 + self.uvs.len() * 8 + self.triangles.len() * 12 + self.owners.len() * 8 + self.triangle_owner.len() * 4
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reorder_numbers_vertices_by_first_use_and_keeps_every_triangle() {
+        // Two meshes sharing nothing, a vertex no triangle uses, and
+        // triangles that share corners, put in a scrambled order.
+        let mut a = TriangleMesh::default();
+        for i in 0..40u32 {
+            let f = i as f32;
+            a.positions.push([f, f * f, -f]);
+            a.normals.push([0.0, 0.0, 1.0]);
+        }
+        for t in 0..30u32 {
+            a.triangles.push([t, (t * 7 + 3) % 39, (t * 13 + 5) % 39]);
+        }
+        let mut b = a.clone();
+        b.triangles.truncate(9);
+        let mut m = Meshes::default();
+        m.add(&a, 0).unwrap();
+        m.add(&b, 1).unwrap();
+        let before = m.clone();
+        let n = m.triangles.len() as u32;
+        let order: Vec<u32> = (0..n).map(|s| (s * 17 + 11) % n).collect();
+        m.reorder(&order);
+        // The numbering a walk through the new order gives.
+        let mut walk = vec![u32::MAX; before.positions.len()];
+        let mut next = 0;
+        for &t in &order {
+            for v in before.triangles[t as usize] {
+                if walk[v as usize] == u32::MAX {
+                    walk[v as usize] = next;
+                    next += 1;
+                }
+            }
+        }
+        for (s, &t) in order.iter().enumerate() {
+            assert_eq!(m.triangles[s], before.triangles[t as usize].map(|v| walk[v as usize]));
+            assert_eq!(m.triangles[s].map(|v| m.positions[v as usize]), before.triangles[t as usize].map(|v| before.positions[v as usize]));
+            assert_eq!(m.owner(s as u32), before.owner(t));
+        }
+        // Unused vertices (the last of the first mesh, most of the second)
+        // follow, in their old order, normals with them.
+        let unused: Vec<usize> = (0..walk.len()).filter(|&v| walk[v] == u32::MAX).collect();
+        assert!(unused.contains(&39) && unused.len() > 2);
+        assert_eq!(m.positions.len(), before.positions.len());
+        assert_eq!(m.positions[next as usize..], unused.iter().map(|&v| before.positions[v]).collect::<Vec<_>>()[..]);
+        assert_eq!(m.normals.len(), m.positions.len());
+    }
+}
