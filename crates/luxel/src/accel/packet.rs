@@ -9,7 +9,7 @@
 //! traced alone. A stream is traced in packets of eight consecutive rays
 //! where that pays — when they are coherent — and ray by ray otherwise.
 
-use super::node8::{WIDEN, WIDTH};
+use super::node8::{BoxRay, WIDEN, WIDTH};
 use super::tri4::TriRay;
 use super::{below, reach, sorted, Accel, Found, Nearest, Prim, Stack, LEAF, STACK};
 use crate::math::Ray;
@@ -200,7 +200,7 @@ impl Accel {
             }
             // Leaves now, nearest first; interior children deferred far to near.
             let mut order = [(0u32, 0f32); WIDTH];
-            let count = sorted::<super::node8::BoxRay>(hit, &enter, &mut order);
+            let count = sorted::<BoxRay>(hit, &enter, &mut order);
             let floor = stack.len();
             for &(k, t) in &order[..count] {
                 let (c, mut m) = (n.child[k as usize], rays_k[k as usize]);

@@ -69,16 +69,12 @@ pub(crate) struct Binary {
 /// Builds the binary tree over `(id, bounds)` pairs (empty boxes left
 /// out), with the primitives for which `alone(id)` holds in leaves of
 /// their own; `None` when nothing is left.
-pub(crate) fn build_binary(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Option<Binary> {
+pub(crate) fn build_binary(mut prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Option<Binary> {
     use rayon::prelude::*;
-    // An indexed map writes each item in place; the rare empty boxes are
-    // taken out after.
+    // Empty boxes out first, so that an indexed map writes each item in
+    // place (a parallel filter collects pieces and copies them together).
+    prims.retain(|(_, b)| !b.is_empty());
     let mut items: Vec<Item> = prims.par_iter().map(|&(id, b)| Item::new(id, b.padded(), alone(id))).collect();
-    if prims.iter().any(|(_, b)| b.is_empty()) {
-        let keep: Vec<bool> = prims.iter().map(|(_, b)| !b.is_empty()).collect();
-        let mut k = keep.iter();
-        items.retain(|_| *k.next().unwrap_or(&false));
-    }
     drop(prims);
     if items.is_empty() {
         return None;
@@ -483,10 +479,8 @@ impl Extent {
 
     #[inline]
     fn with(self, i: &Item) -> Self {
-        Extent { bounds: grow(self.bounds, &i.bounds.min, &i.bounds.max), centroids: {
-                let c = i.centroid2();
-                grow(self.centroids, &c, &c)
-            } }
+        let c = i.centroid2();
+        Extent { bounds: grow(self.bounds, &i.bounds.min, &i.bounds.max), centroids: grow(self.centroids, &c, &c) }
     }
 
     #[inline]
