@@ -23,6 +23,7 @@
 pub mod node8;
 pub mod packet;
 mod stack;
+mod stream;
 pub mod tri4;
 
 use crate::geometry::bvh::{below, build_binary, reach, MAX_DEPTH};
@@ -639,12 +640,28 @@ mod tests {
                     assert_eq!(any[j].is_some(), single_any[i], "ray {i} ({build:?}): packet any-hit");
                 }
             }
-            let mut stream = vec![None; rays.len()];
-            accel.closest_stream(&rays, 0.0, 9.0, |r, o, t| shape(o, &rays[r], t), &mut stream);
-            assert!(stream.iter().zip(&single).all(|(a, b)| same(a, b)), "{build:?}: stream closest-hit");
-            let mut stream_any = vec![None; rays.len()];
-            accel.any_stream(&rays, 0.0, 9.0, |r, o, t| shape(o, &rays[r], t).is_some(), &mut stream_any);
-            assert!(stream_any.iter().zip(&single_any).all(|(a, &b)| a.is_some() == b), "{build:?}: stream any-hit");
+            // Streams: exactly the single-ray answers (the same primitive and
+            // hit record, the same first primitive for any-hit), each ray
+            // with a bound of its own, over lengths below, at and past the
+            // traversals a stream keeps in flight.
+            let bound = |i: usize| if i.is_multiple_of(5) { 0.5 + 8.0 * rnd(i as u64 + 77) } else { 9.0 };
+            let single_to: Vec<Option<Found>> = rays.iter().enumerate().map(|(i, r)| accel.closest(r, 0.0, bound(i), |o, t| shape(o, r, t))).collect();
+            let single_first: Vec<Option<Prim>> = rays.iter().enumerate().map(|(i, r)| accel.any(r, 0.0, bound(i), |o, t| shape(o, r, t).is_some())).collect();
+            for len in [1, 5, stream::INTERLEAVE, 3 * stream::INTERLEAVE + 1, rays.len()] {
+                let part = &rays[..len];
+                let t_max: Vec<f64> = (0..len).map(bound).collect();
+                let mut got = vec![None; len];
+                accel.closest_stream(part, 0.0, &t_max, |r, o, t| shape(o, &part[r], t), &mut got);
+                for (i, (a, b)) in got.iter().zip(&single_to).enumerate() {
+                    assert_eq!(a, b, "{build:?}: stream closest-hit, {len} rays, ray {i}");
+                }
+                let mut first = vec![None; len];
+                accel.any_stream(part, 0.0, &t_max, |r, o, t| shape(o, &part[r], t).is_some(), &mut first);
+                for (i, (a, b)) in first.iter().zip(&single_first).enumerate() {
+                    assert_eq!(a, b, "{build:?}: stream any-hit, {len} rays, ray {i}");
+                }
+            }
+            assert!(single_to.iter().zip(&single).filter(|(a, b)| a.is_none() && b.is_some()).count() > 50, "some bounds cut hits off");
             assert!(single.iter().filter(|f| f.is_some()).count() > 1000, "the rays hit things");
         }
     }

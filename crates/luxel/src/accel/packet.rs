@@ -1,13 +1,11 @@
-//! Packets of eight rays ([`Accel::closest8`], [`Accel::any8`]) and
-//! streams of many ([`Accel::closest_stream`], [`Accel::any_stream`]).
+//! Packets of eight rays ([`Accel::closest8`], [`Accel::any8`]).
 //!
 //! A packet walks the tree once for all its rays: each step tests a node's
 //! eight boxes against the eight rays in lanes (one ray a lane), so the
 //! node is fetched and the stack handled once for rays that go the same
 //! way, as coherent camera rays do. Leaves are tested ray by ray with the
 //! single-ray leaf test, so a packet returns exactly the hits of its rays
-//! traced alone. A stream is traced in packets of eight consecutive rays
-//! where that pays — when they are coherent — and ray by ray otherwise.
+//! traced alone.
 
 use super::node8::{BoxRay, WIDEN, WIDTH};
 use super::tri4::TriRay;
@@ -226,59 +224,4 @@ impl Accel {
             }
         }
     }
-
-    /// The nearest hits of a stream of rays, each within `(t_min, t_max)`:
-    /// the same as [`Accel::closest`] on each. Consecutive rays are traced
-    /// eight at a time as packets when they are coherent (their directions
-    /// within about 8° of the first's), one at a time otherwise.
-    /// `object(r, i, t_max)` tests object `i` against ray `r` of the stream.
-    pub fn closest_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
-        stream(
-            rays,
-            out,
-            &mut object,
-            |object, at, p| self.closest8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t)),
-            |object, at, r| self.closest(r, t_min, t_max, |i, t| object(at, i, t)),
-        );
-    }
-
-    /// Whether anything lies along each ray of a stream within
-    /// `(t_min, t_max)` (as [`Accel::any`] on each), traced as
-    /// [`Accel::closest_stream`] traces.
-    pub fn any_stream(&self, rays: &[Ray], t_min: f64, t_max: f64, mut object: impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
-        stream(
-            rays,
-            out,
-            &mut object,
-            |object, at, p| self.any8(p, 0xff, t_min, &[t_max; PACKET], |j, i, t| object(at + j, i, t)),
-            |object, at, r| self.any(r, t_min, t_max, |i, t| object(at, i, t)),
-        );
-    }
-}
-
-/// Answers every ray of a stream into `out`: `eight(state, at, packet)`
-/// for each run of eight coherent rays from `at`, `one(state, at, ray)`
-/// for the others.
-fn stream<S, T: Copy>(rays: &[Ray], out: &mut [T], state: &mut S, mut eight: impl FnMut(&mut S, usize, &[Ray; PACKET]) -> [T; PACKET], mut one: impl FnMut(&mut S, usize, &Ray) -> T) {
-    assert_eq!(rays.len(), out.len(), "one result a ray");
-    let mut at = 0;
-    while at < rays.len() {
-        if let Some(p) = coherent(&rays[at..]) {
-            out[at..at + PACKET].copy_from_slice(&eight(state, at, p));
-            at += PACKET;
-        } else {
-            out[at] = one(state, at, &rays[at]);
-            at += 1;
-        }
-    }
-}
-
-/// The first eight rays of `rays` as a packet, if they are coherent: every
-/// direction within about 8° (cosine 0.99) of the first, all going the same
-/// way along each axis.
-fn coherent(rays: &[Ray]) -> Option<&[Ray; PACKET]> {
-    let p: &[Ray; PACKET] = rays.get(..PACKET)?.try_into().ok()?;
-    let d0 = p[0].dir.normalize();
-    let signs = |r: &Ray| [r.dir.x < 0.0, r.dir.y < 0.0, r.dir.z < 0.0];
-    p.iter().all(|r| r.dir.normalize().dot(d0) > 0.99 && signs(r) == signs(&p[0])).then_some(p)
 }

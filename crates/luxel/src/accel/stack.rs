@@ -25,6 +25,12 @@ impl<T: Copy, const N: usize> Stack<T, N> {
         self.len
     }
 
+    /// Empties the stack.
+    #[inline(always)]
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
     /// Pushes `v` (the build bounds the depth, so `N` is never exceeded;
     /// the index is checked all the same).
     #[inline(always)]
