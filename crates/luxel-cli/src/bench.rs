@@ -104,6 +104,11 @@ enum BenchCommand {
         /// a time, as on processors without AVX2.
         #[arg(long)]
         portable: bool,
+        /// Trace the path integrator with the wavefront driver (each row's
+        /// paths together, their rays as streams) where the packets do not
+        /// take the scene: the same image, to compare speeds.
+        #[arg(long)]
+        wavefront: bool,
     },
 }
 
@@ -128,7 +133,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         }
         BenchCommand::Rays { mesh, threads, incoherent, width, layout, save_rays } => rays(mesh, *threads, *incoherent, width, layout, save_rays.as_deref()),
         BenchCommand::Raster { mesh, res, frames, runs, threads, portable } => raster(mesh, *res, (*frames, *runs), *threads, luxel::simd::Build::chosen(*portable)),
-        BenchCommand::Render { scene, overrides, reference, time, portable } => {
+        BenchCommand::Render { scene, overrides, reference, time, portable, wavefront } => {
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
             let reference = match reference {
@@ -139,7 +144,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 }
                 None => None,
             };
-            let options = RenderOptions { threads: overrides.threads, portable: *portable, ..RenderOptions::default() };
+            let options = RenderOptions { threads: overrides.threads, portable: *portable, wavefront: *wavefront, ..RenderOptions::default() };
             let (film, stats) = match time {
                 Some(budget) => {
                     let p = luxel::render::render_for(&scene, &options, *budget).map_err(|e| Failure::Run(e.to_string()))?;
@@ -155,6 +160,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 let how = match scene.render.integrator {
                     luxel::scene::IntegratorKind::Path => match luxel::render::packets_for(&scene, options.build()) {
                         Some(p) => format!(", in packets ({})", p.build_name()),
+                        None if options.wavefront => format!(", by the wavefront driver ({} paths a wave)", luxel::integrators::wavefront::WAVE),
                         None => ", one sample at a time".to_string(),
                     },
                     _ => String::new(),

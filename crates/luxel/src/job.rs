@@ -26,6 +26,11 @@ pub struct RenderOptions<'a> {
     /// Run the portable build of the lane loops even where the processor
     /// has AVX2 (both draw the same images; see [`crate::simd`]).
     pub portable: bool,
+    /// Trace the `path` integrator's samples with the wavefront driver
+    /// ([`crate::integrators::wavefront`]) where the packets do not take
+    /// the scene: the same image, bit for bit, each row's paths advanced
+    /// together and their rays traced as streams.
+    pub wavefront: bool,
 }
 
 impl RenderOptions<'_> {

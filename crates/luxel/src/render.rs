@@ -129,6 +129,58 @@ pub fn pixel_samples(
     }
 }
 
+/// Calls `sink(x, radiance)` with each of samples `samples` of every pixel
+/// of row `y`, pixel by pixel from the left and each pixel's in order,
+/// sample `s` of pixel `x` taken at film point `place(x, s)`: the values
+/// [`pixel_samples`] gives, traced in packets where `packets` is given,
+/// else by the wavefront driver where `wavefront` asks for it and the
+/// integrator is `path` (the same values, bit for bit), else one by one.
+/// `stop(x)` is asked as the row goes; where it says so, the rest of the
+/// row is left.
+#[allow(clippy::too_many_arguments)]
+pub fn row_samples(
+    scene: &Scene,
+    packets: Option<&PacketScene>,
+    wavefront: bool,
+    y: u32,
+    samples: std::ops::Range<u32>,
+    place: impl Fn(u32, u32) -> (f64, f64),
+    rays: &mut RayCount,
+    stop: impl Fn(u32) -> bool,
+    mut sink: impl FnMut(u32, Color),
+) {
+    let w = scene.render.width;
+    if packets.is_some() || !wavefront || scene.render.integrator != crate::scene::IntegratorKind::Path {
+        for x in 0..w {
+            if stop(x) {
+                return;
+            }
+            pixel_samples(scene, packets, (x, y), samples.clone(), |s| place(x, s), rays, |c| sink(x, c));
+        }
+        return;
+    }
+    let k = samples.len();
+    let n = w as usize * k;
+    let of = |i: usize| ((i / k) as u32, samples.start + (i % k) as u32);
+    let at_wave = |i: usize| stop(of(i).0);
+    let (seed, kind) = (scene.render.seed, scene.render.sampler);
+    if scene.render.spectral {
+        let start = |i: usize| {
+            let (x, s) = of(i);
+            let (u_time, u_lambda) = time_and_wavelength(kind, seed, x, y, s);
+            (camera_ray(scene, place(x, s), u_time), Sampler::new(kind, seed, x, y, s), SampledWavelengths::sample(u_lambda))
+        };
+        crate::integrators::wavefront::trace(scene, n, start, rays, at_wave, |i, wl, l| sink(of(i).0, wl.to_rgb(l)));
+    } else {
+        let start = |i: usize| {
+            let (x, s) = of(i);
+            let u_time = if scene.camera.blurs() { time_and_wavelength(kind, seed, x, y, s).0 } else { 0.0 };
+            (camera_ray(scene, place(x, s), u_time), Sampler::new(kind, seed, x, y, s), crate::spectrum::Rgb)
+        };
+        crate::integrators::wavefront::trace(scene, n, start, rays, at_wave, |i, _, l| sink(of(i).0, l));
+    }
+}
+
 /// The value of pixel (x, y): the mean of its samples' radiance.
 #[must_use]
 pub fn render_pixel(scene: &Scene, packets: Option<&PacketScene>, x: u32, y: u32, rays: &mut RayCount) -> Color {
@@ -170,12 +222,14 @@ pub fn render_rows(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::R
     let mut film = Film::new(w, rows.end - rows.start).map_err(RenderError::Film)?;
     let packets = packets_for(scene, options.build());
     let first = rows.start;
+    let spp = scene.render.spp.max(1);
     let stats = for_each_row(scene, film.pixels_mut(), w as usize, options, |i, row, rays, stop| {
-        for (x, px) in row.iter_mut().enumerate() {
-            if stop.now(x as u32) {
-                return;
-            }
-            let c = render_pixel(scene, packets.as_ref(), x as u32, first + i, rays);
+        let y = first + i;
+        let at: Vec<PixelSamples> = (0..w).map(|x| PixelSamples::new(scene, x, y)).collect();
+        let mut sums = vec![Color::ZERO; w as usize];
+        row_samples(scene, packets.as_ref(), options.wavefront, y, 0..spp, |x, s| at[x as usize].position(s), rays, |x| stop.now(x), |x, c| sums[x as usize] += c);
+        for (px, sum) in row.iter_mut().zip(sums) {
+            let c = sum / f64::from(spp);
             *px = [c.x as f32, c.y as f32, c.z as f32];
         }
     })?;
@@ -216,14 +270,11 @@ pub fn add_samples(scene: &Scene, options: &RenderOptions<'_>, rows: std::ops::R
     let packets = packets_for(scene, options.build());
     let first = rows.start;
     let mut stats = for_each_row(scene, sums, w as usize, options, |i, row, rays, stop| {
-        for (x, sum) in row.iter_mut().enumerate() {
-            if stop.now(x as u32) {
-                return;
-            }
-            let (x, y) = (x as u32, first + i);
-            let at = PixelSamples::new(scene, x, y);
-            let mut s = Color::from_array(*sum);
-            pixel_samples(scene, packets.as_ref(), (x, y), samples.clone(), |k| at.position(k), rays, |c| s += c);
+        let y = first + i;
+        let at: Vec<PixelSamples> = (0..w).map(|x| PixelSamples::new(scene, x, y)).collect();
+        let mut s: Vec<Color> = row.iter().map(|&sum| Color::from_array(sum)).collect();
+        row_samples(scene, packets.as_ref(), options.wavefront, y, samples.clone(), |x, k| at[x as usize].position(k), rays, |x| stop.now(x), |x, c| s[x as usize] += c);
+        for (sum, s) in row.iter_mut().zip(s) {
             *sum = s.to_array();
         }
     })?;
@@ -386,22 +437,17 @@ fn sample_passes(scene: &Scene, options: &RenderOptions<'_>, acc: &mut [[f64; 5]
         }
         let first = spp;
         let stats = for_each_row(scene, acc, w as usize, options, |y, row, rays, stop| {
-            for (x, a) in row.iter_mut().enumerate() {
-                if stop.now(x as u32) {
-                    return;
-                }
-                let x = x as u32;
-                let pattern = pixel_pattern(scene.render.seed, x, y);
-                let place = |s| {
-                    let (u, v) = sobol_pair(s, pattern);
-                    let (dx, dy) = scene.render.filter.offset(u, v);
-                    (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy)
-                };
-                pixel_samples(scene, packets.as_ref(), (x, y), first..first + k, place, rays, |c| {
-                    let l = luminance(c);
-                    *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
-                });
-            }
+            let patterns: Vec<u32> = (0..w).map(|x| pixel_pattern(scene.render.seed, x, y)).collect();
+            let place = |x: u32, s| {
+                let (u, v) = sobol_pair(s, patterns[x as usize]);
+                let (dx, dy) = scene.render.filter.offset(u, v);
+                (f64::from(x) + 0.5 + dx, f64::from(y) + 0.5 + dy)
+            };
+            row_samples(scene, packets.as_ref(), options.wavefront, y, first..first + k, place, rays, |x| stop.now(x), |x, c| {
+                let a = &mut row[x as usize];
+                let l = luminance(c);
+                *a = [a[0] + c.x, a[1] + c.y, a[2] + c.z, a[3] + l, a[4] + l * l];
+            });
         })?;
         total.rays.add(stats.rays);
         total.threads = stats.threads;

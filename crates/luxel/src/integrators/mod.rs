@@ -4,13 +4,14 @@
 //! |--------------|-------|--------|
 //! | `"phong"`    | the lecture's local model, ambient + Σ (diffuse + specular), shadow rays | [`phong`] |
 //! | `"whitted"`  | Phong plus recursive mirror reflection and refraction (Snell, Fresnel) | [`whitted`] |
-//! | `"path"`     | the rendering equation by Monte Carlo path tracing (NEE + MIS) | [`path`]; [`packet`] traces the scenes it covers eight samples at a time |
+//! | `"path"`     | the rendering equation by Monte Carlo path tracing (NEE + MIS) | [`path`] (the estimator, traced one path at a time); [`wavefront`] traces a row's paths together in streams; [`packet`] the scenes it covers eight samples at a time |
 
 pub mod packet;
 #[cfg(target_arch = "x86_64")]
 mod packet_avx512;
 pub mod path;
 pub mod phong;
+pub mod wavefront;
 pub mod whitted;
 
 use crate::color::Color;

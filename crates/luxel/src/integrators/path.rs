@@ -99,6 +99,7 @@ impl<C: Channels> Tally<C> for C {
 }
 
 /// Where the previous bounce left from, for the MIS weight of what the next ray hits.
+#[derive(Clone, Copy, Debug)]
 struct Previous {
     point: Vec3,
     normal: Vec3,
@@ -107,25 +108,63 @@ struct Previous {
 }
 
 /// Traces the path of a camera ray in `basis`, handing each share of its
-/// radiance to `tally`.
+/// radiance to `tally`: the estimator's reference driver, one vertex after
+/// the other, each shadow ray traced as it is asked for.
 pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler, basis: &B, tally: &mut T) {
-    let zero = B::Value::ZERO;
-    let env = scene.environment_in(basis);
-    let mut beta = B::Value::ONE;
-    let mut ray = *camera_ray;
-    let mut prev = Previous { point: ray.origin, normal: Vec3::ZERO, pdf: 0.0, delta: true };
-    // The first surface's Lambert share of the path's throughput.
-    let mut split = zero;
-    // Whether a dispersive refraction has left only the hero wavelength.
-    let mut hero_only = false;
-    for depth in 1..=scene.render.max_depth {
+    let Some(mut path) = Path::start(scene, basis, camera_ray) else { return };
+    loop {
+        let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
+        if !path.vertex(scene, basis, hit.as_ref(), rays, rng, tally, &mut Traced) {
+            return;
+        }
+    }
+}
+
+/// A path between two of its vertices: the ray whose nearest surface is
+/// its next vertex, and what that vertex's estimate needs. The estimator
+/// is [`Path::vertex`]; a driver only traces the rays (one by one in
+/// [`trace`], in streams in [`super::wavefront`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Path<C> {
+    /// The ray the path goes on along.
+    pub ray: Ray,
+    beta: C,
+    prev: Previous,
+    /// The first surface's Lambert share of the path's throughput.
+    split: C,
+    /// Whether a dispersive refraction has left only the hero wavelength.
+    hero_only: bool,
+    /// The next vertex's depth (1: the camera ray's surface).
+    depth: u32,
+    /// The uniform environment in the path's basis.
+    env: C,
+}
+
+impl<C: Channels> Path<C> {
+    /// The path of `camera_ray` in `basis`; `None` where `max_depth` is 0.
+    #[must_use]
+    pub fn start<B: Basis<Value = C>>(scene: &Scene, basis: &B, camera_ray: &Ray) -> Option<Self> {
+        let ray = *camera_ray;
+        let prev = Previous { point: ray.origin, normal: Vec3::ZERO, pdf: 0.0, delta: true };
+        (scene.render.max_depth >= 1).then(|| Self { ray, beta: C::ONE, prev, split: C::ZERO, hero_only: false, depth: 1, env: scene.environment_in(basis) })
+    }
+
+    /// The path's next vertex, where `hit` is what [`Path::ray`] meets
+    /// (`None`: it escapes): the light it sees there, next-event
+    /// estimation (each light sample's share handed to `shadows` with its
+    /// shadow ray), the BSDF's sample and Russian roulette. Whether the
+    /// path goes on, along its new [`Path::ray`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn vertex<B: Basis<Value = C>, T: Tally<C>>(&mut self, scene: &Scene, basis: &B, hit: Option<&Hit>, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<C>) -> bool {
+        let zero = C::ZERO;
+        let (depth, beta, prev, split, ray) = (self.depth, self.beta, self.prev, self.split, self.ray);
         rays.camera_and_bounce += 1;
         let bounce = depth - 1;
-        let Some(hit) = scene.intersect(&ray, 0.0, f64::INFINITY) else {
+        let Some(hit) = hit else {
             let d = ray.dir.normalize();
-            if env != zero {
+            if self.env != zero {
                 let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, env_pdf(prev.normal, d)) };
-                tally.add(beta * env * w, Source::Environment, bounce, split);
+                tally.add(beta * self.env * w, Source::Environment, bounce, split);
             }
             for (i, light) in scene.lights.iter().enumerate() {
                 if let LightKind::Environment(map) = &light.kind {
@@ -133,10 +172,10 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
                     tally.add(beta * basis.illuminant(light.strength() * map.radiance(d)) * w, Source::Light(i), bounce, split);
                 }
             }
-            break;
+            return false;
         };
         if T::PARTS && depth == 1 {
-            tally.first_surface(&hit);
+            tally.first_surface(hit);
         }
         let material = &scene.materials[scene.objects[hit.object].material];
         let wo = -ray.dir.normalize();
@@ -149,7 +188,7 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
             tally.add(beta * basis.illuminant(material.emission) * w, Source::Emitter(hit.object), bounce, split);
         }
         if depth == scene.render.max_depth {
-            break;
+            return false;
         }
         let colors = material.colors_at(&scene.textures, hit.uv, hit.point);
         let n = if hit.shading_normal.dot(wo) < 0.0 { -hit.shading_normal } else { hit.shading_normal };
@@ -161,36 +200,73 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
         };
         let bsdf = Bsdf::from_lobes(material, lobes, basis.ior(material.ior, material.dispersion.as_ref()), n, hit.front_face);
         if bsdf.is_black() {
-            break;
+            return false;
         }
         let first = depth == 1;
         if bsdf.has_smooth() {
-            let vertex = Vertex { bsdf: &bsdf, hit: &hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
-            direct(scene, basis, &vertex, env, rays, rng, tally);
+            let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
+            direct(scene, basis, &vertex, self.env, rays, rng, tally, shadows);
         }
-        let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { break };
+        let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { return false };
         if s.weight == zero {
-            break;
+            return false;
         }
         if first && T::PARTS {
-            split = if s.delta { zero } else { bsdf.diffuse_share(wo, s.wi) };
+            self.split = if s.delta { zero } else { bsdf.diffuse_share(wo, s.wi) };
         }
-        beta *= s.weight;
-        if s.dispersed && !hero_only {
+        let mut beta = beta * s.weight;
+        if s.dispersed && !self.hero_only {
             beta = basis.hero_only(beta);
-            hero_only = true;
+            self.hero_only = true;
         }
         // Russian roulette: end dim paths, reweighting the survivors.
         if depth >= scene.render.rr_depth {
             let q = (1.0 - beta.max_element()).max(0.05);
             if rng.next_f64() < q {
-                break;
+                return false;
             }
             beta /= 1.0 - q;
         }
         let side = if hit.normal.dot(s.wi) > 0.0 { hit.normal } else { -hit.normal };
-        prev = Previous { point: hit.point, normal: n, pdf: s.pdf, delta: s.delta };
-        ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi).at_time(ray.time);
+        self.beta = beta;
+        self.prev = Previous { point: hit.point, normal: n, pdf: s.pdf, delta: s.delta };
+        self.ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi).at_time(ray.time);
+        self.depth = depth + 1;
+        true
+    }
+}
+
+/// A light sample's share of a path's radiance, as [`Tally::add`] takes it.
+#[derive(Clone, Copy, Debug)]
+pub struct Share<C> {
+    /// The radiance.
+    pub c: C,
+    /// Where it was emitted.
+    pub source: Source,
+    /// Surfaces from the camera.
+    pub bounce: u32,
+    /// The first surface's Lambert share of it.
+    pub split: C,
+}
+
+/// How next-event estimation learns whether its light samples are seen:
+/// shadow rays traced as they are asked for ([`Traced`]), or gathered and
+/// traced together (the wavefront driver).
+pub trait Shadows<C: Channels> {
+    /// Hands `share` to `tally` unless something lies along the shadow
+    /// ray `ray` within `(0, t_max)` (from [`Scene::shadow_ray`]).
+    fn unless_occluded<T: Tally<C>>(&mut self, scene: &Scene, ray: Ray, t_max: f64, share: Share<C>, tally: &mut T);
+}
+
+/// Each shadow ray traced when it is asked for.
+pub struct Traced;
+
+impl<C: Channels> Shadows<C> for Traced {
+    #[inline]
+    fn unless_occluded<T: Tally<C>>(&mut self, scene: &Scene, ray: Ray, t_max: f64, share: Share<C>, tally: &mut T) {
+        if scene.occluded(&ray, t_max).is_none() {
+            tally.add(share.c, share.source, share.bounce, share.split);
+        }
     }
 }
 
@@ -213,15 +289,15 @@ struct Vertex<'a, C> {
 }
 
 impl<C: Channels> Vertex<'_, C> {
-    /// Hands `f · x` (f the BSDF toward `wi`) to the tally.
+    /// The share `f · x` (f the BSDF toward `wi`) of the path's radiance.
     #[inline]
-    fn add<T: Tally<C>>(&self, tally: &mut T, f: C, x: C, wi: Vec3, source: Source) {
+    fn share<T: Tally<C>>(&self, f: C, x: C, wi: Vec3, source: Source) -> Share<C> {
         let split = match self.split {
             Some(split) => split,
             None if T::PARTS => self.bsdf.diffuse_share(self.wo, wi),
             None => C::ZERO,
         };
-        tally.add(self.beta * f * x, source, self.bounce, split);
+        Share { c: self.beta * f * x, source, bounce: self.bounce, split }
     }
 }
 
@@ -230,22 +306,26 @@ fn env_pdf(n: Vec3, d: Vec3) -> f64 {
     n.dot(d.normalize()).max(0.0) * FRAC_1_PI
 }
 
-/// Next-event estimation: light arriving directly from every light.
-fn direct<B: Basis>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::Value, rays: &mut RayCount, rng: &mut Sampler, tally: &mut impl Tally<B::Value>) {
+/// Next-event estimation: light arriving directly from every light, each
+/// sample's share handed to `shadows` with its shadow ray.
+#[allow(clippy::too_many_arguments)]
+fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::Value, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
     let zero = B::Value::ZERO;
     let (bsdf, hit, n, wo) = (v.bsdf, v.hit, v.n, v.wo);
     let p = hit.point;
-    let visible = |wi: Vec3, dist: f64, rays: &mut RayCount| {
+    let mut unless_occluded = |wi: Vec3, dist: f64, share: Share<B::Value>, tally: &mut T| {
         rays.shadow += 1;
-        scene.occluder_at(p, hit.normal, wi, dist, v.time).is_none()
+        let (ray, t_max) = scene.shadow_ray(p, hit.normal, wi, dist, v.time);
+        shadows.unless_occluded(scene, ray, t_max, share, tally);
     };
     for (i, light) in scene.lights.iter().enumerate() {
         if let LightKind::Environment(map) = &light.kind {
             let (wi, pdf) = map.sample(rng.next_f64(), rng.next_f64(), rng.next_f64(), rng.next_f64());
             let cos = n.dot(wi);
             let f = bsdf.eval(wo, wi);
-            if pdf > 0.0 && cos > 0.0 && f != zero && visible(wi, f64::INFINITY, rays) {
-                v.add(tally, f, basis.illuminant(light.strength() * map.radiance(wi)) * (cos / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Light(i));
+            if pdf > 0.0 && cos > 0.0 && f != zero {
+                let share = v.share::<T>(f, basis.illuminant(light.strength() * map.radiance(wi)) * (cos / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Light(i));
+                unless_occluded(wi, f64::INFINITY, share, tally);
             }
             continue;
         }
@@ -258,16 +338,22 @@ fn direct<B: Basis>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::
             continue;
         }
         let f = bsdf.eval(wo, inc.l);
-        if f != zero && (!light.shadows || visible(inc.l, inc.distance, rays)) {
-            v.add(tally, f, light.emitted(basis) * (inc.falloff * inc.cone) * cos, inc.l, Source::Light(i));
+        if f != zero {
+            let share = v.share::<T>(f, light.emitted(basis) * (inc.falloff * inc.cone) * cos, inc.l, Source::Light(i));
+            if light.shadows {
+                unless_occluded(inc.l, inc.distance, share, tally);
+            } else {
+                tally.add(share.c, share.source, share.bounce, share.split);
+            }
         }
     }
     if env != zero {
         let wi = Frame::new(n).to_world(cosine_hemisphere(rng.next_f64(), rng.next_f64()));
         let pdf = env_pdf(n, wi);
         let f = bsdf.eval(wo, wi);
-        if pdf > 0.0 && f != zero && visible(wi, f64::INFINITY, rays) {
-            v.add(tally, f, env * (n.dot(wi) / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Environment);
+        if pdf > 0.0 && f != zero {
+            let share = v.share::<T>(f, env * (n.dot(wi) / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Environment);
+            unless_occluded(wi, f64::INFINITY, share, tally);
         }
     }
     for e in &scene.emitters {
@@ -282,8 +368,9 @@ fn direct<B: Basis>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::
             continue;
         }
         let f = bsdf.eval(wo, wi);
-        if f != zero && visible(wi, dist, rays) {
-            v.add(tally, f, basis.illuminant(m.emission) * (cos / s.pdf) * power_heuristic(s.pdf, bsdf.pdf(wo, wi)), wi, Source::Emitter(e.object));
+        if f != zero {
+            let share = v.share::<T>(f, basis.illuminant(m.emission) * (cos / s.pdf) * power_heuristic(s.pdf, bsdf.pdf(wo, wi)), wi, Source::Emitter(e.object));
+            unless_occluded(wi, dist, share, tally);
         }
     }
 }

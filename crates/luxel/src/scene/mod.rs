@@ -40,6 +40,14 @@ fn leave_surface(p: Vec3, normal: Vec3, l: Vec3) -> Vec3 {
     p + normal * (surface_epsilon(p) * normal.dot(l).signum())
 }
 
+/// What a closest-hit query's object tests found nearest: an analytic
+/// shape's hit, or a moving mesh's triangle with the mesh's placement then.
+#[derive(Clone, Copy, Debug, Default)]
+struct Nearest {
+    object: Option<crate::geometry::ShapeHit>,
+    instance: Option<(crate::geometry::Keyframe, u32, crate::geometry::TriangleHit)>,
+}
+
 /// The `t_max` that stops a ray from `origin` along `l` just short of the
 /// point `distance` from `from` (the un-offset start): measured from where
 /// the ray really starts, so the target surface itself never blocks.
@@ -246,27 +254,49 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        // The closest object hit so far, as its shape reported it, and the
-        // closest moving mesh's triangle (with the mesh's placement then).
-        let mut best_obj = None;
-        let mut best_instance = None;
-        let found = self.accel.closest(ray, t_min, t_max, |i, t_max| {
-            let o = &self.objects[i as usize];
-            if let (Shape::Instance(r), Some(m)) = (&o.shape, &o.motion) {
-                let place = m.at(ray.time);
-                let (tri, h) = self.instances[r.index as usize].closest(&place.ray_to_object(ray), t_min, t_max)?;
-                best_instance = Some((place, tri, h));
-                return Some(h.t);
-            }
-            let h = o.shape_hit(ray, t_min, t_max)?;
-            best_obj = Some(h);
-            Some(h.t)
-        })?;
+        let mut best = Nearest::default();
+        let found = self.accel.closest(ray, t_min, t_max, |i, t_max| self.object_closest(ray, i, t_min, t_max, &mut best))?;
+        self.hit_of(ray, found, best)
+    }
+
+    /// The nearest surface hit by each ray `rays[i]` beyond 0, into
+    /// `out[i]`: [`Scene::intersect`] on each, traced as a stream
+    /// ([`Accel::closest_stream`]).
+    pub fn intersect_stream(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
+        let n = rays.len();
+        let mut best = vec![Nearest::default(); n];
+        let mut found = vec![None; n];
+        self.accel.closest_stream(rays, 0.0, &vec![f64::INFINITY; n], |r, i, t_max| self.object_closest(&rays[r], i, 0.0, t_max, &mut best[r]), &mut found);
+        for (((o, r), f), b) in out.iter_mut().zip(rays).zip(found).zip(best) {
+            *o = f.and_then(|f| self.hit_of(r, f, b));
+        }
+    }
+
+    /// Object `i`'s hit by `ray` within `(t_min, t_max)`, kept in `best`
+    /// (the ray engine asks only with a bound below every hit found, so
+    /// the last one kept is the nearest).
+    #[inline(always)]
+    fn object_closest(&self, ray: &Ray, i: u32, t_min: f64, t_max: f64, best: &mut Nearest) -> Option<f64> {
+        let o = &self.objects[i as usize];
+        if let (Shape::Instance(r), Some(m)) = (&o.shape, &o.motion) {
+            let place = m.at(ray.time);
+            let (tri, h) = self.instances[r.index as usize].closest(&place.ray_to_object(ray), t_min, t_max)?;
+            best.instance = Some((place, tri, h));
+            return Some(h.t);
+        }
+        let h = o.shape_hit(ray, t_min, t_max)?;
+        best.object = Some(h);
+        Some(h.t)
+    }
+
+    /// The hit record of what the ray engine found along `ray`.
+    #[inline]
+    fn hit_of(&self, ray: &Ray, found: Found, best: Nearest) -> Option<Hit> {
         match found {
             Found::Triangle(t, h) => Some(self.triangle_hit(&self.meshes, None, self.meshes.owner(t) as usize, ray, t, h)),
             Found::Object(i, _) => match &self.objects[i as usize].shape {
-                Shape::Instance(r) => best_instance.map(|(place, tri, h)| self.triangle_hit(self.instances[r.index as usize].meshes(), Some(&place), i as usize, ray, tri, h)),
-                _ => best_obj.map(|h| self.objects[i as usize].hit(ray, h, i as usize)),
+                Shape::Instance(r) => best.instance.map(|(place, tri, h)| self.triangle_hit(self.instances[r.index as usize].meshes(), Some(&place), i as usize, ray, tri, h)),
+                _ => best.object.map(|h| self.objects[i as usize].hit(ray, h, i as usize)),
             },
         }
     }
@@ -327,20 +357,54 @@ impl Scene {
     /// [`Scene::occluder`] at instant `time` (moving objects where they are then).
     #[must_use]
     pub fn occluder_at(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64) -> Option<usize> {
+        let (ray, t_max) = self.shadow_ray(from, normal, l, distance, time);
+        self.occluded(&ray, t_max)
+    }
+
+    /// The shadow ray of [`Scene::occluder_at`] and its `t_max`: from just
+    /// off the surface, stopping just short of the point it aims at.
+    #[inline]
+    #[must_use]
+    pub fn shadow_ray(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64) -> (Ray, f64) {
         let origin = leave_surface(from, normal, l);
-        let ray = Ray::new(origin, l).at_time(time);
-        let t_max = short_of(from, origin, l, distance);
-        let hit = self.accel.any(&ray, 0.0, t_max, |i, t_max| {
-            let o = &self.objects[i as usize];
-            match (&o.shape, &o.motion) {
-                (Shape::Instance(r), Some(m)) => self.instances[r.index as usize].any(&m.at(ray.time).ray_to_object(&ray), 0.0, t_max),
-                _ => o.shape_hit(&ray, 0.0, t_max).is_some(),
-            }
-        })?;
-        Some(match hit {
+        (Ray::new(origin, l).at_time(time), short_of(from, origin, l, distance))
+    }
+
+    /// The first object found along `ray` within `(0, t_max)`, if any.
+    #[inline]
+    #[must_use]
+    pub fn occluded(&self, ray: &Ray, t_max: f64) -> Option<usize> {
+        let hit = self.accel.any(ray, 0.0, t_max, |i, t_max| self.object_any(ray, i, t_max))?;
+        Some(self.owner_of(hit))
+    }
+
+    /// [`Scene::occluded`] for each ray `rays[i]` within `(0, t_max[i])`,
+    /// into `out[i]`, traced as a stream ([`Accel::any_stream`]).
+    pub fn occluded_stream(&self, rays: &[Ray], t_max: &[f64], out: &mut [Option<usize>]) {
+        let mut first = vec![None; rays.len()];
+        self.accel.any_stream(rays, 0.0, t_max, |r, i, t_max| self.object_any(&rays[r], i, t_max), &mut first);
+        for (o, p) in out.iter_mut().zip(first) {
+            *o = p.map(|p| self.owner_of(p));
+        }
+    }
+
+    /// Whether object `i` lies along `ray` within `(0, t_max)`.
+    #[inline(always)]
+    fn object_any(&self, ray: &Ray, i: u32, t_max: f64) -> bool {
+        let o = &self.objects[i as usize];
+        match (&o.shape, &o.motion) {
+            (Shape::Instance(r), Some(m)) => self.instances[r.index as usize].any(&m.at(ray.time).ray_to_object(ray), 0.0, t_max),
+            _ => o.shape_hit(ray, 0.0, t_max).is_some(),
+        }
+    }
+
+    /// The object a primitive the ray engine found belongs to.
+    #[inline]
+    fn owner_of(&self, p: Prim) -> usize {
+        match p {
             Prim::Triangle(t) => self.meshes.owner(t) as usize,
             Prim::Object(i) => i as usize,
-        })
+        }
     }
 
     /// How much light travelling from `from` (geometric normal `normal`)
