@@ -177,6 +177,14 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                     threads(stats.threads)
                 );
             }
+            let st = stats.rays.stages;
+            if st.extend_ns + st.shade_ns + st.shadow_ns > 0 {
+                // The wavefront's stages, as shares of all threads' time.
+                let all = stats.seconds * stats.threads as f64 * 1e9;
+                let share = |ns: u64| 100.0 * ns as f64 / all;
+                let other = 100.0 - share(st.extend_ns) - share(st.shade_ns) - share(st.shadow_ns);
+                outln!("stages: extend {:.0} %, shade {:.0} %, shadow {:.0} %, other {:.0} % of {:.3} thread-seconds", share(st.extend_ns), share(st.shade_ns), share(st.shadow_ns), other.max(0.0), all / 1e9);
+            }
             if let Some((path, image)) = reference {
                 let c = luxel::film::compare(&film, image.texels(), image.width, image.height).map_err(|e| Failure::Input(format!("error: {}: {e}", path.display())))?;
                 let rel = c.relative_mean_error();

@@ -98,6 +98,31 @@ pub struct RayCount {
     pub shadow: u64,
     /// Samples dropped because they were NaN or infinite.
     pub discarded: u64,
+    /// Where the wavefront driver spent its time (zero for the others).
+    pub stages: Stages,
+}
+
+/// Nanoseconds the wavefront driver spent in each of its stages, summed
+/// over threads; the rest of a render's thread time is "other" (camera
+/// rays, adding up, the threads' waits).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stages {
+    /// Tracing the paths' rays to their next surfaces (closest-hit streams
+    /// and hit records).
+    pub extend_ns: u64,
+    /// The vertices: emission, light sampling, the BSDF's sample.
+    pub shade_ns: u64,
+    /// Tracing the shadow rays (any-hit streams) and adding what got through.
+    pub shadow_ns: u64,
+}
+
+impl Stages {
+    /// Adds another's times to these.
+    pub fn add(&mut self, other: Stages) {
+        self.extend_ns += other.extend_ns;
+        self.shade_ns += other.shade_ns;
+        self.shadow_ns += other.shadow_ns;
+    }
 }
 
 impl RayCount {
@@ -112,6 +137,7 @@ impl RayCount {
         self.camera_and_bounce += other.camera_and_bounce;
         self.shadow += other.shadow;
         self.discarded += other.discarded;
+        self.stages.add(other.stages);
     }
 }
 

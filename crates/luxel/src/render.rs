@@ -303,6 +303,7 @@ pub fn for_each_row<T: Send>(
     let primary = AtomicU64::new(0);
     let shadow = AtomicU64::new(0);
     let discarded = AtomicU64::new(0);
+    let stages = [AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0)];
     let rows_done = AtomicU32::new(0);
     let cancelled = Stop::new(options, &rows_done, h);
     let threads = in_pool(options, |pool| {
@@ -316,6 +317,9 @@ pub fn for_each_row<T: Send>(
                 primary.fetch_add(rays.camera_and_bounce, Ordering::Relaxed);
                 shadow.fetch_add(rays.shadow, Ordering::Relaxed);
                 discarded.fetch_add(rays.discarded, Ordering::Relaxed);
+                for (total, ns) in stages.iter().zip([rays.stages.extend_ns, rays.stages.shade_ns, rays.stages.shadow_ns]) {
+                    total.fetch_add(ns, Ordering::Relaxed);
+                }
                 let done = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
                 if !cancelled.stopped() {
                     cancelled.tell(done);
@@ -330,7 +334,15 @@ pub fn for_each_row<T: Send>(
     Ok(RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: u64::from(scene.render.width) * u64::from(h) * u64::from(scene.render.spp.max(1)),
-        rays: RayCount { camera_and_bounce: primary.into_inner(), shadow: shadow.into_inner(), discarded: discarded.into_inner() },
+        rays: RayCount {
+            camera_and_bounce: primary.into_inner(),
+            shadow: shadow.into_inner(),
+            discarded: discarded.into_inner(),
+            stages: {
+                let [extend_ns, shade_ns, shadow_ns] = stages.map(AtomicU64::into_inner);
+                crate::job::Stages { extend_ns, shade_ns, shadow_ns }
+            },
+        },
         threads,
     })
 }

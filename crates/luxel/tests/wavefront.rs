@@ -220,3 +220,15 @@ fn sample_passes_add_up_as_the_scalar_driver_adds_them() {
     }
     assert_eq!(sums[0], sums[1], "{h} rows");
 }
+
+#[test]
+fn the_wavefront_driver_reports_where_its_time_went() {
+    let scene = every_light_and_bsdf("stages");
+    let by = |wavefront| render(&scene, &RenderOptions { threads: Some(1), wavefront, ..RenderOptions::default() }).expect("render").1;
+    let (scalar, wave) = (by(false), by(true));
+    assert_eq!(scalar.rays.stages, luxel::job::Stages::default(), "the scalar driver has no stages");
+    let st = wave.rays.stages;
+    assert!(st.extend_ns > 0 && st.shade_ns > 0 && st.shadow_ns > 0, "{st:?}");
+    assert!(st.extend_ns + st.shade_ns + st.shadow_ns <= (wave.seconds * 1e9) as u64, "{st:?} within {} s", wave.seconds);
+    assert_eq!((scalar.rays.camera_and_bounce, scalar.rays.shadow), (wave.rays.camera_and_bounce, wave.rays.shadow), "the same rays");
+}

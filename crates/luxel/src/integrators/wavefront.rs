@@ -19,6 +19,7 @@ use crate::math::Ray;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use crate::spectrum::{Basis, Channels};
+use web_time::Instant;
 
 /// Paths in flight together: long streams for the ray engine, a few
 /// megabytes of path state.
@@ -79,11 +80,13 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             lanes.push(Lane { path, rng, basis, sum: B::Value::ZERO });
         }
         while !live.is_empty() {
+            let t0 = Instant::now();
             round.clear();
             round.extend(live.iter().filter_map(|&i| lanes[i].path.as_ref().map(|p| p.ray)));
             hits.clear();
             hits.resize(round.len(), None);
             scene.intersect_stream(&round, &mut hits);
+            let t1 = Instant::now();
             shadows.rays.clear();
             shadows.t_max.clear();
             shadows.shares.clear();
@@ -99,6 +102,7 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
                 }
             }
             live.truncate(kept);
+            let t2 = Instant::now();
             blocked.clear();
             blocked.resize(shadows.rays.len(), None);
             scene.occluded_stream(&shadows.rays, &shadows.t_max, &mut blocked);
@@ -107,6 +111,9 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
                     lanes[i].sum += c;
                 }
             }
+            let nanos = |a: Instant, b: Instant| (b - a).as_nanos() as u64;
+            let t3 = Instant::now();
+            rays.stages.add(crate::job::Stages { extend_ns: nanos(t0, t1), shade_ns: nanos(t1, t2), shadow_ns: nanos(t2, t3) });
         }
         for (k, lane) in lanes.iter().enumerate() {
             let l = if lane.sum.is_finite() {
