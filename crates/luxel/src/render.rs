@@ -66,10 +66,27 @@ fn sample_radiance(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: 
         let (wl, l) = spectral_sample(scene, x, y, s, at, rays);
         return wl.to_rgb(l);
     }
-    let u_time = if scene.camera.blurs() { time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s).0 } else { 0.0 };
-    let ray = camera_ray(scene, at, u_time);
-    let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
+    let (ray, mut sampler) = rgb_start(scene, x, y, s, at);
     radiance(scene.render.integrator, scene, &ray, rays, &mut sampler)
+}
+
+/// What sample `s` of pixel (x, y), taken at film point `at`, starts
+/// from in an RGB render: its camera ray and its sampler.
+#[inline]
+fn rgb_start(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64)) -> (crate::math::Ray, Sampler) {
+    let (seed, kind) = (scene.render.seed, scene.render.sampler);
+    let u_time = if scene.camera.blurs() { time_and_wavelength(kind, seed, x, y, s).0 } else { 0.0 };
+    (camera_ray(scene, at, u_time), Sampler::new(kind, seed, x, y, s))
+}
+
+/// What sample `s` of pixel (x, y), taken at film point `at`, starts
+/// from in a spectral render: its camera ray, its sampler and its four
+/// wavelengths.
+#[inline]
+fn spectral_start(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64)) -> (crate::math::Ray, Sampler, SampledWavelengths) {
+    let (seed, kind) = (scene.render.seed, scene.render.sampler);
+    let (u_time, u_lambda) = time_and_wavelength(kind, seed, x, y, s);
+    (camera_ray(scene, at, u_time), Sampler::new(kind, seed, x, y, s), SampledWavelengths::sample(u_lambda))
 }
 
 /// The camera ray through film point `at` at the instant `u_time` of the
@@ -90,10 +107,7 @@ fn camera_ray(scene: &Scene, at: (f64, f64), u_time: f64) -> crate::math::Ray {
 /// `at`: its four wavelengths and the spectral radiance there.
 #[must_use]
 pub fn spectral_sample(scene: &Scene, x: u32, y: u32, s: u32, at: (f64, f64), rays: &mut RayCount) -> (SampledWavelengths, crate::spectrum::SampledSpectrum) {
-    let (u_time, u_lambda) = time_and_wavelength(scene.render.sampler, scene.render.seed, x, y, s);
-    let ray = camera_ray(scene, at, u_time);
-    let mut sampler = Sampler::new(scene.render.sampler, scene.render.seed, x, y, s);
-    let wl = SampledWavelengths::sample(u_lambda);
+    let (ray, mut sampler, wl) = spectral_start(scene, x, y, s, at);
     let l = path::spectral_radiance(scene, &ray, rays, &mut sampler, &wl);
     (wl, l)
 }
@@ -163,19 +177,17 @@ pub fn row_samples(
     let n = w as usize * k;
     let of = |i: usize| ((i / k) as u32, samples.start + (i % k) as u32);
     let at_wave = |i: usize| stop(of(i).0);
-    let (seed, kind) = (scene.render.seed, scene.render.sampler);
     if scene.render.spectral {
         let start = |i: usize| {
             let (x, s) = of(i);
-            let (u_time, u_lambda) = time_and_wavelength(kind, seed, x, y, s);
-            (camera_ray(scene, place(x, s), u_time), Sampler::new(kind, seed, x, y, s), SampledWavelengths::sample(u_lambda))
+            spectral_start(scene, x, y, s, place(x, s))
         };
         crate::integrators::wavefront::trace(scene, n, start, rays, at_wave, |i, wl, l| sink(of(i).0, wl.to_rgb(l)));
     } else {
         let start = |i: usize| {
             let (x, s) = of(i);
-            let u_time = if scene.camera.blurs() { time_and_wavelength(kind, seed, x, y, s).0 } else { 0.0 };
-            (camera_ray(scene, place(x, s), u_time), Sampler::new(kind, seed, x, y, s), crate::spectrum::Rgb)
+            let (ray, sampler) = rgb_start(scene, x, y, s, place(x, s));
+            (ray, sampler, crate::spectrum::Rgb)
         };
         crate::integrators::wavefront::trace(scene, n, start, rays, at_wave, |i, _, l| sink(of(i).0, l));
     }
