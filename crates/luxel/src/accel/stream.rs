@@ -7,8 +7,10 @@
 //! it. A stream keeps [`INTERLEAVE`] traversals in flight and steps them in
 //! turn, one node or one leaf block a step; each step ends by prefetching
 //! what its ray visits next, so that load overlaps the other rays' steps.
-//! Each traversal visits the nodes and leaves of the single-ray query in
-//! the same order (a node's leaves nearest first, then its interior
+//! A stream whose rays all go nearly one way is traced ray by ray
+//! instead: its rays find their nodes in cache already, and interleaving
+//! only costs. Each traversal visits the nodes and leaves of the
+//! single-ray query in the same order (a node's leaves nearest first, then its interior
 //! children nearest first), so a stream returns exactly the single-ray hits.
 
 use super::node8::{BoxRay, BoxTest, Node8};
@@ -81,6 +83,12 @@ impl Accel {
 
     #[inline(always)]
     fn closest_interleaved<'a, B: BoxTest>(&self, rays: &'a [Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
+        if coherent(rays) {
+            for (at, (r, o)) in rays.iter().zip(out.iter_mut()).enumerate() {
+                *o = self.closest_in::<B>(r, t_min, t_max[at], |i, t| object(at, i, t));
+            }
+            return;
+        }
         let start = |at: usize| Closest { at, r: Prepared::<B>::new(&rays[at]), near: Nearest::new(t_min, t_max[at]), next: 0 };
         let mut stacks: [Stack<(u32, f32), STACK>; INTERLEAVE] = std::array::from_fn(|_| Stack::new());
         let mut flight: [Option<Closest<'a, B>>; INTERLEAVE] = std::array::from_fn(|_| None);
@@ -152,6 +160,12 @@ impl Accel {
 
     #[inline(always)]
     fn any_interleaved<'a, B: BoxTest>(&self, rays: &'a [Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
+        if coherent(rays) {
+            for (at, (r, o)) in rays.iter().zip(out.iter_mut()).enumerate() {
+                *o = self.any_in::<B>(r, t_min, t_max[at], |i, t| object(at, i, t));
+            }
+            return;
+        }
         let start = |at: usize| Any { at, r: Prepared::<B>::new(&rays[at]), range: (t_min, t_max[at]), next: 0 };
         let mut stacks: [Stack<u32, STACK>; INTERLEAVE] = std::array::from_fn(|_| Stack::new());
         let mut flight: [Option<Any<'a, B>>; INTERLEAVE] = std::array::from_fn(|_| None);
@@ -254,3 +268,15 @@ impl Accel {
         let _ = c;
     }
 }
+
+/// Whether a stream's rays go nearly one way (their unit directions' mean
+/// at least [`COHERENT`] long), as a camera's rays or the shadow rays
+/// toward one light do: each then finds the nodes the ray before it
+/// brought into cache, and single-ray traversal is the faster.
+fn coherent(rays: &[Ray]) -> bool {
+    let sum = rays.iter().fold(crate::math::Vec3::ZERO, |s, r| s + r.dir.normalize_or_zero());
+    sum.length() >= COHERENT * rays.len() as f64
+}
+
+/// The mean direction's length above which a stream is traced ray by ray.
+const COHERENT: f64 = 0.9;
