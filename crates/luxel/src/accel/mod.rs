@@ -696,6 +696,28 @@ mod tests {
         hits
     }
 
+    /// With no tree at all (only planes), streams still answer every ray
+    /// as single rays do.
+    #[test]
+    fn streams_without_a_tree_test_the_unbounded_objects() {
+        let plane = crate::geometry::Plane { point: Vec3::new(0.0, -1.0, 0.0), normal: Vec3::Y };
+        let mut m = Meshes::default();
+        let rays: Vec<Ray> = (0..100).map(|i| ray(i + 500)).collect();
+        let t_max = vec![9.0; rays.len()];
+        for build in [Build::PORTABLE, Build::best()] {
+            let accel = Accel::new(&mut m, &[(7, None)], build);
+            let shape = |r: &Ray, t1: f64| plane.intersect(r, 0.0, t1).map(|h| h.t);
+            let single: Vec<Option<Found>> = rays.iter().map(|r| accel.closest(r, 0.0, 9.0, |_, t| shape(r, t))).collect();
+            let mut got = vec![None; rays.len()];
+            accel.closest_stream(&rays, 0.0, &t_max, |i, _, t| shape(&rays[i], t), &mut got);
+            assert_eq!(got, single, "{build:?}");
+            let mut first = vec![None; rays.len()];
+            accel.any_stream(&rays, 0.0, &t_max, |i, _, t| shape(&rays[i], t).is_some(), &mut first);
+            assert_eq!(first, single.iter().map(|f| f.map(|_| Prim::Object(7))).collect::<Vec<_>>(), "{build:?}");
+            assert!(single.iter().filter(|f| f.is_some()).count() > 10, "some rays meet the plane");
+        }
+    }
+
     /// Degenerate meshes build and trace without missed hits: thousands of
     /// triangles at one point, a 100k-triangle strip, and the random soup
     /// scaled to huge and to tiny coordinates.

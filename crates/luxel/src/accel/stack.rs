@@ -10,6 +10,13 @@ pub struct Stack<T: Copy, const N: usize> {
     len: usize,
 }
 
+impl<T: Copy, const N: usize> Default for Stack<T, N> {
+    #[inline(always)]
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl<T: Copy, const N: usize> Stack<T, N> {
     /// An empty stack.
     #[inline(always)]

@@ -21,8 +21,9 @@ use crate::math::Ray;
 /// Traversals in flight.
 pub const INTERLEAVE: usize = 8;
 
-/// A closest-hit traversal in flight: ray `at` of the stream, the node or
-/// leaf it visits next (prefetched), and its deferred entries.
+/// A closest-hit traversal in flight: ray `at` of the stream and the node
+/// or leaf it visits next (prefetched); its deferred entries are in the
+/// stack of its slot.
 struct Closest<'a, B> {
     at: usize,
     r: Prepared<'a, B>,
@@ -30,12 +31,13 @@ struct Closest<'a, B> {
     next: u32,
 }
 
-/// An any-hit traversal in flight.
+/// An any-hit traversal in flight, and the first primitive it found.
 struct Any<'a, B> {
     at: usize,
     r: Prepared<'a, B>,
     range: (f64, f64),
     next: u32,
+    found: Option<Prim>,
 }
 
 impl Accel {
@@ -82,45 +84,24 @@ impl Accel {
     }
 
     #[inline(always)]
-    fn closest_interleaved<'a, B: BoxTest>(&self, rays: &'a [Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
-        if coherent(rays) {
+    fn closest_interleaved<B: BoxTest>(&self, rays: &[Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
+        if self.nodes.is_empty() || coherent(rays) {
             for (at, (r, o)) in rays.iter().zip(out.iter_mut()).enumerate() {
                 *o = self.closest_in::<B>(r, t_min, t_max[at], |i, t| object(at, i, t));
             }
             return;
         }
-        let start = |at: usize| Closest { at, r: Prepared::<B>::new(&rays[at]), near: Nearest::new(t_min, t_max[at]), next: 0 };
-        let mut stacks: [Stack<(u32, f32), STACK>; INTERLEAVE] = std::array::from_fn(|_| Stack::new());
-        let mut flight: [Option<Closest<'a, B>>; INTERLEAVE] = std::array::from_fn(|_| None);
-        let mut started = 0;
-        if self.nodes.is_empty() {
-            started = rays.len();
-            for (at, o) in out.iter_mut().enumerate() {
-                *o = self.unbounded_closest(None, t_max[at], &mut |i, t| object(at, i, t));
-            }
-        }
-        loop {
-            let mut live = false;
-            for (slot, stack) in flight.iter_mut().zip(&mut stacks) {
-                if slot.is_none() && started < rays.len() {
-                    *slot = Some(start(started));
-                    started += 1;
-                }
-                let Some(q) = slot else { continue };
-                live = true;
-                if self.step_closest(q, stack, object) {
-                    continue;
-                }
+        interleave(
+            rays.len(),
+            object,
+            |at| Closest { at, r: Prepared::<B>::new(&rays[at]), near: Nearest::new(t_min, t_max[at]), next: 0 },
+            |object, q, stack: &mut Stack<(u32, f32), STACK>| self.step_closest(q, stack, object),
+            |object, q| {
                 let at = q.at;
-                let r = &q.r;
-                let found = self.finish(q.near, &r.tri, t_max[at], || self.traverse_closest(r, t_min, t_max[at], &mut |i, t| object(at, i, t), true));
+                let found = self.finish(q.near, &q.r.tri, t_max[at], || self.traverse_closest(&q.r, t_min, t_max[at], &mut |i, t| object(at, i, t), true));
                 out[at] = self.unbounded_closest(found, t_max[at], &mut |i, t| object(at, i, t));
-                *slot = None;
-            }
-            if !live {
-                return;
-            }
-        }
+            },
+        );
     }
 
     /// Visits `q.next` and picks the next node or leaf, prefetching it;
@@ -159,58 +140,38 @@ impl Accel {
     }
 
     #[inline(always)]
-    fn any_interleaved<'a, B: BoxTest>(&self, rays: &'a [Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
-        if coherent(rays) {
+    fn any_interleaved<B: BoxTest>(&self, rays: &[Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
+        if self.nodes.is_empty() || coherent(rays) {
             for (at, (r, o)) in rays.iter().zip(out.iter_mut()).enumerate() {
                 *o = self.any_in::<B>(r, t_min, t_max[at], |i, t| object(at, i, t));
             }
             return;
         }
-        let start = |at: usize| Any { at, r: Prepared::<B>::new(&rays[at]), range: (t_min, t_max[at]), next: 0 };
-        let mut stacks: [Stack<u32, STACK>; INTERLEAVE] = std::array::from_fn(|_| Stack::new());
-        let mut flight: [Option<Any<'a, B>>; INTERLEAVE] = std::array::from_fn(|_| None);
-        let mut started = 0;
-        if self.nodes.is_empty() {
-            started = rays.len();
-            for (at, o) in out.iter_mut().enumerate() {
-                *o = self.unbounded_any(t_max[at], &mut |i, t| object(at, i, t));
-            }
-        }
-        loop {
-            let mut live = false;
-            for (slot, stack) in flight.iter_mut().zip(&mut stacks) {
-                if slot.is_none() && started < rays.len() {
-                    *slot = Some(start(started));
-                    started += 1;
-                }
-                let Some(q) = slot else { continue };
-                live = true;
+        interleave(
+            rays.len(),
+            object,
+            |at| Any { at, r: Prepared::<B>::new(&rays[at]), range: (t_min, t_max[at]), next: 0, found: None },
+            |object, q, stack: &mut Stack<u32, STACK>| self.step_any(q, stack, object),
+            |object, q| {
                 let at = q.at;
-                let found = match self.step_any(q, stack, object) {
-                    None => continue,
-                    Some(Some(p)) => Some(p),
-                    Some(None) => self.unbounded_any(t_max[at], &mut |i, t| object(at, i, t)),
-                };
-                out[at] = found;
-                stack.clear();
-                *slot = None;
-            }
-            if !live {
-                return;
-            }
-        }
+                out[at] = q.found.or_else(|| self.unbounded_any(t_max[at], &mut |i, t| object(at, i, t)));
+            },
+        );
     }
 
-    /// Visits `q.next`: `Some(hit)` when the traversal is over (`hit` the
-    /// first primitive found in the tree, if any), `None` while it goes on,
-    /// its next node or leaf prefetched.
+    /// Visits `q.next` and picks the next node or leaf, prefetching it;
+    /// `false` when the traversal is over (`q.found` the first primitive
+    /// found in the tree, if any).
     #[inline(always)]
-    fn step_any<B: BoxTest>(&self, q: &mut Any<'_, B>, stack: &mut Stack<u32, STACK>, object: &mut impl FnMut(usize, u32, f64) -> bool) -> Option<Option<Prim>> {
+    fn step_any<B: BoxTest>(&self, q: &mut Any<'_, B>, stack: &mut Stack<u32, STACK>, object: &mut impl FnMut(usize, u32, f64) -> bool) -> bool {
         let (c, at) = (q.next, q.at);
         let (lo, hi) = (below(q.range.0), reach(q.range.1));
         if c & LEAF != 0 {
-            if let Some(p) = self.leaf_any(c, &q.r.tri, q.range, (lo, hi), &mut |i, t| object(at, i, t)) {
-                return Some(Some(p));
+            q.found = self.leaf_any(c, &q.r.tri, q.range, (lo, hi), &mut |i, t| object(at, i, t));
+            if q.found.is_some() {
+                // Over: the slot's next traversal starts from an empty stack.
+                stack.clear();
+                return false;
             }
         } else {
             let n = &self.nodes[c as usize];
@@ -230,14 +191,10 @@ impl Accel {
                 stack.push(n.child[k as usize]);
             }
         }
-        match stack.pop() {
-            Some(c) => {
-                q.next = c;
-                self.prefetch(c);
-                None
-            }
-            None => Some(None),
-        }
+        let Some(c) = stack.pop() else { return false };
+        q.next = c;
+        self.prefetch(c);
+        true
     }
 
     /// Asks for node or leaf block `c` to be brought into cache (a hint:
@@ -266,6 +223,35 @@ impl Accel {
         }
         #[cfg(not(target_arch = "x86_64"))]
         let _ = c;
+    }
+}
+
+/// Runs traversals `0..n`, [`INTERLEAVE`] in flight, one step of each in
+/// turn: `start(i)` begins traversal `i`, `step(state, q, stack)` takes
+/// one step (`false` once it is over) and `finish(state, q)` answers it.
+/// `state` is what the steps and the answers share (the caller's object test).
+#[inline(always)]
+fn interleave<C, Q, S: Default>(n: usize, state: &mut C, start: impl Fn(usize) -> Q, mut step: impl FnMut(&mut C, &mut Q, &mut S) -> bool, mut finish: impl FnMut(&mut C, Q)) {
+    let mut flight: [(Option<Q>, S); INTERLEAVE] = std::array::from_fn(|_| (None, S::default()));
+    let mut started = 0;
+    loop {
+        let mut live = false;
+        for (slot, stack) in &mut flight {
+            if slot.is_none() && started < n {
+                *slot = Some(start(started));
+                started += 1;
+            }
+            let Some(q) = slot else { continue };
+            live = true;
+            if !step(state, q, stack) {
+                if let Some(q) = slot.take() {
+                    finish(state, q);
+                }
+            }
+        }
+        if !live {
+            return;
+        }
     }
 }
 
