@@ -1,13 +1,16 @@
 //! The `path` integrator: the rendering equation
 //! `L_o = L_e + ∫ f_r L_i cos θ_i dω_i` solved by Monte Carlo path tracing.
 //!
-//! - Next-event estimation at every vertex with a smooth lobe: each point,
-//!   spot and directional light (delta lights: light sampling only), each
-//!   area light (sampled by area or solid angle), the uniform environment
-//!   (`background` + the ambient lights, a radiance that objects occlude;
-//!   cosine-sampled) and each environment map (luminance importance sampling).
+//! - Next-event estimation at every vertex with a smooth lobe: one sample
+//!   of every light the scene has, through one interface
+//!   ([`crate::lights::LightSource`], in the order of
+//!   [`Scene::light_sources`]): each point, spot and directional light
+//!   (delta lights: light sampling only), each area light (sampled by area
+//!   or solid angle), the uniform environment (`background` + the ambient
+//!   lights, a radiance that objects occlude; cosine-sampled) and each
+//!   environment map (luminance importance sampling).
 //! - Multiple importance sampling with the power heuristic between BSDF and
-//!   light sampling for area lights and the environment.
+//!   light sampling for every light that is not a delta light.
 //! - Russian roulette after `[render] rr_depth` vertices (default 5).
 //! - `[render] max_depth` counts as Mitsuba counts it: 1 = only emitters seen
 //!   directly, 2 = direct lighting, … (default 8).
@@ -25,13 +28,12 @@
 use super::RayCount;
 use crate::color::Color;
 use crate::geometry::Hit;
-use crate::lights::LightKind;
+use crate::lights::LightContext;
 use crate::materials::bsdf::{Bsdf, LobeColors};
 use crate::math::{surface_epsilon, Ray, Vec3};
-use crate::sampling::{cosine_hemisphere, power_heuristic, Frame, Sampler};
+use crate::sampling::{power_heuristic, Sampler};
 use crate::scene::Scene;
 use crate::spectrum::{Basis, Channels, Rgb, SampledSpectrum, SampledWavelengths};
-use std::f64::consts::FRAC_1_PI;
 
 /// The radiance (linear RGB) arriving along a camera `ray`.
 #[must_use]
@@ -59,16 +61,7 @@ fn estimate<B: Basis>(scene: &Scene, ray: &Ray, rays: &mut RayCount, rng: &mut S
     }
 }
 
-/// Where a share of a path's radiance was emitted.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Source {
-    /// `Scene::lights[i]` (a point, spot, directional light or environment map).
-    Light(usize),
-    /// The emitting object `Scene::objects[i]` (an area light).
-    Emitter(usize),
-    /// The uniform environment: `background` plus the ambient lights.
-    Environment,
-}
+pub use crate::lights::Source;
 
 /// Whoever adds up the radiance of a path, share by share: the render
 /// (a plain sum) or the component images (by term and by source). The
@@ -101,8 +94,9 @@ impl<C: Channels> Tally<C> for C {
 /// Where the previous bounce left from, for the MIS weight of what the next ray hits.
 #[derive(Clone, Copy, Debug)]
 struct Previous {
-    point: Vec3,
-    normal: Vec3,
+    /// The vertex, as the lights' `pdf_li` take it.
+    at: LightContext,
+    /// The BSDF sample's density.
     pdf: f64,
     delta: bool,
 }
@@ -111,7 +105,7 @@ struct Previous {
 /// radiance to `tally`: the estimator's reference driver, one vertex after
 /// the other, each shadow ray traced as it is asked for.
 pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler, basis: &B, tally: &mut T) {
-    let Some(mut path) = Path::start(scene, basis, camera_ray) else { return };
+    let Some(mut path) = Path::start(scene, camera_ray) else { return };
     loop {
         let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
         if !path.vertex(scene, basis, hit.as_ref(), rays, rng, tally, &mut Traced) {
@@ -136,17 +130,15 @@ pub struct Path<C> {
     hero_only: bool,
     /// The next vertex's depth (1: the camera ray's surface).
     depth: u32,
-    /// The uniform environment in the path's basis.
-    env: C,
 }
 
 impl<C: Channels> Path<C> {
     /// The path of `camera_ray` in `basis`; `None` where `max_depth` is 0.
     #[must_use]
-    pub fn start<B: Basis<Value = C>>(scene: &Scene, basis: &B, camera_ray: &Ray) -> Option<Self> {
+    pub fn start(scene: &Scene, camera_ray: &Ray) -> Option<Self> {
         let ray = *camera_ray;
-        let prev = Previous { point: ray.origin, normal: Vec3::ZERO, pdf: 0.0, delta: true };
-        (scene.render.max_depth >= 1).then(|| Self { ray, beta: C::ONE, prev, split: C::ZERO, hero_only: false, depth: 1, env: scene.environment_in(basis) })
+        let prev = Previous { at: LightContext { p: ray.origin, n: Vec3::ZERO, time: ray.time }, pdf: 0.0, delta: true };
+        (scene.render.max_depth >= 1).then_some(Self { ray, beta: C::ONE, prev, split: C::ZERO, hero_only: false, depth: 1 })
     }
 
     /// The path's next vertex, where `hit` is what [`Path::ray`] meets
@@ -162,15 +154,9 @@ impl<C: Channels> Path<C> {
         let bounce = depth - 1;
         let Some(hit) = hit else {
             let d = ray.dir.normalize();
-            if self.env != zero {
-                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, env_pdf(prev.normal, d)) };
-                tally.add(beta * self.env * w, Source::Environment, bounce, split);
-            }
-            for (i, light) in scene.lights.iter().enumerate() {
-                if let LightKind::Environment(map) = &light.kind {
-                    let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, map.pdf(d)) };
-                    tally.add(beta * basis.illuminant(light.strength() * map.radiance(d)) * w, Source::Light(i), bounce, split);
-                }
+            for (source, light) in scene.infinite_lights() {
+                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, light.pdf_li(&prev.at, d, Vec3::ZERO, Vec3::ZERO)) };
+                tally.add(beta * light.le(d, basis) * w, source, bounce, split);
             }
             return false;
         };
@@ -181,8 +167,8 @@ impl<C: Channels> Path<C> {
         let wo = -ray.dir.normalize();
         // Light the surface gives off toward the path.
         if material.emission != Color::ZERO && (material.two_sided_emission || hit.normal.dot(wo) > 0.0) {
-            let w = match (prev.delta, scene.emitter_of(hit.object)) {
-                (false, Some(e)) => power_heuristic(prev.pdf, e.pdf(prev.point, hit.point, hit.normal, ray.time)),
+            let w = match (prev.delta, scene.area_light(hit.object)) {
+                (false, Some(light)) => power_heuristic(prev.pdf, light.pdf_li(&prev.at, -wo, hit.point, hit.normal)),
                 _ => 1.0,
             };
             tally.add(beta * basis.illuminant(material.emission) * w, Source::Emitter(hit.object), bounce, split);
@@ -205,7 +191,7 @@ impl<C: Channels> Path<C> {
         let first = depth == 1;
         if bsdf.has_smooth() {
             let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
-            direct(scene, basis, &vertex, self.env, rays, rng, tally, shadows);
+            direct(scene, basis, &vertex, rays, rng, tally, shadows);
         }
         let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { return false };
         if s.weight == zero {
@@ -229,7 +215,7 @@ impl<C: Channels> Path<C> {
         }
         let side = if hit.normal.dot(s.wi) > 0.0 { hit.normal } else { -hit.normal };
         self.beta = beta;
-        self.prev = Previous { point: hit.point, normal: n, pdf: s.pdf, delta: s.delta };
+        self.prev = Previous { at: LightContext { p: hit.point, n, time: ray.time }, pdf: s.pdf, delta: s.delta };
         self.ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi).at_time(ray.time);
         self.depth = depth + 1;
         true
@@ -301,76 +287,36 @@ impl<C: Channels> Vertex<'_, C> {
     }
 }
 
-/// The density of environment sampling (cosine around `n`) in direction `d`.
-fn env_pdf(n: Vec3, d: Vec3) -> f64 {
-    n.dot(d.normalize()).max(0.0) * FRAC_1_PI
-}
-
-/// Next-event estimation: light arriving directly from every light, each
-/// sample's share handed to `shadows` with its shadow ray.
-#[allow(clippy::too_many_arguments)]
-fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, env: B::Value, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
+/// Next-event estimation: one sample of every light ([`Scene::light_sources`],
+/// in order, each drawing its own numbers), each sample's share handed to
+/// `shadows` with its shadow ray. Lights that BSDF sampling also finds
+/// take the power heuristic's weight.
+fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
     let zero = B::Value::ZERO;
     let (bsdf, hit, n, wo) = (v.bsdf, v.hit, v.n, v.wo);
-    let p = hit.point;
-    let mut unless_occluded = |wi: Vec3, dist: f64, share: Share<B::Value>, tally: &mut T| {
-        rays.shadow += 1;
-        let (ray, t_max) = scene.shadow_ray(p, hit.normal, wi, dist, v.time);
-        shadows.unless_occluded(scene, ray, t_max, share, tally);
-    };
-    for (i, light) in scene.lights.iter().enumerate() {
-        if let LightKind::Environment(map) = &light.kind {
-            let (wi, pdf) = map.sample(rng.next_f64(), rng.next_f64(), rng.next_f64(), rng.next_f64());
-            let cos = n.dot(wi);
-            let f = bsdf.eval(wo, wi);
-            if pdf > 0.0 && cos > 0.0 && f != zero {
-                let share = v.share::<T>(f, basis.illuminant(light.strength() * map.radiance(wi)) * (cos / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Light(i));
-                unless_occluded(wi, f64::INFINITY, share, tally);
-            }
+    let ctx = LightContext { p: hit.point, n, time: v.time };
+    for (source, light) in scene.light_sources() {
+        let mut u = [0.0; 4];
+        for x in &mut u[..light.dimensions()] {
+            *x = rng.next_f64();
+        }
+        let Some(s) = light.sample_li(&ctx, &u, basis) else { continue };
+        let cos = n.dot(s.wi);
+        if cos <= 0.0 {
             continue;
         }
-        if matches!(light.kind, LightKind::Ambient(_)) {
+        let f = bsdf.eval(wo, s.wi);
+        if f == zero {
             continue;
         }
-        let Some(inc) = light.incident_at(p, v.time) else { continue };
-        let cos = n.dot(inc.l);
-        if cos <= 0.0 || inc.intensity == Color::ZERO {
-            continue;
-        }
-        let f = bsdf.eval(wo, inc.l);
-        if f != zero {
-            let share = v.share::<T>(f, light.emitted(basis) * (inc.falloff * inc.cone) * cos, inc.l, Source::Light(i));
-            if light.shadows {
-                unless_occluded(inc.l, inc.distance, share, tally);
-            } else {
-                tally.add(share.c, share.source, share.bounce, share.split);
-            }
-        }
-    }
-    if env != zero {
-        let wi = Frame::new(n).to_world(cosine_hemisphere(rng.next_f64(), rng.next_f64()));
-        let pdf = env_pdf(n, wi);
-        let f = bsdf.eval(wo, wi);
-        if pdf > 0.0 && f != zero {
-            let share = v.share::<T>(f, env * (n.dot(wi) / pdf) * power_heuristic(pdf, bsdf.pdf(wo, wi)), wi, Source::Environment);
-            unless_occluded(wi, f64::INFINITY, share, tally);
-        }
-    }
-    for e in &scene.emitters {
-        let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
-        let Some(s) = e.sample(scene.meshes(), p, u, v.time) else { continue };
-        let to = s.point - p;
-        let dist = to.length();
-        let wi = to / dist;
-        let cos = n.dot(wi);
-        let m = &scene.materials[scene.objects[e.object].material];
-        if cos <= 0.0 || !(m.two_sided_emission || s.normal.dot(-wi) > 0.0) {
-            continue;
-        }
-        let f = bsdf.eval(wo, wi);
-        if f != zero {
-            let share = v.share::<T>(f, basis.illuminant(m.emission) * (cos / s.pdf) * power_heuristic(s.pdf, bsdf.pdf(wo, wi)), wi, Source::Emitter(e.object));
-            unless_occluded(wi, dist, share, tally);
+        let w = if s.delta { 1.0 } else { power_heuristic(s.pdf, bsdf.pdf(wo, s.wi)) };
+        let share = v.share::<T>(f, s.li * (cos / s.pdf) * w, s.wi, source);
+        if s.shadows {
+            rays.shadow += 1;
+            let (ray, t_max) = scene.shadow_ray(hit.point, hit.normal, s.wi, s.distance, v.time);
+            shadows.unless_occluded(scene, ray, t_max, share, tally);
+        } else {
+            tally.add(share.c, share.source, share.bounce, share.split);
         }
     }
 }

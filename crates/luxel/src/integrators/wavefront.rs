@@ -73,7 +73,7 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
         live.clear();
         for i in first..n.min(first + WAVE) {
             let (ray, rng, basis) = start(i);
-            let path = Path::start(scene, &basis, &ray);
+            let path = Path::start(scene, &ray);
             if path.is_some() {
                 live.push(i - first);
             }

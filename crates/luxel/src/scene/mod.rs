@@ -28,7 +28,7 @@ use crate::color::Color;
 use crate::film::{PixelFilter, Tonemap};
 use crate::accel::{Accel, Found, Prim};
 use crate::geometry::{Hit, Meshes, Object, Shape};
-use crate::lights::{Light, LightKind};
+use crate::lights::{Light, LightKind, LightSource, Source};
 use crate::materials::Material;
 use crate::math::{surface_epsilon, Ray, Vec3};
 
@@ -197,7 +197,8 @@ pub struct Scene {
     pub instances: Vec<instance::Instance>,
     /// The ray engine over all of the scene's geometry.
     accel: Accel,
-    /// The emitters the `path` integrator samples.
+    /// The emitting objects' sampling shapes ([`Scene::light_sources`]
+    /// gives them, with every other light, as the integrators see them).
     pub emitters: Vec<crate::lights::AreaLight>,
     /// For each object, its index in `emitters`.
     emitter_of: Vec<Option<u32>>,
@@ -430,10 +431,33 @@ impl Scene {
         (first, Color::ZERO)
     }
 
-    /// The emitter (in `emitters`) of object `object`, if it is one.
+    /// Every light a path samples, in the order it samples them, each with
+    /// the [`Source`] its shares are told by: the scene's lights in file
+    /// order (the ambient ones as part of the uniform environment), the
+    /// uniform environment where it is not black, then each emitting object.
+    pub fn light_sources(&self) -> impl Iterator<Item = (Source, LightSource<'_>)> + '_ {
+        self.lights_not_area().chain(self.emitters.iter().map(|e| (Source::Emitter(e.object), self.area_source(e))))
+    }
+
+    /// The lights at infinity, which rays that escape the scene see.
+    pub fn infinite_lights(&self) -> impl Iterator<Item = (Source, LightSource<'_>)> + '_ {
+        self.lights_not_area().filter(|(_, l)| l.is_infinite())
+    }
+
+    /// The area light object `object` is, if it is one.
     #[must_use]
-    pub fn emitter_of(&self, object: usize) -> Option<&crate::lights::AreaLight> {
-        self.emitter_of.get(object).copied().flatten().map(|i| &self.emitters[i as usize])
+    pub fn area_light(&self, object: usize) -> Option<LightSource<'_>> {
+        self.emitter_of.get(object).copied().flatten().map(|i| self.area_source(&self.emitters[i as usize]))
+    }
+
+    fn lights_not_area(&self) -> impl Iterator<Item = (Source, LightSource<'_>)> + '_ {
+        let uniform = (self.environment() != Color::ZERO).then_some((Source::Environment, LightSource::Uniform { background: self.render.background, lights: &self.lights }));
+        self.lights.iter().enumerate().filter_map(|(i, l)| Some((Source::Light(i), LightSource::of(l)?))).chain(uniform)
+    }
+
+    fn area_source<'a>(&'a self, e: &'a crate::lights::AreaLight) -> LightSource<'a> {
+        let m = &self.materials[self.objects[e.object].material];
+        LightSource::Area { light: e, emission: m.emission, two_sided: m.two_sided_emission, meshes: &self.meshes }
     }
 
     /// The uniform part of the environment for the `path` integrator: the
@@ -446,9 +470,7 @@ impl Scene {
     /// [`Scene::environment`] in `basis` (the spectral path's values).
     #[must_use]
     pub fn environment_in<B: crate::spectrum::Basis>(&self, basis: &B) -> B::Value {
-        use crate::spectrum::Channels;
-        let ambient = self.lights.iter().filter(|l| matches!(l.kind, LightKind::Ambient(_))).fold(B::Value::ZERO, |sum, l| sum + l.emitted(basis));
-        basis.illuminant(self.render.background) + ambient
+        crate::lights::uniform_environment(self.render.background, &self.lights, basis)
     }
 
     /// The environment maps' radiance from direction `d` (unit).

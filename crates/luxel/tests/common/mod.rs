@@ -19,3 +19,134 @@ pub fn render_with(scene: &Scene, threads: Option<usize>) -> Film {
 mod files;
 #[allow(unused_imports)]
 pub use files::{read_exr, shared};
+
+/// A scene with every light kind (point, spot, directional, an emitting
+/// quad and sphere, ambient, an environment map) and every BSDF model
+/// (Lambert, Phong, Blinn-Phong, GGX, glTF, mirror, glass), at depth 5
+/// with Russian roulette from the second vertex; its files are written
+/// under a folder of the test's own (`test`), as tests run at once.
+pub fn every_light_and_bsdf(test: &str) -> Scene {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("every-light").join(test);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut sky = Film::new(16, 8).unwrap();
+    for (i, p) in sky.pixels_mut().iter_mut().enumerate() {
+        *p = [(i % 16) as f32 / 16.0, 0.4, (i / 16) as f32 / 8.0];
+    }
+    luxel::film::write_image(&sky, &dir.join("sky.exr"), &luxel::film::OutputOptions::default()).unwrap();
+    let toml = r#"
+        [render]
+        width = 48
+        height = 36
+        spp = 4
+        integrator = "path"
+        max_depth = 5
+        rr_depth = 2
+        background = [0.05, 0.05, 0.1]
+        [camera]
+        position = [0, 1.5, 6]
+        look_at = [0, 0.5, 0]
+        fov = 50
+        [materials.lambert]
+        diffuse = 0.7
+        specular = 0
+        [materials.phong]
+        diffuse = 0.5
+        specular = 0.4
+        shininess = 30
+        [materials.blinn]
+        diffuse = 0.4
+        specular = 0.5
+        shininess = 60
+        specular_model = "blinn-phong"
+        [materials.ggx]
+        model = "ggx"
+        diffuse = 0.5
+        specular = 0.8
+        roughness = 0.3
+        [materials.gltf]
+        model = "gltf"
+        diffuse = [0.9, 0.6, 0.3]
+        metallic = 1
+        roughness = 0.25
+        [materials.mirror]
+        diffuse = 0
+        specular = 0
+        reflectivity = 0.9
+        [materials.glass]
+        diffuse = 0
+        specular = 0
+        transmission = 1
+        ior = 1.5
+        [materials.lamp]
+        diffuse = 0
+        emission = 4
+        [[objects]]
+        type = "plane"
+        material = "lambert"
+        [[objects]]
+        type = "sphere"
+        center = [-1.8, 0.5, 0]
+        radius = 0.5
+        material = "phong"
+        [[objects]]
+        type = "sphere"
+        center = [-0.6, 0.5, 0]
+        radius = 0.5
+        material = "blinn"
+        [[objects]]
+        type = "sphere"
+        center = [0.6, 0.5, 0]
+        radius = 0.5
+        material = "ggx"
+        [[objects]]
+        type = "sphere"
+        center = [1.8, 0.5, 0]
+        radius = 0.5
+        material = "gltf"
+        [[objects]]
+        type = "sphere"
+        center = [-0.6, 0.4, 1.4]
+        radius = 0.4
+        material = "glass"
+        [[objects]]
+        type = "sphere"
+        center = [0.8, 0.4, 1.4]
+        radius = 0.4
+        material = "mirror"
+        [[objects]]
+        type = "sphere"
+        center = [2.5, 2, -1]
+        radius = 0.2
+        material = "lamp"
+        [[objects]]
+        type = "quad"
+        origin = [-0.5, 3, -0.5]
+        edge_u = [1, 0, 0]
+        edge_v = [0, 0, 1]
+        material = "lamp"
+        [[lights]]
+        type = "point"
+        position = [2, 3, 3]
+        intensity = 15
+        [[lights]]
+        type = "spot"
+        position = [-2, 3, 1]
+        direction = [0.5, -1, -0.2]
+        intensity = 20
+        inner_angle = 15
+        outer_angle = 25
+        [[lights]]
+        type = "directional"
+        direction = [-1, -1, -2]
+        intensity = 0.5
+        [[lights]]
+        type = "ambient"
+        intensity = 0.2
+        [[lights]]
+        type = "environment"
+        file = "sky.exr"
+    "#;
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, toml).unwrap();
+    luxel::scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
