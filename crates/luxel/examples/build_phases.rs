@@ -14,7 +14,7 @@ fn main() {
             let prims: Vec<_> = (0..m.triangles.len() as u32).map(|i| (i, m.triangle_bounds(i))).collect();
             let bounds = t.elapsed().as_secs_f64();
             let t = Instant::now();
-            let bvh = Bvh::build(prims);
+            let bvh = Bvh::build(&prims);
             let build = t.elapsed().as_secs_f64();
             let order: Vec<u32> = bvh.primitives.clone();
             let t = Instant::now();

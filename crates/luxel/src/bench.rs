@@ -153,7 +153,7 @@ impl Reference {
     #[must_use]
     pub fn new(scene: &Scene) -> Self {
         let m = scene.meshes();
-        Self { bvh: crate::geometry::Bvh::build((0..m.triangles.len() as u32).map(|t| (t, m.triangle_bounds(t))).collect()) }
+        Self { bvh: crate::geometry::Bvh::build(&(0..m.triangles.len() as u32).map(|t| (t, m.triangle_bounds(t))).collect::<Vec<_>>()) }
     }
 
     /// Bytes of nodes and primitive ids.

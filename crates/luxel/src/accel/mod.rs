@@ -115,16 +115,17 @@ impl Accel {
     pub fn new(meshes: &mut Meshes, objects: &[(u32, Option<Aabb>)], build: Build) -> Self {
         use rayon::prelude::*;
         let n_tri = meshes.triangles.len() as u32;
-        let mut prims: Vec<(u32, Aabb)> = Vec::with_capacity(n_tri as usize + objects.len());
-        prims.par_extend((0..n_tri).into_par_iter().map(|t| (t, meshes.triangle_bounds(t))));
+        let mut bounded = Vec::new();
         let mut unbounded = Vec::new();
         for &(i, b) in objects {
             match b {
-                Some(b) => prims.push((n_tri + i, b)),
+                Some(b) => bounded.push((n_tri + i, b)),
                 None => unbounded.push(i),
             }
         }
-        let Some(mut binary) = build_binary(prims, |id| id >= n_tri) else {
+        let m = &*meshes;
+        let prim = |i: usize| if i < n_tri as usize { (i as u32, m.triangle_bounds(i as u32)) } else { bounded[i - n_tri as usize] };
+        let Some(mut binary) = build_binary(n_tri as usize + bounded.len(), prim, |id| id >= n_tri) else {
             return Self { unbounded, build, ..Self::default() };
         };
         // Triangles (and their vertices) in leaf order; any left out of the

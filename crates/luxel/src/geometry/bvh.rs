@@ -66,16 +66,21 @@ pub(crate) struct Binary {
     pub(crate) order: Vec<u32>,
 }
 
-/// Builds the binary tree over `(id, bounds)` pairs (empty boxes left
-/// out), with the primitives for which `alone(id)` holds in leaves of
-/// their own; `None` when nothing is left.
-pub(crate) fn build_binary(mut prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Option<Binary> {
+/// Builds the binary tree over the `n` primitives `prim(i)` (an id and a
+/// box; empty boxes are left out), with the primitives for which
+/// `alone(id)` holds in leaves of their own; `None` when nothing is left.
+pub(crate) fn build_binary(n: usize, prim: impl Fn(usize) -> (u32, Aabb) + Sync, alone: impl Fn(u32) -> bool + Sync) -> Option<Binary> {
     use rayon::prelude::*;
-    // Empty boxes out first, so that an indexed map writes each item in
-    // place (a parallel filter collects pieces and copies them together).
-    prims.retain(|(_, b)| !b.is_empty());
-    let mut items: Vec<Item> = prims.par_iter().map(|&(id, b)| Item::new(id, b.padded(), alone(id))).collect();
-    drop(prims);
+    // An indexed map writes each item in place (a parallel filter would
+    // collect pieces and copy them together); empty boxes, rare, are then
+    // taken out in place.
+    let mut items: Vec<Item> = (0..n).into_par_iter().map(|i| {
+        let (id, b) = prim(i);
+        Item::new(id, b, alone(id))
+    }).collect();
+    if items.par_iter().any(Item::is_empty) {
+        items.retain(|i| !i.is_empty());
+    }
     if items.is_empty() {
         return None;
     }
@@ -153,41 +158,98 @@ pub struct Bvh {
     bounds: Aabb,
 }
 
-/// A primitive in the build: its box, and its id with [`ALONE`] set where
-/// it fills a leaf alone. 28 bytes (the centroid is the box's, when
-/// needed, as `min + max`: twice the centroid, which orders and bins the
-/// same way).
+/// Four `f32` lanes, aligned so that each is one SIMD register and the
+/// lane loops below compile to single instructions (`minps`, `maxps`,
+/// `addps` on x86). Lanes 0–2 are x, y and z; what lane 3 holds is the
+/// owner's business.
 #[derive(Clone, Copy)]
-struct Item {
-    bounds: Aabb,
-    tagged: u32,
+#[repr(C, align(16))]
+struct Lanes([f32; 4]);
+
+impl Lanes {
+    const INFINITY: Lanes = Lanes([f32::INFINITY; 4]);
+    const NEG_INFINITY: Lanes = Lanes([f32::NEG_INFINITY; 4]);
+
+    /// The lane-wise minimum. The build's boxes hold no NaN, so a plain
+    /// comparison does what `f32::min` does, in one instruction a register.
+    #[inline(always)]
+    fn min(self, o: Lanes) -> Lanes {
+        Lanes(std::array::from_fn(|k| if o.0[k] < self.0[k] { o.0[k] } else { self.0[k] }))
+    }
+
+    /// The lane-wise maximum.
+    #[inline(always)]
+    fn max(self, o: Lanes) -> Lanes {
+        Lanes(std::array::from_fn(|k| if o.0[k] > self.0[k] { o.0[k] } else { self.0[k] }))
+    }
+
+    #[inline(always)]
+    fn add(self, o: Lanes) -> Lanes {
+        Lanes(std::array::from_fn(|k| self.0[k] + o.0[k]))
+    }
+
+    #[inline(always)]
+    fn xyz(self) -> [f32; 3] {
+        [self.0[0], self.0[1], self.0[2]]
+    }
 }
 
-/// Marks an item that fills a leaf alone.
-const ALONE: u32 = 1 << 31;
+/// A primitive in the build: its box in two registers' lanes, and in
+/// their fourth lanes its id (low and high 16 bits) and whether it fills
+/// a leaf alone (2¹⁶ added to the low half). Those are small whole
+/// numbers, never subnormal, so the box arithmetic that also runs over
+/// the fourth lanes stays fast. 32 bytes. The centroid is the box's, when
+/// needed, as `lo + hi`: twice the centroid, which orders and bins the
+/// same way.
+#[derive(Clone, Copy)]
+struct Item {
+    lo: Lanes,
+    hi: Lanes,
+}
+
+/// Marks an item that fills a leaf alone (in the low half of its id).
+const ALONE: f32 = 65536.0;
 
 impl Item {
+    /// The item of primitive `id` with box `bounds` ([`Aabb::padded`]
+    /// unless it is empty).
     #[inline]
     fn new(id: u32, bounds: Aabb, alone: bool) -> Self {
-        assert!(id & ALONE == 0, "primitive id {id} too large");
-        Self { bounds, tagged: id | if alone { ALONE } else { 0 } }
+        assert!(id < 1 << 31, "primitive id {id} too large");
+        let bounds = if bounds.is_empty() { Aabb::EMPTY } else { bounds.padded() };
+        let (low, high) = ((id & 0xffff) as f32 + if alone { ALONE } else { 0.0 }, (id >> 16) as f32);
+        let [x0, y0, z0] = bounds.min;
+        let [x1, y1, z1] = bounds.max;
+        Self { lo: Lanes([x0, y0, z0, low]), hi: Lanes([x1, y1, z1, high]) }
     }
 
     #[inline]
     fn id(&self) -> u32 {
-        self.tagged & !ALONE
+        (self.lo.0[3] as u32 & 0xffff) | (self.hi.0[3] as u32) << 16
     }
 
     #[inline]
     fn alone(&self) -> bool {
-        self.tagged & ALONE != 0
+        self.lo.0[3] >= ALONE
     }
 
-    /// Twice the centroid.
+    #[inline]
+    fn is_empty(&self) -> bool {
+        !(self.lo.0[0] <= self.hi.0[0] && self.lo.0[1] <= self.hi.0[1] && self.lo.0[2] <= self.hi.0[2])
+    }
+
+    /// Twice the centroid (lanes 0–2).
     #[inline(always)]
-    fn centroid2(&self) -> [f32; 3] {
-        let b = &self.bounds;
-        [b.min[0] + b.max[0], b.min[1] + b.max[1], b.min[2] + b.max[2]]
+    fn centroid2(&self) -> Lanes {
+        self.lo.add(self.hi)
+    }
+
+    /// Twice the centroid's coordinate on `axis`, read from the item's own
+    /// lanes (taking a lane of a register computed just before would go
+    /// through a store and a load the processor cannot forward).
+    #[inline(always)]
+    fn centroid2_on(&self, axis: usize) -> f32 {
+        self.lo.0[axis] + self.hi.0[axis]
     }
 }
 
@@ -265,7 +327,7 @@ impl BoxRay {
 impl Bvh {
     /// Builds the hierarchy over `(id, bounds)` pairs. Empty boxes are left out.
     #[must_use]
-    pub fn build(prims: Vec<(u32, Aabb)>) -> Self {
+    pub fn build(prims: &[(u32, Aabb)]) -> Self {
         Self::build_weighted(prims, |_| false)
     }
 
@@ -274,8 +336,8 @@ impl Bvh {
     /// shape's in `f64`, through its transform) are then tested only when
     /// the ray meets their own box.
     #[must_use]
-    pub fn build_weighted(prims: Vec<(u32, Aabb)>, alone: impl Fn(u32) -> bool + Sync) -> Self {
-        let Some(binary) = build_binary(prims, alone) else { return Self::default() };
+    pub fn build_weighted(prims: &[(u32, Aabb)], alone: impl Fn(u32) -> bool + Sync) -> Self {
+        let Some(binary) = build_binary(prims.len(), |i| prims[i], alone) else { return Self::default() };
         Self { nodes: collapse(&binary.nodes), bounds: binary.nodes[0].bounds(), primitives: binary.order }
     }
 
@@ -463,41 +525,45 @@ fn collapse(df: &[Node]) -> Vec<Node4> {
 }
 
 /// The boxes of a set of items: of their bounds and of their centroids
-/// (doubled, as [`Item::centroid2`]).
+/// (doubled, as [`Item::centroid2`]), each as lower and upper lanes
+/// (lanes 0–2; lane 3 is of no use).
 #[derive(Clone, Copy)]
 struct Extent {
-    bounds: Aabb,
-    centroids: Aabb,
+    lo: Lanes,
+    hi: Lanes,
+    centroid_lo: Lanes,
+    centroid_hi: Lanes,
 }
 
 impl Extent {
-    const EMPTY: Extent = Extent { bounds: Aabb::EMPTY, centroids: Aabb::EMPTY };
+    const EMPTY: Extent = Extent { lo: Lanes::INFINITY, hi: Lanes::NEG_INFINITY, centroid_lo: Lanes::INFINITY, centroid_hi: Lanes::NEG_INFINITY };
 
     fn of(items: &[Item]) -> Self {
         items.iter().fold(Extent::EMPTY, |e, i| e.with(i))
     }
 
-    #[inline]
+    #[inline(always)]
     fn with(self, i: &Item) -> Self {
         let c = i.centroid2();
-        Extent { bounds: grow(self.bounds, &i.bounds.min, &i.bounds.max), centroids: grow(self.centroids, &c, &c) }
+        Extent { lo: self.lo.min(i.lo), hi: self.hi.max(i.hi), centroid_lo: self.centroid_lo.min(c), centroid_hi: self.centroid_hi.max(c) }
     }
 
-    #[inline]
+    #[inline(always)]
     fn union(self, o: &Extent) -> Self {
-        Extent { bounds: grow(self.bounds, &o.bounds.min, &o.bounds.max), centroids: grow(self.centroids, &o.centroids.min, &o.centroids.max) }
+        Extent { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi), centroid_lo: self.centroid_lo.min(o.centroid_lo), centroid_hi: self.centroid_hi.max(o.centroid_hi) }
     }
-}
 
-/// `b` grown to hold the box `min`–`max`. The build's boxes hold no NaN,
-/// so plain comparisons (one instruction each) do what `f32::min` does.
-#[inline(always)]
-fn grow(mut b: Aabb, min: &[f32; 3], max: &[f32; 3]) -> Aabb {
-    for k in 0..3 {
-        b.min[k] = if min[k] < b.min[k] { min[k] } else { b.min[k] };
-        b.max[k] = if max[k] > b.max[k] { max[k] } else { b.max[k] };
+    /// The items' box.
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        Aabb { min: self.lo.xyz(), max: self.hi.xyz() }
     }
-    b
+
+    /// The box of their (doubled) centroids.
+    #[inline]
+    fn centroids(&self) -> Aabb {
+        Aabb { min: self.centroid_lo.xyz(), max: self.centroid_hi.xyz() }
+    }
 }
 
 /// Where the subtree over `items` goes: `out[0]` is its root, the whole
@@ -570,11 +636,11 @@ pub(crate) fn leaf_counts(df: &[Node]) -> Vec<u32> {
 /// level reads the items twice: to bin them and to partition them.
 fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
     if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(Item::alone)) {
-        at.out[0] = Node { min: e.bounds.min, max: e.bounds.max, offset: at.first, count: items.len() as u32 };
+        at.out[0] = Node { min: e.lo.xyz(), max: e.hi.xyz(), offset: at.first, count: items.len() as u32 };
         return;
     }
     if depth < MEDIAN_DEPTH {
-        if let Some((mid, l, r)) = split(items, &e.centroids) {
+        if let Some((mid, l, r)) = split(items, &e.centroids()) {
             return join(items, mid, (e, l, r), depth, at);
         }
     }
@@ -583,8 +649,8 @@ fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
     // stays below MAX_DEPTH; where all centroids coincide, the list.
     let mid = items.len() / 2;
     if depth >= MEDIAN_DEPTH {
-        let (axis, _) = widest(&e.centroids);
-        items.select_nth_unstable_by(mid, |a, b| a.centroid2()[axis].total_cmp(&b.centroid2()[axis]));
+        let (axis, _) = widest(&e.centroids());
+        items.select_nth_unstable_by(mid, |a, b| a.centroid2_on(axis).total_cmp(&b.centroid2_on(axis)));
     }
     let (l, r) = (Extent::of(&items[..mid]), Extent::of(&items[mid..]));
     join(items, mid, (e, l, r), depth, at)
@@ -603,7 +669,7 @@ fn join(items: &mut [Item], mid: usize, (e, l, r): (Extent, Extent, Extent), dep
     let right = 2 * mid;
     let (head, rest) = at.out.split_at_mut(1);
     let (l_out, r_out) = rest.split_at_mut(right - 1);
-    head[0] = Node { min: e.bounds.min, max: e.bounds.max, offset: at.base + right as u32, count: 0 };
+    head[0] = Node { min: e.lo.xyz(), max: e.hi.xyz(), offset: at.base + right as u32, count: 0 };
     let (li, ri) = items.split_at_mut(mid);
     let lp = Place { out: l_out, base: at.base + 1, first: at.first };
     let rp = Place { out: r_out, base: at.base + right as u32, first: at.first + mid as u32 };
@@ -623,17 +689,42 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     if !(extent > 0.0) {
         return None;
     }
-    let scale = BINS as f32 / extent;
-    let bin_of = |c: &[f32; 3]| (((c[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
+    let (low, scale) = (cb.min[axis], BINS as f32 / extent);
+    // (Clamped as a float and converted as an `i32`: the conversion to
+    // `usize` takes a dozen instructions more on x86.)
+    let bin_of = |it: &Item| ((it.centroid2_on(axis) - low) * scale).min((BINS - 1) as f32) as i32 as usize;
+    // Two sets of bins, for the even and the odd items, so that two items
+    // in a row that fall in one bin do not wait on each other's update;
+    // one set for a few items, where clearing and merging a second costs
+    // more than it saves. (The bins are the same either way: a box union
+    // is exact.)
     let fill = |items: &[Item]| {
-        let mut counts = [0usize; BINS];
-        let mut bins = [Extent::EMPTY; BINS];
-        for it in items {
-            let b = bin_of(&it.centroid2());
-            counts[b] += 1;
-            bins[b] = bins[b].with(it);
+        if items.len() < 64 {
+            let mut counts = [0usize; BINS];
+            let mut bins = [Extent::EMPTY; BINS];
+            for it in items {
+                let b = bin_of(it);
+                counts[b] += 1;
+                bins[b] = bins[b].with(it);
+            }
+            return (counts, bins);
         }
-        (counts, bins)
+        let mut counts = [[0u32; BINS]; 2];
+        let mut bins = [[Extent::EMPTY; BINS]; 2];
+        let pairs = items.chunks_exact(2);
+        if let [last] = pairs.remainder() {
+            let b = bin_of(last);
+            counts[1][b] += 1;
+            bins[1][b] = bins[1][b].with(last);
+        }
+        for pair in pairs {
+            let (a, b) = (bin_of(&pair[0]), bin_of(&pair[1]));
+            counts[0][a] += 1;
+            bins[0][a] = bins[0][a].with(&pair[0]);
+            counts[1][b] += 1;
+            bins[1][b] = bins[1][b].with(&pair[1]);
+        }
+        (std::array::from_fn(|k| (counts[0][k] + counts[1][k]) as usize), std::array::from_fn(|k| bins[0][k].union(&bins[1][k])))
     };
     // The top of the tree is binned in parallel (below it the subtrees are
     // built in parallel); the bins are the same either way.
@@ -669,7 +760,7 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
         if left_count == 0 || right_count == 0 {
             continue;
         }
-        let cost = left.bounds.half_area() * left_count as f32 + right[b].bounds.half_area() * right_count as f32;
+        let cost = left.bounds().half_area() * left_count as f32 + right[b].bounds().half_area() * right_count as f32;
         if cost < best_cost {
             (best, best_cost, best_left) = (b, cost, left);
         }
@@ -677,29 +768,23 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     if best == 0 {
         return None;
     }
-    let mid = partition(items, |it| bin_of(&it.centroid2()) < best);
+    let mid = partition(items, |it| bin_of(it) < best);
     (mid > 0 && mid < items.len()).then_some((mid, best_left, right[best]))
 }
 
-/// Moves the items for which `left` holds to the front (in no particular
-/// order): two cursors from the ends, each misplaced pair swapped once.
-/// The count of them.
+/// Moves the items for which `left` holds to the front (those in their
+/// order, the others in some order); the count of them. Branch-free (Lomuto's scheme with the swap
+/// made every step): which side an item goes to is a coin toss the branch
+/// predictor cannot learn, so a branch on it would be mispredicted half
+/// the time.
 fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
-    let (mut i, mut j) = (0, items.len());
-    loop {
-        while i < j && left(&items[i]) {
-            i += 1;
-        }
-        while i < j && !left(&items[j - 1]) {
-            j -= 1;
-        }
-        if i >= j {
-            return i;
-        }
-        items.swap(i, j - 1);
-        i += 1;
-        j -= 1;
+    let mut first = 0;
+    for i in 0..items.len() {
+        let goes_left = left(&items[i]);
+        items.swap(first, i);
+        first += usize::from(goes_left);
     }
+    first
 }
 
 #[cfg(test)]
@@ -719,7 +804,7 @@ mod tests {
 
     #[test]
     fn every_primitive_once_and_nodes_contain_children() {
-        let bvh = Bvh::build(boxes(50_000));
+        let bvh = Bvh::build(&boxes(50_000));
         let mut ids = bvh.primitives.clone();
         ids.sort_unstable();
         assert_eq!(ids, (0..50_000).collect::<Vec<_>>());
@@ -749,9 +834,50 @@ mod tests {
     }
 
     #[test]
+    fn items_keep_their_id_flag_and_box() {
+        let b = Aabb { min: [-1.0, 2.0, -3.0], max: [4.0, 5.0, 6.0] };
+        for id in [0, 1, 0xffff, 0x1_0000, 0x1_2345, 123_456_789, (1 << 31) - 1] {
+            for alone in [false, true] {
+                let it = Item::new(id, b, alone);
+                assert_eq!((it.id(), it.alone(), it.is_empty()), (id, alone, false), "id {id}");
+                let p = b.padded();
+                assert_eq!((it.lo.xyz(), it.hi.xyz()), (p.min, p.max));
+                assert!(it.lo.0[3].fract() == 0.0 && it.hi.0[3].fract() == 0.0 && (it.lo.0[3] == 0.0 || it.lo.0[3].is_normal()), "lane 3 holds whole numbers, never subnormal");
+            }
+        }
+        assert!(Item::new(7, Aabb::EMPTY, false).is_empty());
+        // Boxes that are empty are left out of the tree.
+        let mut prims = boxes(100);
+        prims[10].1 = Aabb::EMPTY;
+        prims[20].1 = Aabb { min: [1.0, 0.0, 0.0], max: [0.0, 1.0, 1.0] };
+        let binary = build_binary(prims.len(), |i| prims[i], |_| false).unwrap();
+        let mut order = binary.order;
+        order.sort_unstable();
+        assert_eq!(order, (0..100).filter(|&i| i != 10 && i != 20).collect::<Vec<u32>>());
+        assert!(build_binary(1, |_| (0, Aabb::EMPTY), |_| false).is_none());
+    }
+
+    #[test]
+    fn the_partition_moves_the_left_items_first_in_their_order() {
+        let items: Vec<Item> = (0..1000u32).map(|i| Item::new(i, Aabb { min: [0.0; 3], max: [1.0; 3] }, false)).collect();
+        for (n, left) in [(0, 3), (1, 2), (1000, 3), (1000, 2), (999, 1000), (999, 1), (64, 7)] {
+            let mut v = items[..n].to_vec();
+            let is_left = |it: &Item| (it.id() * 7919) % left < left / 2 + 1;
+            let mid = partition(&mut v, is_left);
+            let ids: Vec<u32> = v.iter().map(Item::id).collect();
+            let want: Vec<u32> = items[..n].iter().filter(|i| is_left(i)).map(Item::id).collect();
+            assert_eq!(ids[..mid], want[..], "left side, {n} items");
+            assert!(v[mid..].iter().all(|i| !is_left(i)), "right side, {n} items");
+            let mut all = ids.clone();
+            all.sort_unstable();
+            assert_eq!(all, (0..n as u32).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
     fn primitives_that_stand_alone_get_leaves_of_their_own() {
         // Every third primitive is costly: it never shares a leaf, the others still do.
-        let bvh = Bvh::build_weighted(boxes(3000), |id| id % 3 == 0);
+        let bvh = Bvh::build_weighted(&boxes(3000), |id| id % 3 == 0);
         let (mut shared, mut alone_leaves) = (0, 0);
         for n in &bvh.nodes {
             for k in 0..4 {
@@ -783,7 +909,7 @@ mod tests {
     #[test]
     fn queries_match_brute_force_on_boxes() {
         let prims = boxes(2000);
-        let bvh = Bvh::build(prims.clone());
+        let bvh = Bvh::build(&prims);
         let hit = |id: u32, ray: &Ray, t_max: f64| slab(&prims[id as usize].1, ray, t_max);
         for i in 0..500 {
             let f = f64::from(i);
@@ -824,7 +950,7 @@ mod tests {
     #[test]
     fn the_depth_is_bounded_and_deep_trees_lose_no_hits() {
         let prims = degenerate();
-        let bvh = Bvh::build(prims.clone());
+        let bvh = Bvh::build(&prims);
         let depth = bvh.depth();
         assert!(depth <= MAX_DEPTH, "4-wide depth {depth} > {MAX_DEPTH}");
         // Rays from far out toward each box's centre: the closest hit is that box or one in front.
