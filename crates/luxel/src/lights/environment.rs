@@ -104,9 +104,10 @@ impl EnvironmentMap {
     }
 
     /// A direction drawn in proportion to luminance × sin θ, with its
-    /// solid-angle density.
+    /// solid-angle density and the radiance arriving from it (its texel's,
+    /// known without finding the texel again).
     #[must_use]
-    pub fn sample(&self, u1: f64, u2: f64, u3: f64, u4: f64) -> (Vec3, f64) {
+    pub fn sample(&self, u1: f64, u2: f64, u3: f64, u4: f64) -> (Vec3, f64, Color) {
         let (w, h) = (self.image.width as usize, self.image.height as usize);
         let total = self.rows[h];
         let y = self.rows.partition_point(|&c| c <= u1 * total).saturating_sub(1).min(h - 1);
@@ -114,8 +115,8 @@ impl EnvironmentMap {
         let x = row.partition_point(|&c| c <= u2 * row[w]).saturating_sub(1).min(w - 1);
         let u = (x as f64 + u3) / w as f64;
         let v = 1.0 - (y as f64 + u4) / h as f64;
-        let d = self.direction_at(u, v);
-        (d, self.pdf(d))
+        let [r, g, b] = self.image.texels()[y * w + x];
+        (self.direction_at(u, v), self.texel_pdf(x, y), Color::new(r.into(), g.into(), b.into()))
     }
 
     /// The solid-angle density of [`EnvironmentMap::sample`] in direction `d`.
@@ -125,6 +126,12 @@ impl EnvironmentMap {
         let [u, v] = self.to_uv(d);
         let x = ((u * w as f64) as usize).min(w - 1);
         let y = (((1.0 - v) * h as f64) as usize).min(h - 1);
+        self.texel_pdf(x, y)
+    }
+
+    /// The solid-angle density of directions within texel (`x`, `y`).
+    fn texel_pdf(&self, x: usize, y: usize) -> f64 {
+        let (w, h) = (self.image.width as usize, self.image.height as usize);
         let row = &self.cols[y * (w + 1)..(y + 1) * (w + 1)];
         let p_texel = (row[x + 1] - row[x]) / self.rows[h];
         let sin = (PI * (y as f64 + 0.5) / h as f64).sin().max(1e-9);
@@ -163,8 +170,9 @@ mod tests {
         let mut rng = crate::sampling::Rng::for_sample(1, 1, 1, 1);
         let m = 200_000;
         let est: f64 = (0..m).map(|_| {
-            let (d, p) = env.sample(rng.next_f64(), rng.next_f64(), rng.next_f64(), rng.next_f64());
-            env.radiance(d).x / p
+            let (d, p, l) = env.sample(rng.next_f64(), rng.next_f64(), rng.next_f64(), rng.next_f64());
+            assert!((p - env.pdf(d)).abs() <= 1e-9 * p && l == env.radiance(d), "a sample's density and radiance are its direction's");
+            l.x / p
         }).sum::<f64>() / f64::from(m);
         let grid = env.mean().x * 4.0 * PI;
         assert!((est - grid).abs() / grid < 0.02, "{est} vs {grid}");

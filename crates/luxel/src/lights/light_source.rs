@@ -133,8 +133,8 @@ impl<'a> LightSource<'a> {
                 (inc.intensity != Color::ZERO).then(|| LiSample { wi: inc.l, li: light.emitted(basis) * (inc.falloff * inc.cone), pdf: 1.0, distance: inc.distance, delta: true, shadows: light.shadows })
             }
             Self::Map(light, map) => {
-                let (wi, pdf) = map.sample(u[0], u[1], u[2], u[3]);
-                (pdf > 0.0).then(|| LiSample { wi, li: basis.illuminant(light.strength() * map.radiance(wi)), pdf, distance: f64::INFINITY, delta: false, shadows: true })
+                let (wi, pdf, radiance) = map.sample(u[0], u[1], u[2], u[3]);
+                (pdf > 0.0).then(|| LiSample { wi, li: basis.illuminant(light.strength() * radiance), pdf, distance: f64::INFINITY, delta: false, shadows: true })
             }
             Self::Uniform { .. } => {
                 let wi = Frame::new(ctx.n).to_world(cosine_hemisphere(u[0], u[1]));
