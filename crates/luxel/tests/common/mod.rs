@@ -21,10 +21,12 @@ mod files;
 pub use files::{read_exr, shared};
 
 /// A scene with every light kind (point, spot, directional, an emitting
-/// quad and sphere, ambient, an environment map) and every BSDF model
-/// (Lambert, Phong, Blinn-Phong, GGX, glTF, mirror, glass), at depth 5
-/// with Russian roulette from the second vertex; its files are written
-/// under a folder of the test's own (`test`), as tests run at once.
+/// quad and sphere, ambient, an environment map), every BSDF model
+/// (Lambert, Phong, Blinn-Phong, GGX, glTF, mirror, glass) and every shape
+/// (plane, sphere, quad, box, triangle, a mesh with smooth normals, the same
+/// mesh moving), textured and transformed, at depth 5 with Russian roulette
+/// from the second vertex; its files are written under a folder of the
+/// test's own (`test`), as tests run at once. Objects 7 and 8 are the lamps.
 pub fn every_light_and_bsdf(test: &str) -> Scene {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("every-light").join(test);
     std::fs::create_dir_all(&dir).unwrap();
@@ -33,7 +35,11 @@ pub fn every_light_and_bsdf(test: &str) -> Scene {
         *p = [(i % 16) as f32 / 16.0, 0.4, (i / 16) as f32 / 8.0];
     }
     luxel::film::write_image(&sky, &dir.join("sky.exr"), &luxel::film::OutputOptions::default()).unwrap();
-    let toml = r#"
+    // A small tetrahedron with vertex normals (so shading normals differ
+    // from the faces') and texture coordinates.
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\nvn -1 -1 -1\nvn 1 0 0\nvn 0 1 0\nvn 0 0 1\nf 1/1/1 3/3/3 2/2/2\nf 1/1/1 2/2/2 4/3/4\nf 1/1/1 4/2/4 3/3/3\nf 2/1/2 3/2/3 4/3/4\n";
+    std::fs::write(dir.join("tetra.obj"), obj).unwrap();
+    let toml = r##"
         [render]
         width = 48
         height = 36
@@ -46,6 +52,7 @@ pub fn every_light_and_bsdf(test: &str) -> Scene {
         position = [0, 1.5, 6]
         look_at = [0, 0.5, 0]
         fov = 50
+        shutter = [0, 1]
         [materials.lambert]
         diffuse = 0.7
         specular = 0
@@ -124,6 +131,36 @@ pub fn every_light_and_bsdf(test: &str) -> Scene {
         edge_u = [1, 0, 0]
         edge_v = [0, 0, 1]
         material = "lamp"
+        [materials.checker]
+        diffuse = 0.6
+        specular = 0.2
+        shininess = 20
+        diffuse_texture = { checker = ["#e0e0e0", "#204080"], scale = 4 }
+        [[objects]]
+        type = "box"
+        min = [-0.25, 0, -0.25]
+        max = [0.25, 0.5, 0.25]
+        material = "checker"
+        transform = { rotate = [0, 35, 0], translate = [-2.7, 0, -0.6] }
+        [[objects]]
+        type = "triangle"
+        a = [2.3, 0, -0.8]
+        b = [3.1, 0, -0.8]
+        c = [2.7, 0.9, -1.0]
+        material = "ggx"
+        [[objects]]
+        type = "mesh"
+        file = "tetra.obj"
+        material = "checker"
+        transform = { scale = 0.7, rotate = [0, 20, 0], translate = [-1.0, 1.1, -1.0] }
+        [[objects]]
+        type = "mesh"
+        file = "tetra.obj"
+        material = "gltf"
+        transform = [
+          { time = 0, translate = [0.3, 1.2, -0.6], scale = 0.4 },
+          { time = 1, translate = [0.6, 1.3, -0.6], scale = 0.4, rotate = [0, 90, 0] },
+        ]
         [[lights]]
         type = "point"
         position = [2, 3, 3]
@@ -145,7 +182,7 @@ pub fn every_light_and_bsdf(test: &str) -> Scene {
         [[lights]]
         type = "environment"
         file = "sky.exr"
-    "#;
+    "##;
     let path = dir.join("scene.toml");
     std::fs::write(&path, toml).unwrap();
     luxel::scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
