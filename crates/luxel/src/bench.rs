@@ -107,7 +107,7 @@ pub fn closest(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
         |p| accel.closest8(p, 0xff, 0.0, &[inf; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
         |c| {
             let mut out = vec![None; c.len()];
-            accel.closest_stream(c, 0.0, &[inf; CHUNK][..c.len()], |k, i, t| object(&c[k], i, t), &mut out);
+            accel.closest_stream(c, 0.0, &[inf; CHUNK][..c.len()], crate::accel::Traversal::Interleaved, |k, i, t| object(&c[k], i, t), &mut out);
             out.iter().filter(|f| f.is_some()).count()
         },
     )
@@ -127,7 +127,7 @@ pub fn any(scene: &Scene, rays: &[Ray], width: Width) -> Throughput {
         |p| accel.any8(p, 0xff, 0.0, &[inf; 8], |j, i, t| object(&p[j], i, t)).iter().filter(|f| f.is_some()).count(),
         |c| {
             let mut out = vec![None; c.len()];
-            accel.any_stream(c, 0.0, &[inf; CHUNK][..c.len()], |k, i, t| object(&c[k], i, t), &mut out);
+            accel.any_stream(c, 0.0, &[inf; CHUNK][..c.len()], crate::accel::Traversal::Interleaved, |k, i, t| object(&c[k], i, t), &mut out);
             out.iter().filter(|f| f.is_some()).count()
         },
     )

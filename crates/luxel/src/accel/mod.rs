@@ -24,6 +24,7 @@ pub mod node8;
 pub mod packet;
 mod stack;
 mod stream;
+pub use stream::Traversal;
 pub mod tri4;
 
 use crate::geometry::bvh::{below, build_binary, reach, MAX_DEPTH};
@@ -648,18 +649,18 @@ mod tests {
             let bound = |i: usize| if i.is_multiple_of(5) { 0.5 + 8.0 * rnd(i as u64 + 77) } else { 9.0 };
             let single_to: Vec<Option<Found>> = rays.iter().enumerate().map(|(i, r)| accel.closest(r, 0.0, bound(i), |o, t| shape(o, r, t))).collect();
             let single_first: Vec<Option<Prim>> = rays.iter().enumerate().map(|(i, r)| accel.any(r, 0.0, bound(i), |o, t| shape(o, r, t).is_some())).collect();
-            for len in [1, 5, stream::INTERLEAVE, 3 * stream::INTERLEAVE + 1, rays.len()] {
+            for (len, how) in [1, 5, stream::INTERLEAVE, 3 * stream::INTERLEAVE + 1, rays.len()].into_iter().flat_map(|n| [(n, Traversal::Interleaved), (n, Traversal::OneByOne)]) {
                 let part = &rays[..len];
                 let t_max: Vec<f64> = (0..len).map(bound).collect();
                 let mut got = vec![None; len];
-                accel.closest_stream(part, 0.0, &t_max, |r, o, t| shape(o, &part[r], t), &mut got);
+                accel.closest_stream(part, 0.0, &t_max, how, |r, o, t| shape(o, &part[r], t), &mut got);
                 for (i, (a, b)) in got.iter().zip(&single_to).enumerate() {
-                    assert_eq!(a, b, "{build:?}: stream closest-hit, {len} rays, ray {i}");
+                    assert_eq!(a, b, "{build:?}: stream closest-hit ({how:?}), {len} rays, ray {i}");
                 }
                 let mut first = vec![None; len];
-                accel.any_stream(part, 0.0, &t_max, |r, o, t| shape(o, &part[r], t).is_some(), &mut first);
+                accel.any_stream(part, 0.0, &t_max, how, |r, o, t| shape(o, &part[r], t).is_some(), &mut first);
                 for (i, (a, b)) in first.iter().zip(&single_first).enumerate() {
-                    assert_eq!(a, b, "{build:?}: stream any-hit, {len} rays, ray {i}");
+                    assert_eq!(a, b, "{build:?}: stream any-hit ({how:?}), {len} rays, ray {i}");
                 }
             }
             assert!(single_to.iter().zip(&single).filter(|(a, b)| a.is_none() && b.is_some()).count() > 50, "some bounds cut hits off");
@@ -710,10 +711,10 @@ mod tests {
             let shape = |r: &Ray, t1: f64| plane.intersect(r, 0.0, t1).map(|h| h.t);
             let single: Vec<Option<Found>> = rays.iter().map(|r| accel.closest(r, 0.0, 9.0, |_, t| shape(r, t))).collect();
             let mut got = vec![None; rays.len()];
-            accel.closest_stream(&rays, 0.0, &t_max, |i, _, t| shape(&rays[i], t), &mut got);
+            accel.closest_stream(&rays, 0.0, &t_max, Traversal::Interleaved, |i, _, t| shape(&rays[i], t), &mut got);
             assert_eq!(got, single, "{build:?}");
             let mut first = vec![None; rays.len()];
-            accel.any_stream(&rays, 0.0, &t_max, |i, _, t| shape(&rays[i], t).is_some(), &mut first);
+            accel.any_stream(&rays, 0.0, &t_max, Traversal::Interleaved, |i, _, t| shape(&rays[i], t).is_some(), &mut first);
             assert_eq!(first, single.iter().map(|f| f.map(|_| Prim::Object(7))).collect::<Vec<_>>(), "{build:?}");
             assert!(single.iter().filter(|f| f.is_some()).count() > 10, "some rays meet the plane");
         }

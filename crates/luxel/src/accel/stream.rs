@@ -7,11 +7,13 @@
 //! it. A stream keeps [`INTERLEAVE`] traversals in flight and steps them in
 //! turn, one node or one leaf block a step; each step ends by prefetching
 //! what its ray visits next, so that load overlaps the other rays' steps.
-//! A stream whose rays all go nearly one way is traced ray by ray
-//! instead: its rays find their nodes in cache already, and interleaving
-//! only costs. Each traversal visits the nodes and leaves of the
-//! single-ray query in the same order (a node's leaves nearest first, then its interior
-//! children nearest first), so a stream returns exactly the single-ray hits.
+//! Where the rays find their nodes in cache anyway (coherent rays, or a
+//! tree that fits in cache), interleaving only costs: the caller says how
+//! a stream is traced ([`Traversal`]; the wavefront driver chooses by
+//! timing both). Each traversal visits the nodes and leaves of the
+//! single-ray query in the same order (a node's leaves nearest first, then
+//! its interior children nearest first), so a stream returns exactly the
+//! single-ray hits either way.
 
 use super::node8::{BoxRay, BoxTest, Node8};
 use super::tri4::Tri4;
@@ -20,6 +22,15 @@ use crate::math::Ray;
 
 /// Traversals in flight.
 pub const INTERLEAVE: usize = 8;
+
+/// How a stream's rays are traced; both give the same answers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Traversal {
+    /// [`INTERLEAVE`] traversals in flight, stepped in turn.
+    Interleaved,
+    /// One ray after the other.
+    OneByOne,
+}
 
 /// A closest-hit traversal in flight: ray `at` of the stream and the node
 /// or leaf it visits next (prefetched); its deferred entries are in the
@@ -42,50 +53,51 @@ struct Any<'a, B> {
 
 impl Accel {
     /// The nearest hit of each ray `rays[i]` within `(t_min, t_max[i])`,
-    /// into `out[i]`: the same as [`Accel::closest`] on each.
-    /// `object(i, o, t_max)` tests object `o` against ray `i` of the stream.
+    /// into `out[i]`: the same as [`Accel::closest`] on each, traced as
+    /// `how` says. `object(i, o, t_max)` tests object `o` against ray `i`
+    /// of the stream.
     #[allow(unsafe_code)]
-    pub fn closest_stream(&self, rays: &[Ray], t_min: f64, t_max: &[f64], mut object: impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
+    pub fn closest_stream(&self, rays: &[Ray], t_min: f64, t_max: &[f64], how: Traversal, mut object: impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
         assert!(rays.len() == out.len() && rays.len() == t_max.len(), "one bound and one result a ray");
         #[cfg(target_arch = "x86_64")]
         if self.build.avx2() {
             // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
-            return unsafe { self.closest_stream_avx2(rays, t_min, t_max, &mut object, out) };
+            return unsafe { self.closest_stream_avx2(rays, t_min, t_max, how, &mut object, out) };
         }
-        self.closest_interleaved::<BoxRay>(rays, t_min, t_max, &mut object, out);
+        self.closest_interleaved::<BoxRay>(rays, t_min, t_max, how, &mut object, out);
     }
 
     /// Whether anything lies along each ray `rays[i]` within
     /// `(t_min, t_max[i])`, and the first primitive found: the same as
-    /// [`Accel::any`] on each.
+    /// [`Accel::any`] on each, traced as `how` says.
     #[allow(unsafe_code)]
-    pub fn any_stream(&self, rays: &[Ray], t_min: f64, t_max: &[f64], mut object: impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
+    pub fn any_stream(&self, rays: &[Ray], t_min: f64, t_max: &[f64], how: Traversal, mut object: impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
         assert!(rays.len() == out.len() && rays.len() == t_max.len(), "one bound and one result a ray");
         #[cfg(target_arch = "x86_64")]
         if self.build.avx2() {
             // SAFETY: as in `closest_stream`.
-            return unsafe { self.any_stream_avx2(rays, t_min, t_max, &mut object, out) };
+            return unsafe { self.any_stream_avx2(rays, t_min, t_max, how, &mut object, out) };
         }
-        self.any_interleaved::<BoxRay>(rays, t_min, t_max, &mut object, out);
+        self.any_interleaved::<BoxRay>(rays, t_min, t_max, how, &mut object, out);
     }
 
     /// [`Self::closest_stream`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn closest_stream_avx2(&self, rays: &[Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
-        self.closest_interleaved::<super::node8::BoxRayAvx2>(rays, t_min, t_max, object, out);
+    fn closest_stream_avx2(&self, rays: &[Ray], t_min: f64, t_max: &[f64], how: Traversal, object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
+        self.closest_interleaved::<super::node8::BoxRayAvx2>(rays, t_min, t_max, how, object, out);
     }
 
     /// [`Self::any_stream`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn any_stream_avx2(&self, rays: &[Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
-        self.any_interleaved::<super::node8::BoxRayAvx2>(rays, t_min, t_max, object, out);
+    fn any_stream_avx2(&self, rays: &[Ray], t_min: f64, t_max: &[f64], how: Traversal, object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
+        self.any_interleaved::<super::node8::BoxRayAvx2>(rays, t_min, t_max, how, object, out);
     }
 
     #[inline(always)]
-    fn closest_interleaved<B: BoxTest>(&self, rays: &[Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
-        if self.nodes.is_empty() || coherent(rays) {
+    fn closest_interleaved<B: BoxTest>(&self, rays: &[Ray], t_min: f64, t_max: &[f64], how: Traversal, object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, out: &mut [Option<Found>]) {
+        if self.nodes.is_empty() || how == Traversal::OneByOne {
             for (at, (r, o)) in rays.iter().zip(out.iter_mut()).enumerate() {
                 *o = self.closest_in::<B>(r, t_min, t_max[at], |i, t| object(at, i, t));
             }
@@ -140,8 +152,8 @@ impl Accel {
     }
 
     #[inline(always)]
-    fn any_interleaved<B: BoxTest>(&self, rays: &[Ray], t_min: f64, t_max: &[f64], object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
-        if self.nodes.is_empty() || coherent(rays) {
+    fn any_interleaved<B: BoxTest>(&self, rays: &[Ray], t_min: f64, t_max: &[f64], how: Traversal, object: &mut impl FnMut(usize, u32, f64) -> bool, out: &mut [Option<Prim>]) {
+        if self.nodes.is_empty() || how == Traversal::OneByOne {
             for (at, (r, o)) in rays.iter().zip(out.iter_mut()).enumerate() {
                 *o = self.any_in::<B>(r, t_min, t_max[at], |i, t| object(at, i, t));
             }
@@ -255,14 +267,3 @@ fn interleave<C, Q, S: Default>(n: usize, state: &mut C, start: impl Fn(usize) -
     }
 }
 
-/// Whether a stream's rays go nearly one way (their unit directions' mean
-/// at least [`COHERENT`] long), as a camera's rays or the shadow rays
-/// toward one light do: each then finds the nodes the ray before it
-/// brought into cache, and single-ray traversal is the faster.
-fn coherent(rays: &[Ray]) -> bool {
-    let sum = rays.iter().fold(crate::math::Vec3::ZERO, |s, r| s + r.dir.normalize_or_zero());
-    sum.length() >= COHERENT * rays.len() as f64
-}
-
-/// The mean direction's length above which a stream is traced ray by ray.
-const COHERENT: f64 = 0.9;

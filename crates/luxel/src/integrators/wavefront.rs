@@ -2,6 +2,10 @@
 //! together, vertex by vertex, so that the ray engine traces their rays as
 //! streams ([`Scene::intersect_stream`], [`Scene::occluded_stream`]), whose
 //! interleaved traversals overlap the memory waits of incoherent rays.
+//! Where the scene's tree stays in cache, or the rays are coherent,
+//! interleaving only costs; each stage times both ways of tracing its
+//! streams at each depth ([`Choice`]) and keeps the faster. Both give the
+//! same hits, so the choice changes the speed and never the image.
 //!
 //! Each round traces every live path's ray as one stream; takes each
 //! path's vertex with [`Path::vertex`] (the estimator itself, its light
@@ -14,6 +18,7 @@
 
 use super::path::{Path, Share, Shadows, Tally};
 use super::RayCount;
+use crate::accel::Traversal;
 use crate::geometry::Hit;
 use crate::math::Ray;
 use crate::sampling::Sampler;
@@ -24,6 +29,56 @@ use web_time::Instant;
 /// Paths in flight together: long streams for the ray engine, a few
 /// megabytes of path state.
 pub const WAVE: usize = 1024;
+
+/// Which way a stage traces its streams at one depth, chosen by timing:
+/// each way is tried once, then the faster (by a running mean of
+/// nanoseconds a ray) is kept, and the other tried again every
+/// [`Choice::RETRY`] streams, in case the rays have changed.
+#[derive(Clone, Copy, Debug, Default)]
+struct Choice {
+    /// Nanoseconds a ray, interleaved and one by one (0: not yet timed).
+    ns: [f64; 2],
+    rounds: u32,
+}
+
+impl Choice {
+    const RETRY: u32 = 16;
+    const WAYS: [Traversal; 2] = [Traversal::Interleaved, Traversal::OneByOne];
+
+    /// The way the next stream is traced.
+    fn pick(&self) -> Traversal {
+        if let Some(k) = self.ns.iter().position(|&ns| ns == 0.0) {
+            return Self::WAYS[k];
+        }
+        let faster = usize::from(self.ns[1] < self.ns[0]);
+        Self::WAYS[if self.rounds.is_multiple_of(Self::RETRY) { 1 - faster } else { faster }]
+    }
+
+    /// Records that `rays` rays traced `how` took `ns` nanoseconds.
+    fn record(&mut self, how: Traversal, rays: usize, ns: u64) {
+        if rays == 0 {
+            return;
+        }
+        let k = usize::from(how == Traversal::OneByOne);
+        let per = (ns as f64 / rays as f64).max(f64::MIN_POSITIVE);
+        self.ns[k] = if self.ns[k] == 0.0 { per } else { 0.75 * self.ns[k] + 0.25 * per };
+        self.rounds += 1;
+    }
+}
+
+/// The depths timed apart (the camera's rays, the first bounce's, the
+/// second's, and all deeper ones together): their rays differ most.
+const DEPTHS: usize = 4;
+
+/// The choices of the extension and the shadow stage, by depth.
+type Choices = [[Choice; DEPTHS]; 2];
+
+thread_local! {
+    /// Each thread's choices, kept from one call of [`trace`] to the next
+    /// (a render calls it row by row), so the timing is paid once a
+    /// render rather than once a row.
+    static CHOICES: std::cell::Cell<Choices> = const { std::cell::Cell::new([[Choice { ns: [0.0; 2], rounds: 0 }; DEPTHS]; 2]) };
+}
 
 /// One path in flight and what it has gathered.
 struct Lane<B: Basis> {
@@ -65,9 +120,10 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
     let mut hits: Vec<Option<Hit>> = Vec::new();
     let mut blocked: Vec<Option<usize>> = Vec::new();
     let mut shadows = Gathered { lane: 0, rays: Vec::new(), t_max: Vec::new(), shares: Vec::new() };
+    let [mut extend, mut occlude] = CHOICES.get();
     for first in (0..n).step_by(WAVE) {
         if stop(first) {
-            return;
+            break;
         }
         lanes.clear();
         live.clear();
@@ -79,14 +135,20 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             }
             lanes.push(Lane { path, rng, basis, sum: B::Value::ZERO });
         }
-        while !live.is_empty() {
+        for depth in 0.. {
+            if live.is_empty() {
+                break;
+            }
+            let d = depth.min(DEPTHS - 1);
             let t0 = Instant::now();
             round.clear();
             round.extend(live.iter().filter_map(|&i| lanes[i].path.as_ref().map(|p| p.ray)));
             hits.clear();
             hits.resize(round.len(), None);
-            scene.intersect_stream(&round, &mut hits);
+            let how = extend[d].pick();
+            scene.intersect_stream(&round, how, &mut hits);
             let t1 = Instant::now();
+            extend[d].record(how, round.len(), (t1 - t0).as_nanos() as u64);
             shadows.rays.clear();
             shadows.t_max.clear();
             shadows.shares.clear();
@@ -105,7 +167,9 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             let t2 = Instant::now();
             blocked.clear();
             blocked.resize(shadows.rays.len(), None);
-            scene.occluded_stream(&shadows.rays, &shadows.t_max, &mut blocked);
+            let how = occlude[d].pick();
+            scene.occluded_stream(&shadows.rays, &shadows.t_max, how, &mut blocked);
+            occlude[d].record(how, shadows.rays.len(), (Instant::now() - t2).as_nanos() as u64);
             for (&(i, c), b) in shadows.shares.iter().zip(&blocked) {
                 if b.is_none() {
                     lanes[i].sum += c;
@@ -124,5 +188,38 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             };
             finish(first + k, &lane.basis, l);
         }
+    }
+    CHOICES.set([extend, occlude]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stage_tries_both_ways_then_keeps_the_faster_and_retries_the_other() {
+        let mut c = Choice::default();
+        assert_eq!(c.pick(), Traversal::Interleaved);
+        c.record(Traversal::Interleaved, 100, 30_000);
+        assert_eq!(c.pick(), Traversal::OneByOne);
+        c.record(Traversal::OneByOne, 100, 10_000);
+        let mut slower = 0;
+        for _ in 0..64 {
+            let how = c.pick();
+            slower += usize::from(how == Traversal::Interleaved);
+            c.record(how, 100, if how == Traversal::OneByOne { 10_000 } else { 30_000 });
+        }
+        assert_eq!(slower, 64 / Choice::RETRY as usize, "the slower way is retried once every RETRY streams");
+        // When the rays change and the other way becomes the faster, the
+        // retries find it.
+        for _ in 0..4 * Choice::RETRY {
+            let how = c.pick();
+            c.record(how, 100, if how == Traversal::OneByOne { 50_000 } else { 20_000 });
+        }
+        assert_eq!(c.pick(), Traversal::Interleaved);
+        // An empty stream teaches nothing.
+        let before = c;
+        c.record(Traversal::OneByOne, 0, 5);
+        assert_eq!((c.ns, c.rounds), (before.ns, before.rounds));
     }
 }

@@ -26,7 +26,7 @@ pub use reader::{check_image_size, format_of, load, load_with, parse, parse_with
 use crate::camera::Camera;
 use crate::color::Color;
 use crate::film::{PixelFilter, Tonemap};
-use crate::accel::{Accel, Found, Prim};
+use crate::accel::{Accel, Found, Prim, Traversal};
 use crate::geometry::{Hit, Meshes, Object, Shape};
 use crate::lights::{Light, LightKind, LightSource, Source};
 use crate::materials::Material;
@@ -262,12 +262,12 @@ impl Scene {
 
     /// The nearest surface hit by each ray `rays[i]` beyond 0, into
     /// `out[i]`: [`Scene::intersect`] on each, traced as a stream
-    /// ([`Accel::closest_stream`]).
-    pub fn intersect_stream(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
+    /// ([`Accel::closest_stream`]) as `how` says.
+    pub fn intersect_stream(&self, rays: &[Ray], how: Traversal, out: &mut [Option<Hit>]) {
         let n = rays.len();
         let mut best = vec![Nearest::default(); n];
         let mut found = vec![None; n];
-        self.accel.closest_stream(rays, 0.0, &vec![f64::INFINITY; n], |r, i, t_max| self.object_closest(&rays[r], i, 0.0, t_max, &mut best[r]), &mut found);
+        self.accel.closest_stream(rays, 0.0, &vec![f64::INFINITY; n], how, |r, i, t_max| self.object_closest(&rays[r], i, 0.0, t_max, &mut best[r]), &mut found);
         for (((o, r), f), b) in out.iter_mut().zip(rays).zip(found).zip(best) {
             *o = f.and_then(|f| self.hit_of(r, f, b));
         }
@@ -380,10 +380,11 @@ impl Scene {
     }
 
     /// [`Scene::occluded`] for each ray `rays[i]` within `(0, t_max[i])`,
-    /// into `out[i]`, traced as a stream ([`Accel::any_stream`]).
-    pub fn occluded_stream(&self, rays: &[Ray], t_max: &[f64], out: &mut [Option<usize>]) {
+    /// into `out[i]`, traced as a stream ([`Accel::any_stream`]) as `how`
+    /// says.
+    pub fn occluded_stream(&self, rays: &[Ray], t_max: &[f64], how: Traversal, out: &mut [Option<usize>]) {
         let mut first = vec![None; rays.len()];
-        self.accel.any_stream(rays, 0.0, t_max, |r, i, t_max| self.object_any(&rays[r], i, t_max), &mut first);
+        self.accel.any_stream(rays, 0.0, t_max, how, |r, i, t_max| self.object_any(&rays[r], i, t_max), &mut first);
         for (o, p) in out.iter_mut().zip(first) {
             *o = p.map(|p| self.owner_of(p));
         }
