@@ -107,7 +107,11 @@ def mitsuba_scene(path, spp):
         if light["type"] == "point":
             scene[f"light-{i}"] = {"type": "point", "position": [float(x) for x in light["position"]], "intensity": rgb(s)}
         elif light["type"] == "environment":
-            scene[f"light-{i}"] = {"type": "envmap", "filename": os.path.join(here, light["file"]), "scale": s}
+            # Mitsuba's image centre looks along +z, Luxel's along −z (both
+            # with the top row up): half a turn about +y, and then Luxel's
+            # `rotate` on top.
+            turn = 180.0 + float(light.get("rotate", 0))
+            scene[f"light-{i}"] = {"type": "envmap", "filename": os.path.join(here, light["file"]), "scale": s, "to_world": mi.ScalarTransform4f().rotate([0, 1, 0], turn)}
         else:
             sys.exit(f"bench.py: light type {light['type']} has no Mitsuba twin here")
     return mi.load_dict(scene)
