@@ -133,7 +133,7 @@ pub struct Path<C> {
 }
 
 impl<C: Channels> Path<C> {
-    /// The path of `camera_ray` in `basis`; `None` where `max_depth` is 0.
+    /// The path of `camera_ray`; `None` where `max_depth` is 0.
     #[must_use]
     pub fn start(scene: &Scene, camera_ray: &Ray) -> Option<Self> {
         let ray = *camera_ray;
