@@ -15,9 +15,8 @@
 //! its interior children nearest first), so a stream returns exactly the
 //! single-ray hits either way.
 
-use super::node8::{BoxRay, BoxTest, Node8};
-use super::tri4::Tri4;
-use super::{below, reach, Accel, Found, Nearest, Prepared, Prim, Stack, INDEX, LEAF, OBJECT, STACK};
+use super::node8::{BoxRay, BoxTest};
+use super::{below, reach, Accel, Found, Nearest, Prepared, Prim, Stack, LEAF, STACK};
 use crate::math::Ray;
 
 /// Traversals in flight.
@@ -216,6 +215,7 @@ impl Accel {
     fn prefetch(&self, c: u32) {
         #[cfg(target_arch = "x86_64")]
         {
+            use super::{node8::Node8, tri4::Tri4, INDEX, OBJECT};
             use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
             let (p, len): (*const i8, usize) = if c & LEAF == 0 {
                 (self.nodes.as_ptr().wrapping_add(c as usize).cast(), size_of::<Node8>())
