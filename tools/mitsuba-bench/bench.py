@@ -15,12 +15,12 @@ a brown ground) and exits. Not part of the test suite.
 """
 
 import argparse
-import math
 import os
 import sys
 import time
 import tomllib
 
+import drjit as dr
 import mitsuba as mi
 
 
@@ -56,16 +56,12 @@ def material(m):
 
 
 def quad(o, u, v):
+    """The rectangle's to_world: [-1, 1]² onto the parallelogram o + a·u + b·v, normal u × v."""
     o, u, v = (mi.ScalarVector3f(*x) for x in (o, u, v))
-    n = dr_normalize(mi.ScalarVector3f(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]))
+    n = dr.normalize(dr.cross(u, v))
     c = o + u * 0.5 + v * 0.5
     m = [[u[0] / 2, v[0] / 2, n[0], c[0]], [u[1] / 2, v[1] / 2, n[1], c[1]], [u[2] / 2, v[2] / 2, n[2], c[2]], [0, 0, 0, 1]]
     return mi.ScalarTransform4f(m)
-
-
-def dr_normalize(v):
-    length = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-    return mi.ScalarVector3f(v[0] / length, v[1] / length, v[2] / length)
 
 
 def mitsuba_scene(path, spp):

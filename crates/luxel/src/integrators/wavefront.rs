@@ -34,7 +34,7 @@ pub const WAVE: usize = 1024;
 /// each way is tried once, then the faster (by a running mean of
 /// nanoseconds a ray) is kept, and the other tried again every
 /// [`Choice::RETRY`] streams, in case the rays have changed.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct Choice {
     /// Nanoseconds a ray, interleaved and one by one (0: not yet timed).
     ns: [f64; 2],
@@ -42,6 +42,8 @@ struct Choice {
 }
 
 impl Choice {
+    /// Neither way timed yet.
+    const UNTIMED: Choice = Choice { ns: [0.0; 2], rounds: 0 };
     const RETRY: u32 = 16;
     const WAYS: [Traversal; 2] = [Traversal::Interleaved, Traversal::OneByOne];
 
@@ -77,7 +79,7 @@ thread_local! {
     /// Each thread's choices, kept from one call of [`trace`] to the next
     /// (a render calls it row by row), so the timing is paid once a
     /// render rather than once a row.
-    static CHOICES: std::cell::Cell<Choices> = const { std::cell::Cell::new([[Choice { ns: [0.0; 2], rounds: 0 }; DEPTHS]; 2]) };
+    static CHOICES: std::cell::Cell<Choices> = const { std::cell::Cell::new([[Choice::UNTIMED; DEPTHS]; 2]) };
 }
 
 /// One path in flight and what it has gathered.
@@ -198,7 +200,7 @@ mod tests {
 
     #[test]
     fn a_stage_tries_both_ways_then_keeps_the_faster_and_retries_the_other() {
-        let mut c = Choice::default();
+        let mut c = Choice::UNTIMED;
         assert_eq!(c.pick(), Traversal::Interleaved);
         c.record(Traversal::Interleaved, 100, 30_000);
         assert_eq!(c.pick(), Traversal::OneByOne);

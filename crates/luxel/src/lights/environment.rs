@@ -115,8 +115,7 @@ impl EnvironmentMap {
         let x = row.partition_point(|&c| c <= u2 * row[w]).saturating_sub(1).min(w - 1);
         let u = (x as f64 + u3) / w as f64;
         let v = 1.0 - (y as f64 + u4) / h as f64;
-        let [r, g, b] = self.image.texels()[y * w + x];
-        (self.direction_at(u, v), self.texel_pdf(x, y), Color::new(r.into(), g.into(), b.into()))
+        (self.direction_at(u, v), self.texel_pdf(x, y), self.image.texel(x as i64, y as i64))
     }
 
     /// The solid-angle density of [`EnvironmentMap::sample`] in direction `d`.

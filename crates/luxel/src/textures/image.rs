@@ -119,7 +119,9 @@ impl ImageTexture {
         Ok(Self::new(w, h, texels, wrap))
     }
 
-    fn texel(&self, x: i64, y: i64) -> Color {
+    /// Texel (`x`, `y`), row 0 at the top, wrapped or clamped as the
+    /// texture says.
+    pub(crate) fn texel(&self, x: i64, y: i64) -> Color {
         let (w, h) = (i64::from(self.width), i64::from(self.height));
         let (x, y) = match self.wrap {
             Wrap::Repeat => (x.rem_euclid(w), y.rem_euclid(h)),
