@@ -3,7 +3,9 @@
 //! primitives near its path.
 //!
 //! - Build: binned surface-area heuristic (16 bins on the axis of largest
-//!   centroid extent), leaves of at most [`MAX_LEAF`] primitives — or of
+//!   centroid extent; each side's count rounded up to whole leaves, as
+//!   Embree's `sahBlockSize`, so leaves come out full), leaves of at most
+//!   [`MAX_LEAF`] primitives — or of
 //!   one, for primitives whose test costs as much as a leaf's (analytic
 //!   shapes, see [`Bvh::build_weighted`]); the two halves of large nodes are
 //!   built in parallel (rayon).
@@ -760,7 +762,9 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
         if left_count == 0 || right_count == 0 {
             continue;
         }
-        let cost = left.bounds().half_area() * left_count as f32 + right[b].bounds().half_area() * right_count as f32;
+        // Counted in whole leaves: a leaf block costs the same however
+        // few of its lanes are used.
+        let cost = left.bounds().half_area() * left_count.div_ceil(MAX_LEAF) as f32 + right[b].bounds().half_area() * right_count.div_ceil(MAX_LEAF) as f32;
         if cost < best_cost {
             (best, best_cost, best_left) = (b, cost, left);
         }
