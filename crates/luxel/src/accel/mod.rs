@@ -8,8 +8,8 @@
 //!
 //! - Build: the binned-SAH binary tree of [`crate::geometry::bvh`],
 //!   triangles renumbered into leaf order, collapsed into 8-wide nodes
-//!   ([`node8`]) whose leaves are blocks of four triangles stored in `f32`
-//!   ([`tri4`]) or one analytic shape.
+//!   ([`node8`]) whose leaves are blocks of four triangles in `f32`
+//!   sharing their distinct corners ([`tri4`]), or one analytic shape.
 //! - Traversal: eight boxes a step in `f32` lanes, nearest child first;
 //!   four triangles a step, classified conservatively (sure hit, sure
 //!   miss, in doubt), with the lanes in doubt and the final hit decided by
@@ -33,7 +33,7 @@ use crate::math::Ray;
 use crate::simd::Build;
 use stack::Stack;
 use node8::{BoxRay, BoxTest, Node8, INDEX, LEAF, OBJECT, WIDTH};
-use tri4::{Tri4, TriRay};
+use tri4::{Gather, Tri4, TriRay};
 
 /// Traversal stack entries: a step defers at most eight children, and an
 /// 8-wide node is never deeper than its binary node.
@@ -143,7 +143,7 @@ impl Accel {
         order.extend((0..n_tri).filter(|&t| !seen[t as usize]));
         meshes.reorder(&order);
         // The triangle leaves numbered in node order; their blocks are then
-        // filled in parallel.
+        // made in parallel, and each leaf's reference set to its first block.
         let mut nodes = node8::collapse(&binary.nodes);
         let mut leaves = Vec::new();
         for n in &mut nodes {
@@ -164,7 +164,31 @@ impl Accel {
             }
         }
         let meshes = &*meshes;
-        let tris = leaves.par_iter().map(|ids| Tri4::new(meshes, ids)).collect();
+        let parts: Vec<Vec<Tri4>> = leaves
+            .par_chunks(4096)
+            .map(|chunk| {
+                let mut part = Vec::with_capacity(chunk.len() + chunk.len() / 8);
+                for ids in chunk {
+                    let (b, n) = Tri4::leaf(meshes, ids);
+                    part.extend_from_slice(&b[..n]);
+                }
+                part
+            })
+            .collect();
+        let mut tris = Vec::with_capacity(parts.iter().map(Vec::len).sum());
+        for part in parts {
+            tris.extend_from_slice(&part);
+        }
+        assert!(tris.len() <= INDEX as usize, "more leaf blocks than a child reference can name");
+        // A leaf starts where the block before it does not go on.
+        let first: Vec<u32> = (0..tris.len() as u32).filter(|&b| b == 0 || !tris[b as usize - 1].more()).collect();
+        for n in &mut nodes {
+            for k in 0..WIDTH {
+                if n.used(k) && n.child[k] & (LEAF | OBJECT) == LEAF {
+                    n.child[k] = LEAF | first[(n.child[k] & INDEX) as usize];
+                }
+            }
+        }
         Self { nodes, tris, unbounded, bounds: binary.nodes[0].bounds(), build }
     }
 
@@ -284,7 +308,7 @@ impl Accel {
             Best::None => None,
             Best::Exact(f) => Some(f),
             Best::Sure(b, l) => match self.tris[b as usize].exact(l, tri, near.t_min, t_max) {
-                Some(h) => Some(Found::Triangle(self.tris[b as usize].ids[l], h)),
+                Some(h) => Some(Found::Triangle(self.tris[b as usize].id(l), h)),
                 None => match retrace().best {
                     Best::Exact(f) => Some(f),
                     _ => None,
@@ -328,7 +352,7 @@ impl Accel {
                     if t > near.prune {
                         break;
                     }
-                    near.leaf(self, n.child[k as usize], &r.tri, object, exact);
+                    near.leaf::<B::Leaf>(self, n.child[k as usize], &r.tri, object, exact);
                 }
                 // A hit may have brought some interior children out of reach.
                 if near.prune < prune {
@@ -386,7 +410,7 @@ impl Accel {
             while m != 0 {
                 let c = n.child[m.trailing_zeros() as usize];
                 m &= m - 1;
-                if let Some(p) = self.leaf_any(c, &r.tri, (t_min, t_max), (lo, hi), object) {
+                if let Some(p) = self.leaf_any::<B::Leaf>(c, &r.tri, (t_min, t_max), (lo, hi), object) {
                     return Some(p);
                 }
             }
@@ -402,24 +426,30 @@ impl Accel {
     /// The first hit in leaf `c` of a ray in `(t_min, t_max)`, if any;
     /// `(lo, hi)` is that range in `f32`, rounded outward.
     #[inline(always)]
-    fn leaf_any(&self, c: u32, r: &TriRay<'_>, (t_min, t_max): (f64, f64), (lo, hi): (f32, f32), object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+    fn leaf_any<G: Gather>(&self, c: u32, r: &TriRay<'_>, (t_min, t_max): (f64, f64), (lo, hi): (f32, f32), object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         if c & OBJECT != 0 {
             return object(c & INDEX, t_max).then_some(Prim::Object(c & INDEX));
         }
-        let b = &self.tris[(c & INDEX) as usize];
-        let v = tri4::test(b, r, lo, hi);
-        if v.sure != 0 {
-            return Some(Prim::Triangle(b.ids[v.sure.trailing_zeros() as usize]));
-        }
-        let mut doubt = v.doubt;
-        while doubt != 0 {
-            let l = doubt.trailing_zeros() as usize;
-            doubt &= doubt - 1;
-            if b.exact(l, r, t_min, t_max).is_some() {
-                return Some(Prim::Triangle(b.ids[l]));
+        let mut at = (c & INDEX) as usize;
+        loop {
+            let b = &self.tris[at];
+            let v = tri4::test::<G>(b, r, lo, hi);
+            if v.sure != 0 {
+                return Some(Prim::Triangle(b.id(v.sure.trailing_zeros() as usize)));
             }
+            let mut doubt = v.doubt;
+            while doubt != 0 {
+                let l = doubt.trailing_zeros() as usize;
+                doubt &= doubt - 1;
+                if b.exact(l, r, t_min, t_max).is_some() {
+                    return Some(Prim::Triangle(b.id(l)));
+                }
+            }
+            if !b.more() {
+                return None;
+            }
+            at += 1;
         }
-        None
     }
 }
 
@@ -444,7 +474,7 @@ impl Nearest {
     /// Tests leaf `c`; `exact` sends every lane the `f32` test does not rule
     /// out to the exact test.
     #[inline(always)]
-    fn leaf(&mut self, accel: &Accel, c: u32, r: &TriRay<'_>, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
+    fn leaf<G: Gather>(&mut self, accel: &Accel, c: u32, r: &TriRay<'_>, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
         if c & OBJECT != 0 {
             let i = c & INDEX;
             if let Some(t) = object(i, self.best_t) {
@@ -454,27 +484,33 @@ impl Nearest {
             }
             return;
         }
-        let block = c & INDEX;
-        let b = &accel.tris[block as usize];
-        let v = tri4::test(b, r, self.lo, self.prune);
-        let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
-        while sure != 0 {
-            let l = sure.trailing_zeros() as usize;
-            sure &= sure - 1;
-            if f64::from(v.t[l]) < self.best_t {
-                self.best_t = f64::from(v.t[l]);
-                self.prune = self.prune.min(v.t_hi[l]);
-                self.best = Best::Sure(block, l);
+        let mut block = c & INDEX;
+        loop {
+            let b = &accel.tris[block as usize];
+            let v = tri4::test::<G>(b, r, self.lo, self.prune);
+            let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
+            while sure != 0 {
+                let l = sure.trailing_zeros() as usize;
+                sure &= sure - 1;
+                if f64::from(v.t[l]) < self.best_t {
+                    self.best_t = f64::from(v.t[l]);
+                    self.prune = self.prune.min(v.t_hi[l]);
+                    self.best = Best::Sure(block, l);
+                }
             }
-        }
-        while doubt != 0 {
-            let l = doubt.trailing_zeros() as usize;
-            doubt &= doubt - 1;
-            if let Some(h) = b.exact(l, r, self.t_min, self.best_t) {
-                self.best_t = h.t;
-                self.prune = self.prune.min(reach(h.t));
-                self.best = Best::Exact(Found::Triangle(b.ids[l], h));
+            while doubt != 0 {
+                let l = doubt.trailing_zeros() as usize;
+                doubt &= doubt - 1;
+                if let Some(h) = b.exact(l, r, self.t_min, self.best_t) {
+                    self.best_t = h.t;
+                    self.prune = self.prune.min(reach(h.t));
+                    self.best = Best::Exact(Found::Triangle(b.id(l), h));
+                }
             }
+            if !b.more() {
+                return;
+            }
+            block += 1;
         }
     }
 }
@@ -548,14 +584,20 @@ mod tests {
     fn the_collapse_keeps_every_leaf_once_and_fills_its_nodes() {
         let (mut meshes, _) = soup(20_000, 0);
         let accel = Accel::new(&mut meshes, &[], Build::PORTABLE);
-        // Each four-triangle block is one node's child, once.
+        // Each leaf's first block is one node's child, once; the blocks it
+        // goes on in are no node's.
         let mut seen = vec![0u32; accel.tris.len()];
         for n in &accel.nodes {
             for k in (0..WIDTH).filter(|&k| n.used(k) && n.child[k] & LEAF != 0) {
                 seen[(n.child[k] & INDEX) as usize] += 1;
             }
         }
-        assert!(seen.iter().all(|&c| c == 1));
+        for (b, &c) in seen.iter().enumerate() {
+            let goes_on = b > 0 && accel.tris[b - 1].more();
+            assert_eq!(c, u32::from(!goes_on), "block {b}");
+        }
+        // The soup's triangles share no corners, so some leaves take two blocks.
+        assert!(accel.tris.iter().any(Tri4::more));
         // A subtree whose leaves fit in the free slots is opened rather than
         // made a node of its own: most nodes are close to full.
         let (_, _, fill) = accel.expected_work();

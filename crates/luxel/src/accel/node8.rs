@@ -72,6 +72,9 @@ impl Node8 {
 /// A ray prepared for box tests in `f32` against a node's eight children,
 /// one implementation per SIMD build.
 pub trait BoxTest: Copy {
+    /// How the same SIMD build spreads a leaf block's corners into lanes.
+    type Leaf: super::tri4::Gather;
+
     /// Prepares a ray with `f32` origin and reciprocal direction.
     fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self;
 
@@ -107,6 +110,7 @@ pub struct BoxRay {
 }
 
 impl BoxTest for BoxRay {
+    type Leaf = super::tri4::Portable;
     type Dist = [f32; WIDTH];
 
     #[inline(always)]
@@ -163,6 +167,7 @@ pub struct BoxRayAvx2 {
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 impl BoxTest for BoxRayAvx2 {
+    type Leaf = super::tri4::Avx2;
     type Dist = std::arch::x86_64::__m256;
 
     #[inline(always)]

@@ -8,7 +8,9 @@
 //! traced alone.
 
 use super::node8::{BoxRay, WIDEN, WIDTH};
-use super::tri4::TriRay;
+#[cfg(target_arch = "x86_64")]
+use super::tri4::Avx2;
+use super::tri4::{Gather, Portable, TriRay};
 use super::{below, reach, sorted, Accel, Found, Nearest, Prim, Stack, LEAF, STACK};
 use crate::math::Ray;
 
@@ -77,26 +79,26 @@ impl Accel {
             // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
             return unsafe { self.closest8_avx2(rays, active, t_min, t_max, object) };
         }
-        self.closest8_in(rays, active, t_min, t_max, object)
+        self.closest8_in::<Portable>(rays, active, t_min, t_max, object)
     }
 
     /// [`Self::closest8`] compiled for AVX2 and FMA (see [`Accel::closest`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn closest8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
-        self.closest8_in(rays, active, t_min, t_max, object)
+        self.closest8_in::<Avx2>(rays, active, t_min, t_max, object)
     }
 
     #[inline(always)]
-    fn closest8_in(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+    fn closest8_in<G: Gather>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
         let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
-        let near = self.packet_closest(rays, u32::from(active), t_min, t_max, &tri, &mut object, false);
+        let near = self.packet_closest::<G>(rays, u32::from(active), t_min, t_max, &tri, &mut object, false);
         std::array::from_fn(|j| {
             if active & (1 << j) == 0 {
                 return None;
             }
             let found = self.finish(near[j], &tri[j], t_max[j], || {
-                let retraced = self.packet_closest(rays, 1 << j, t_min, t_max, &tri, &mut object, true);
+                let retraced = self.packet_closest::<G>(rays, 1 << j, t_min, t_max, &tri, &mut object, true);
                 retraced[j]
             });
             self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
@@ -113,18 +115,18 @@ impl Accel {
             // SAFETY: as in `closest8`.
             return unsafe { self.any8_avx2(rays, active, t_min, t_max, object) };
         }
-        self.any8_in(rays, active, t_min, t_max, object)
+        self.any8_in::<Portable>(rays, active, t_min, t_max, object)
     }
 
     /// [`Self::any8`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn any8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
-        self.any8_in(rays, active, t_min, t_max, object)
+        self.any8_in::<Avx2>(rays, active, t_min, t_max, object)
     }
 
     #[inline(always)]
-    fn any8_in(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+    fn any8_in<G: Gather>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
         let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
         let mut out = [None; PACKET];
         let mut open = u32::from(active);
@@ -149,7 +151,7 @@ impl Accel {
                     while m != 0 {
                         let j = m.trailing_zeros() as usize;
                         m &= m - 1;
-                        if let Some(p) = self.leaf_any(c, &tri[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
+                        if let Some(p) = self.leaf_any::<G>(c, &tri[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
                             out[j] = Some(p);
                             open &= !(1 << j);
                         }
@@ -178,7 +180,7 @@ impl Accel {
     /// The tree part of a packet's closest-hit query, for the rays in `active`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn packet_closest(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], tri: &[TriRay<'_>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
+    fn packet_closest<G: Gather>(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], tri: &[TriRay<'_>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
         let mut near: [Nearest; PACKET] = std::array::from_fn(|j| Nearest::new(t_min, t_max[j]));
         if self.nodes.is_empty() || active == 0 {
             return near;
@@ -209,7 +211,7 @@ impl Accel {
                 while m != 0 {
                     let j = m.trailing_zeros() as usize;
                     m &= m - 1;
-                    near[j].leaf(self, c, &tri[j], &mut |i, t| object(j, i, t), exact);
+                    near[j].leaf::<G>(self, c, &tri[j], &mut |i, t| object(j, i, t), exact);
                 }
             }
             // The next node some ray still reaches.

@@ -121,7 +121,7 @@ impl Accel {
     fn step_closest<B: BoxTest>(&self, q: &mut Closest<'_, B>, stack: &mut Stack<(u32, f32), STACK>, object: &mut impl FnMut(usize, u32, f64) -> Option<f64>) -> bool {
         let (c, at) = (q.next, q.at);
         if c & LEAF != 0 {
-            q.near.leaf(self, c, &q.r.tri, &mut |i, t| object(at, i, t), false);
+            q.near.leaf::<B::Leaf>(self, c, &q.r.tri, &mut |i, t| object(at, i, t), false);
         } else {
             let n = &self.nodes[c as usize];
             let (mask, enter) = q.r.boxes.enter(n, q.near.lo, q.near.prune);
@@ -178,7 +178,7 @@ impl Accel {
         let (c, at) = (q.next, q.at);
         let (lo, hi) = (below(q.range.0), reach(q.range.1));
         if c & LEAF != 0 {
-            q.found = self.leaf_any(c, &q.r.tri, q.range, (lo, hi), &mut |i, t| object(at, i, t));
+            q.found = self.leaf_any::<B::Leaf>(c, &q.r.tri, q.range, (lo, hi), &mut |i, t| object(at, i, t));
             if q.found.is_some() {
                 // Over: the slot's next traversal starts from an empty stack.
                 stack.clear();
