@@ -264,7 +264,7 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
         outln!("mesh: {} ({} triangles, {} 8-wide nodes, {} four-triangle leaf blocks), loaded in {load_seconds:.3} s", path.display(), tris, accel.node_count(), accel.block_count());
         outln!("BVH build: {build:.3} s on {}", crate::render::threads(n));
         let (visits, tests, fill) = accel.expected_work();
-        outln!("layout: bvh8 (8-wide f32 nodes, {fill:.2} children a node; leaves of four f32 triangles; SAH: {visits:.1} node visits and {tests:.1} leaf tests a ray), {} rays a query", match w { bench::Width::Single => "single", bench::Width::Packet => "packets of 8", bench::Width::Stream => "streams of 1,024" });
+        outln!("layout: bvh8 (8-wide nodes of byte-quantised boxes, {fill:.2} children a node; leaves of four f32 triangles sharing their corners; SAH: {visits:.1} node visits and {tests:.1} leaf tests a ray), {} rays a query", match w { bench::Width::Single => "single", bench::Width::Packet => "packets of 8", bench::Width::Stream => "streams of 1,024" });
         outln!("memory: {:.1} bytes/triangle (mesh {mesh_bytes:.1} + BVH {:.1})", mesh_bytes + accel.bytes() as f64 / tris as f64, accel.bytes() as f64 / tris as f64);
         for (name, set) in [("primary 1920×1080", &primary), ("incoherent", &random)] {
             let (c, a) = (bench::closest(&scene, set, w), bench::any(&scene, set, w));

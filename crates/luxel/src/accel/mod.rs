@@ -10,7 +10,8 @@
 //!   triangles renumbered into leaf order, collapsed into 8-wide nodes
 //!   ([`node8`]) whose leaves are blocks of four triangles in `f32`
 //!   sharing their distinct corners ([`tri4`]), or one analytic shape.
-//! - Traversal: eight boxes a step in `f32` lanes, nearest child first;
+//! - Traversal: eight boxes a step (quantised to a byte a plane, decoded
+//!   into `f32` lanes), nearest child first;
 //!   four triangles a step, classified conservatively (sure hit, sure
 //!   miss, in doubt), with the lanes in doubt and the final hit decided by
 //!   the exact, watertight `f64` test: hits are those of the `f64` engine.

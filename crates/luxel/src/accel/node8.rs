@@ -1,6 +1,8 @@
-//! The 8-wide node: eight children's boxes in structure-of-arrays `f32`,
-//! so one AVX2 instruction sequence tests a ray against all eight, and the
-//! collapse of the binary build tree into such nodes.
+//! The 8-wide node: eight children's boxes quantised to a byte a plane on
+//! a grid of the node's own (Embree's compressed nodes, CWBVH), so that a
+//! node takes two cache lines, decoded in `f32` lanes so one AVX2
+//! instruction sequence tests a ray against all eight, and the collapse of
+//! the binary build tree into such nodes.
 
 use crate::geometry::bvh::{leaf_counts, wide_slots, Node};
 use crate::geometry::Aabb;
@@ -19,30 +21,83 @@ pub const OBJECT: u32 = 1 << 30;
 /// The index bits of a leaf reference.
 pub const INDEX: u32 = OBJECT - 1;
 
-/// Eight children: their boxes as rows `[min x, max x, min y, max y, min z,
-/// max z]` of eight lanes, and their references. An unused slot has an
-/// empty box (min = +∞, max = −∞), which no ray enters. 224 bytes.
+/// The grid steps of a node's planes.
+const STEPS: f32 = 255.0;
+
+/// Eight children: their references, and their boxes as rows `[min x,
+/// max x, min y, max y, min z, max z]` of eight bytes `q`, each plane being
+/// `origin + q · step` on its axis, rounded outward so that every child's
+/// decoded box holds its own. 128 bytes, aligned to cache lines.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(32))]
+#[repr(C, align(64))]
 pub struct Node8 {
-    /// Rows of bounds, lane `k` for child `k`.
-    pub bounds: [[f32; WIDTH]; 6],
     /// Child references, lane `k` for child `k`.
     pub child: [ChildRef; WIDTH],
+    /// Quantised planes, lane `k` for child `k`.
+    q: [[u8; WIDTH]; 6],
+    /// The grid's origin: the minimum corner of the children's joint box.
+    origin: [f32; 3],
+    /// The grid's step on each axis, a power of two (so `q · step` is exact).
+    step: [f32; 3],
+    /// Bit `k` set where slot `k` holds a child.
+    used: u32,
 }
 
 impl Node8 {
-    const EMPTY: Node8 = Node8 {
-        bounds: [[f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH], [f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH], [f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH]],
-        child: [LEAF; WIDTH],
-    };
+    /// A placeholder, with no children.
+    const EMPTY: Node8 = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: [0.0; 3], step: [1.0; 3], used: 0 };
+}
 
-    fn set(&mut self, k: usize, b: &Aabb, child: ChildRef) {
+/// Plane `q` of a grid: the one rounding the traversal makes too.
+#[inline(always)]
+fn decode(q: u8, origin: f32, step: f32) -> f32 {
+    f32::from(q) * step + origin
+}
+
+impl Node8 {
+    /// The node of `children` (at most eight boxes and references).
+    #[must_use]
+    pub(crate) fn new(children: &[(Aabb, ChildRef)]) -> Self {
+        assert!(!children.is_empty() && children.len() <= WIDTH, "a node of {} children", children.len());
+        let joint = children.iter().fold(Aabb::EMPTY, |b, (c, _)| b.union(c));
+        let mut n = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: joint.min, step: [1.0; 3], used: 0 };
         for a in 0..3 {
-            self.bounds[2 * a][k] = b.min[a];
-            self.bounds[2 * a + 1][k] = b.max[a];
+            n.step[a] = grid_step(joint.min[a], joint.max[a]);
         }
-        self.child[k] = child;
+        for (k, (b, c)) in children.iter().enumerate() {
+            n.child[k] = *c;
+            n.used |= 1 << k;
+            for a in 0..3 {
+                let (o, s) = (n.origin[a], n.step[a]);
+                // The nearest grid planes outside the box, as decoded (from
+                // an estimate in `f32` a step off at most).
+                let index = |x: f32| ((x - o) / s).clamp(0.0, STEPS) as u8;
+                let mut lo = index(b.min[a]);
+                while lo > 0 && decode(lo, o, s) > b.min[a] {
+                    lo -= 1;
+                }
+                while lo < 255 && decode(lo + 1, o, s) <= b.min[a] {
+                    lo += 1;
+                }
+                let mut hi = index(b.max[a]);
+                while hi < 255 && decode(hi, o, s) < b.max[a] {
+                    hi += 1;
+                }
+                while hi > 0 && decode(hi - 1, o, s) >= b.max[a] {
+                    hi -= 1;
+                }
+                // (A box with an infinite bound decodes to NaN planes,
+                // which the box tests take as no bound at all.)
+                (n.q[2 * a][k], n.q[2 * a + 1][k]) = (lo, hi);
+            }
+        }
+        // Unused slots: an empty box (and no bit in `used`).
+        for k in children.len()..WIDTH {
+            for a in 0..3 {
+                (n.q[2 * a][k], n.q[2 * a + 1][k]) = (255, 0);
+            }
+        }
+        n
     }
 
     /// Bit `k` set where child `k` is a leaf (or an unused slot).
@@ -56,17 +111,46 @@ impl Node8 {
         m
     }
 
+    /// Bit `k` set where slot `k` holds a child.
+    #[inline(always)]
+    #[must_use]
+    pub fn used_mask(&self) -> u32 {
+        self.used
+    }
+
     /// Whether slot `k` holds a child.
     #[must_use]
     pub fn used(&self, k: usize) -> bool {
-        self.bounds[0][k] <= self.bounds[1][k]
+        self.used & (1 << k) != 0
     }
 
-    /// The box of slot `k`.
+    /// Bounds row `r` (see [`Node8`]), decoded.
+    #[inline(always)]
+    #[must_use]
+    pub fn row(&self, r: usize) -> [f32; WIDTH] {
+        let (o, s) = (self.origin[r / 2], self.step[r / 2]);
+        self.q[r].map(|q| decode(q, o, s))
+    }
+
+    /// The (decoded) box of slot `k`, which holds its child's.
     #[must_use]
     pub fn slot_bounds(&self, k: usize) -> Aabb {
-        Aabb { min: [self.bounds[0][k], self.bounds[2][k], self.bounds[4][k]], max: [self.bounds[1][k], self.bounds[3][k], self.bounds[5][k]] }
+        let d = |r: usize| decode(self.q[r][k], self.origin[r / 2], self.step[r / 2]);
+        Aabb { min: [d(0), d(2), d(4)], max: [d(1), d(3), d(5)] }
     }
+}
+
+/// The least power of two `s` (at least the least normal `f32`) whose
+/// grid from `min` reaches `max` in [`STEPS`] steps, as decoded.
+fn grid_step(min: f32, max: f32) -> f32 {
+    const TOP: f32 = f32::from_bits(254 << 23); // 2¹²⁷
+    let want = ((f64::from(max) - f64::from(min)) / f64::from(STEPS)) as f32;
+    // The power of two at or below `want`, then doubled while short.
+    let mut s = if want > f32::MIN_POSITIVE { f32::from_bits(want.to_bits() & 0x7f80_0000) } else { f32::MIN_POSITIVE };
+    while (f64::from(s) * f64::from(STEPS) < f64::from(max) - f64::from(min) || decode(255, min, s) < max) && s < TOP {
+        s *= 2.0;
+    }
+    s
 }
 
 /// A ray prepared for box tests in `f32` against a node's eight children,
@@ -97,7 +181,8 @@ pub trait BoxTest: Copy {
     fn within(d: &Self::Dist, t: f32) -> u32;
 }
 
-/// The far side's widening.
+/// The far side's widening, folded into the reciprocal direction: the
+/// same three roundings as widening the product, so the same bound.
 pub(crate) const WIDEN: f32 = 1.0 + 3.0 * f32::EPSILON;
 
 /// The box test as lane loops (the portable build).
@@ -105,6 +190,8 @@ pub(crate) const WIDEN: f32 = 1.0 + 3.0 * f32::EPSILON;
 pub struct BoxRay {
     origin: [f32; 3],
     inv_dir: [f32; 3],
+    /// `inv_dir` times [`WIDEN`], for the far side.
+    inv_far: [f32; 3],
     /// Per axis, the bounds row of the near side.
     near: [usize; 3],
 }
@@ -129,7 +216,7 @@ impl BoxTest for BoxRay {
 
     #[inline(always)]
     fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self {
-        Self { origin, inv_dir, near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)) }
+        Self { origin, inv_dir, inv_far: inv_dir.map(|i| i * WIDEN), near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)) }
     }
 
     #[inline(always)]
@@ -137,12 +224,12 @@ impl BoxTest for BoxRay {
         let mut lo = [t_min; WIDTH];
         let mut hi = [t_max; WIDTH];
         for a in 0..3 {
-            let near = &n.bounds[self.near[a]];
-            let far = &n.bounds[self.near[a] ^ 1];
-            let (o, inv) = (self.origin[a], self.inv_dir[a]);
+            let near = n.row(self.near[a]);
+            let far = n.row(self.near[a] ^ 1);
+            let (o, inv, inv_far) = (self.origin[a], self.inv_dir[a], self.inv_far[a]);
             for k in 0..WIDTH {
                 let t0 = (near[k] - o) * inv;
-                let t1 = (far[k] - o) * inv * WIDEN;
+                let t1 = (far[k] - o) * inv_far;
                 lo[k] = if t0 > lo[k] { t0 } else { lo[k] };
                 hi[k] = if t1 < hi[k] { t1 } else { hi[k] };
             }
@@ -151,7 +238,7 @@ impl BoxTest for BoxRay {
         for k in 0..WIDTH {
             mask |= u32::from(lo[k] <= hi[k]) << k;
         }
-        (mask, lo)
+        (mask & n.used, lo)
     }
 }
 
@@ -161,6 +248,7 @@ impl BoxTest for BoxRay {
 pub struct BoxRayAvx2 {
     origin: [std::arch::x86_64::__m256; 3],
     inv_dir: [std::arch::x86_64::__m256; 3],
+    inv_far: [std::arch::x86_64::__m256; 3],
     near: [usize; 3],
 }
 
@@ -188,7 +276,14 @@ impl BoxTest for BoxRayAvx2 {
     fn new(origin: [f32; 3], inv_dir: [f32; 3]) -> Self {
         use std::arch::x86_64::_mm256_set1_ps;
         // SAFETY: this type is made only in the AVX2 build, where the processor has AVX2.
-        unsafe { Self { origin: origin.map(|o| _mm256_set1_ps(o)), inv_dir: inv_dir.map(|i| _mm256_set1_ps(i)), near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)) } }
+        unsafe {
+            Self {
+                origin: origin.map(|o| _mm256_set1_ps(o)),
+                inv_dir: inv_dir.map(|i| _mm256_set1_ps(i)),
+                inv_far: inv_dir.map(|i| _mm256_set1_ps(i * WIDEN)),
+                near: [0, 1, 2].map(|a| 2 * a + usize::from(inv_dir[a] < 0.0)),
+            }
+        }
     }
 
     #[inline(always)]
@@ -206,18 +301,21 @@ fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, std::a
     use std::arch::x86_64::*;
     let mut lo = _mm256_set1_ps(t_min);
     let mut hi = _mm256_set1_ps(t_max);
-    let widen = _mm256_set1_ps(WIDEN);
     for a in 0..3 {
-        // SAFETY: the rows are 32-byte aligned (`Node8` is), eight f32 each.
-        let (near, far) = unsafe { (_mm256_load_ps(n.bounds[r.near[a]].as_ptr()), _mm256_load_ps(n.bounds[r.near[a] ^ 1].as_ptr())) };
+        let (origin, step) = (_mm256_set1_ps(n.origin[a]), _mm256_set1_ps(n.step[a]));
+        // SAFETY: each row is eight bytes of the node.
+        let (near, far) = unsafe { (_mm_loadl_epi64(n.q[r.near[a]].as_ptr().cast()), _mm_loadl_epi64(n.q[r.near[a] ^ 1].as_ptr().cast())) };
+        // `q · step` is exact, so the fused decode rounds as `decode` does.
+        let near = _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(near)), step, origin);
+        let far = _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(far)), step, origin);
         let t0 = _mm256_mul_ps(_mm256_sub_ps(near, r.origin[a]), r.inv_dir[a]);
-        let t1 = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(far, r.origin[a]), r.inv_dir[a]), widen);
+        let t1 = _mm256_mul_ps(_mm256_sub_ps(far, r.origin[a]), r.inv_far[a]);
         // max/min return their second operand when the first is NaN.
         lo = _mm256_max_ps(t0, lo);
         hi = _mm256_min_ps(t1, hi);
     }
     let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, hi)) as u32;
-    (mask, lo)
+    (mask & n.used, lo)
 }
 
 /// Collapses the depth-first binary tree `df` into 8-wide nodes, root
@@ -237,9 +335,7 @@ pub(crate) fn collapse(df: &[Node]) -> Vec<Node8> {
     use rayon::prelude::*;
     let root = df[0];
     if root.count > 0 {
-        let mut n = Node8::EMPTY;
-        n.set(0, &root.bounds(), LEAF);
-        return vec![n];
+        return vec![Node8::new(&[(root.bounds(), LEAF)])];
     }
     let leaves = leaf_counts(df);
     // The top of the tree, down to subtrees small enough to be tasks.
@@ -282,7 +378,7 @@ fn collapse_from(df: &[Node], leaves: &[u32], top: usize, defer: &mut impl FnMut
     let priority = |c: usize, free: usize| if leaves[c] as usize <= free + 1 { f32::INFINITY } else { df[c].bounds().half_area() };
     while let Some((i, at)) = work.pop() {
         wide_slots(df, i, WIDTH, &mut slots, priority);
-        let mut n8 = Node8::EMPTY;
+        let mut children = [(Aabb::EMPTY, LEAF); WIDTH];
         for (k, &c) in slots.iter().enumerate() {
             let child = if df[c].count > 0 {
                 LEAF | c as u32
@@ -293,9 +389,97 @@ fn collapse_from(df: &[Node], leaves: &[u32], top: usize, defer: &mut impl FnMut
                 work.push((c, nodes.len() - 1));
                 nodes.len() as u32 - 1
             };
-            n8.set(k, &df[c].bounds(), child);
+            children[k] = (df[c].bounds(), child);
         }
-        nodes[at] = n8;
+        nodes[at] = Node8::new(&children[..slots.len()]);
     }
     nodes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic number in [0, 1).
+    fn rnd(i: u64) -> f32 {
+        (crate::sampling::mix64(i) >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// Random children around `centre` at `scale`, some flat on an axis.
+    fn children(seed: u64, n: usize, centre: f32, scale: f32) -> Vec<(Aabb, ChildRef)> {
+        (0..n as u64)
+            .map(|k| {
+                let mut b = Aabb::EMPTY;
+                for a in 0..3u64 {
+                    let x = centre + scale * (rnd(seed * 64 + k * 8 + a) - 0.5);
+                    let w = if (seed + k + a).is_multiple_of(5) { 0.0 } else { scale * 0.3 * rnd(seed * 64 + k * 8 + a + 3) };
+                    b.min[a as usize] = x;
+                    b.max[a as usize] = x + w;
+                }
+                (b, LEAF | k as u32)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn decoded_boxes_hold_their_children_at_every_scale() {
+        for (seed, (centre, scale)) in [(0.0, 1.0), (1.0e6, 1.0), (0.0, 1e-30), (-2.5e38, 1e38), (5.0, 0.0), (1.0, 3.0e38)].into_iter().enumerate() {
+            for n in 1..=WIDTH {
+                let kids = children(seed as u64 * 10 + n as u64, n, centre, scale);
+                let node = Node8::new(&kids);
+                assert_eq!(node.used_mask(), (1 << n) - 1);
+                for (k, (b, c)) in kids.iter().enumerate() {
+                    let d = node.slot_bounds(k);
+                    assert_eq!(node.child[k], *c);
+                    for a in 0..3 {
+                        assert!(d.min[a] <= b.min[a] && d.max[a] >= b.max[a], "scale {scale}, child {k} of {n}, axis {a}: {d:?} does not hold {b:?}");
+                        // No looser than a step of the grid on each side.
+                        let step = f64::from(node.step[a]);
+                        assert!(f64::from(b.min[a]) - f64::from(d.min[a]) <= step * 1.000_001 + f64::from(b.min[a].abs()) * 1e-6, "scale {scale}: loose");
+                    }
+                    // The rows decode to the same planes.
+                    assert_eq!([node.row(0)[k], node.row(2)[k], node.row(4)[k]], d.min);
+                    assert_eq!([node.row(1)[k], node.row(3)[k], node.row(5)[k]], d.max);
+                }
+            }
+        }
+    }
+
+    /// A child with an infinite bound decodes to planes the box test takes
+    /// as no bound: rays still enter it.
+    #[test]
+    fn an_infinite_bound_is_entered() {
+        let b = Aabb { min: [f32::NEG_INFINITY, 0.0, 0.0], max: [1.0, 1.0, 1.0] };
+        let node = Node8::new(&[(b, LEAF), (Aabb { min: [0.0; 3], max: [0.5; 3] }, LEAF | 1)]);
+        let r = BoxRay::new([0.5, 0.5, -1.0], [f32::INFINITY, f32::INFINITY, 1.0]);
+        assert_eq!(r.enter(&node, 0.0, f32::INFINITY).0 & 1, 1);
+    }
+
+    /// Both builds' box tests agree, enter every box a ray crosses (tested
+    /// in `f64` against the child's own box), and never an unused slot.
+    #[test]
+    fn box_tests_enter_what_rays_cross_and_never_an_unused_slot() {
+        for i in 0..2000u64 {
+            let kids = children(i, 1 + (i as usize % WIDTH), 0.0, 2.0);
+            let node = Node8::new(&kids);
+            let o = [0, 1, 2].map(|a| 3.0 * (rnd(i * 16 + 9 + a) - 0.5));
+            // Aim at a point inside one child's box.
+            let (b, _) = kids[i as usize % kids.len()];
+            let target = [0, 1, 2].map(|a| b.min[a] + (b.max[a] - b.min[a]) * rnd(i * 16 + 12 + a as u64));
+            let dir = [0, 1, 2].map(|a| f64::from(target[a]) - f64::from(o[a]));
+            let inv = dir.map(|d| (1.0 / d) as f32);
+            let portable = BoxRay::new(o, inv).enter(&node, 0.0, f32::INFINITY).0;
+            assert_eq!(portable & !node.used_mask(), 0, "ray {i} entered an unused slot");
+            assert_ne!(portable & (1 << (i as usize % kids.len())), 0, "ray {i} missed the box it aims into");
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::Build::best().avx2() {
+                let (m, d) = BoxRayAvx2::new(o, inv).enter(&node, 0.0, f32::INFINITY);
+                let (_, dp) = BoxRay::new(o, inv).enter(&node, 0.0, f32::INFINITY);
+                assert_eq!(m, portable, "ray {i}: the AVX2 box test");
+                for k in (0..WIDTH).filter(|&k| m & (1 << k) != 0) {
+                    assert_eq!(BoxRayAvx2::dist(&d, k), dp[k], "ray {i}: entry distance {k}");
+                }
+            }
+        }
+    }
 }

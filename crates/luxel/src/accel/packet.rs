@@ -45,8 +45,9 @@ impl Lanes {
     fn enter(&self, n: &super::Node8, k: usize, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> (u32, f32) {
         let mut lo = [t_min; PACKET];
         let mut hi = *t_max;
+        let b = n.slot_bounds(k);
         for a in 0..3 {
-            let (bmin, bmax) = (n.bounds[2 * a][k], n.bounds[2 * a + 1][k]);
+            let (bmin, bmax) = (b.min[a], b.max[a]);
             for j in 0..PACKET {
                 let t_lo = (bmin - self.origin[a][j]) * self.inv_dir[a][j];
                 let t_hi = (bmax - self.origin[a][j]) * self.inv_dir[a][j];
