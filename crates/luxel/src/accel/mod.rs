@@ -597,6 +597,11 @@ mod tests {
             let goes_on = b > 0 && accel.tris[b - 1].more();
             assert_eq!(c, u32::from(!goes_on), "block {b}");
         }
+        // Each node's leaf mask is its references' kinds.
+        for n in &accel.nodes {
+            let kinds = (0..WIDTH).fold(0, |m, k| m | (n.child[k] >> 31) << k);
+            assert_eq!(n.leaf_mask(), kinds);
+        }
         // The soup's triangles share no corners, so some leaves take two blocks.
         assert!(accel.tris.iter().any(Tri4::more));
         // A subtree whose leaves fit in the free slots is opened rather than

@@ -41,11 +41,15 @@ pub struct Node8 {
     step: [f32; 3],
     /// Bit `k` set where slot `k` holds a child.
     used: u32,
+    /// Bit `k` set where child `k` is a leaf (or the slot unused): the
+    /// references' top bits, gathered once (references are renumbered
+    /// later, but never change kind).
+    leaves: u32,
 }
 
 impl Node8 {
     /// A placeholder, with no children.
-    const EMPTY: Node8 = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: [0.0; 3], step: [1.0; 3], used: 0 };
+    const EMPTY: Node8 = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: [0.0; 3], step: [1.0; 3], used: 0, leaves: 0xff };
 }
 
 /// Plane `q` of a grid: the one rounding the traversal makes too.
@@ -60,13 +64,16 @@ impl Node8 {
     pub(crate) fn new(children: &[(Aabb, ChildRef)]) -> Self {
         assert!(!children.is_empty() && children.len() <= WIDTH, "a node of {} children", children.len());
         let joint = children.iter().fold(Aabb::EMPTY, |b, (c, _)| b.union(c));
-        let mut n = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: joint.min, step: [1.0; 3], used: 0 };
+        let mut n = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: joint.min, step: [1.0; 3], used: 0, leaves: 0xff };
         for a in 0..3 {
             n.step[a] = grid_step(joint.min[a], joint.max[a]);
         }
         for (k, (b, c)) in children.iter().enumerate() {
             n.child[k] = *c;
             n.used |= 1 << k;
+            if c & LEAF == 0 {
+                n.leaves &= !(1 << k);
+            }
             for a in 0..3 {
                 let (o, s) = (n.origin[a], n.step[a]);
                 // The nearest grid planes outside the box, as decoded (from
@@ -104,11 +111,7 @@ impl Node8 {
     #[inline(always)]
     #[must_use]
     pub fn leaf_mask(&self) -> u32 {
-        let mut m = 0;
-        for k in 0..WIDTH {
-            m |= (self.child[k] >> 31) << k;
-        }
-        m
+        self.leaves
     }
 
     /// Bit `k` set where slot `k` holds a child.
