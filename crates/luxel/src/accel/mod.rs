@@ -142,10 +142,11 @@ impl Accel {
             }
         }
         order.extend((0..n_tri).filter(|&t| !seen[t as usize]));
-        meshes.reorder(&order);
+        // The mesh renumbered while the tree is collapsed (each is parallel
+        // in part, the renumbering not at all).
+        let (mut nodes, ()) = rayon::join(|| node8::collapse(&binary.nodes), || meshes.reorder(&order));
         // The triangle leaves numbered in node order; their blocks are then
         // made in parallel, and each leaf's reference set to its first block.
-        let mut nodes = node8::collapse(&binary.nodes);
         let mut leaves = Vec::new();
         for n in &mut nodes {
             for k in 0..WIDTH {

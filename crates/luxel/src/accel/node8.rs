@@ -47,11 +47,6 @@ pub struct Node8 {
     leaves: u32,
 }
 
-impl Node8 {
-    /// A placeholder, with no children.
-    const EMPTY: Node8 = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: [0.0; 3], step: [1.0; 3], used: 0, leaves: 0xff };
-}
-
 /// Plane `q` of a grid: the one rounding the traversal makes too.
 #[inline(always)]
 fn decode(q: u8, origin: f32, step: f32) -> f32 {
@@ -59,12 +54,15 @@ fn decode(q: u8, origin: f32, step: f32) -> f32 {
 }
 
 impl Node8 {
+    /// A placeholder, with no children.
+    const EMPTY: Node8 = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: [0.0; 3], step: [1.0; 3], used: 0, leaves: 0xff };
+
     /// The node of `children` (at most eight boxes and references).
     #[must_use]
     pub(crate) fn new(children: &[(Aabb, ChildRef)]) -> Self {
         assert!(!children.is_empty() && children.len() <= WIDTH, "a node of {} children", children.len());
         let joint = children.iter().fold(Aabb::EMPTY, |b, (c, _)| b.union(c));
-        let mut n = Node8 { child: [LEAF; WIDTH], q: [[0; WIDTH]; 6], origin: joint.min, step: [1.0; 3], used: 0, leaves: 0xff };
+        let mut n = Node8 { origin: joint.min, ..Node8::EMPTY };
         for a in 0..3 {
             n.step[a] = grid_step(joint.min[a], joint.max[a]);
         }
