@@ -347,3 +347,46 @@ fn progressive_rendering_reaches_more_samples_and_less_noise_with_time() {
     let fixed = mean(&common::render_with(&scene, None));
     assert!((m - fixed).abs() / fixed < 0.03, "{m} vs {fixed}");
 }
+
+/// Every vertex that goes on draws the numbers `VertexNumbers` lays out:
+/// with next-event estimation where its BSDF has a smooth lobe, without on
+/// mirrors and glass (and both kinds occur). The packets take their layout
+/// from the same type.
+#[test]
+fn each_vertex_draws_the_numbers_its_layout_gives() {
+    use luxel::color::Color;
+    use luxel::integrators::path::{Path, Traced};
+    use luxel::integrators::{RayCount, VertexNumbers};
+    use luxel::sampling::{Sampler, SamplerKind};
+    let scene = common::every_light_and_bsdf("vertex-numbers");
+    let layout = VertexNumbers::of(&scene);
+    assert!(layout.lights() > 3, "the scene has several lights");
+    let drawn = |s: &Sampler| match s {
+        Sampler::Sobol { dim, .. } => *dim as usize,
+        Sampler::Independent(_) => unreachable!("a Sobol sampler"),
+    };
+    let (w, h) = (scene.render.width, scene.render.height);
+    let mut seen = [0usize; 2];
+    let mut rays = RayCount::default();
+    for y in 0..h {
+        for x in 0..w {
+            let mut rng = Sampler::new(SamplerKind::Sobol, 1, x, y, 0);
+            let ray = scene.camera.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
+            let Some(mut path) = Path::<Color>::start(&scene, &ray) else { continue };
+            for depth in 1.. {
+                let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
+                let before = drawn(&rng);
+                let mut radiance = Color::ZERO;
+                if !path.vertex(&scene, &luxel::spectrum::Rgb, hit.as_ref(), &mut rays, &mut rng, &mut radiance, &mut Traced) {
+                    break;
+                }
+                let roulette = depth >= scene.render.rr_depth;
+                let n = drawn(&rng) - before;
+                let smooth = n == layout.count(true, roulette);
+                assert!(smooth || n == layout.count(false, roulette), "pixel ({x}, {y}), vertex {depth}: {n} numbers");
+                seen[usize::from(smooth)] += 1;
+            }
+        }
+    }
+    assert!(seen[0] > 0 && seen[1] > 0, "vertices with and without next-event estimation: {seen:?}");
+}

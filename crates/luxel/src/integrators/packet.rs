@@ -41,7 +41,7 @@
 //! ray leaving a surface ignores that (planar) surface instead of starting
 //! a small offset away from it.
 
-use super::RayCount;
+use super::{RayCount, VertexNumbers};
 use crate::color::Color;
 use crate::geometry::{Quad, Shape};
 use crate::lights::EmitterShape;
@@ -66,7 +66,9 @@ const AVX512: u8 = 2;
 const WAVE: usize = 64;
 /// The most numbers a bounce draws: three per emitter, three for the BSDF
 /// sample, one for Russian roulette ([`PacketScene::new`] limits the emitters).
-const MAX_NUMBERS: usize = 3 * MAX_EMITTERS + 4;
+const MAX_NUMBERS: usize = EMITTER_NUMBERS * MAX_EMITTERS + VertexNumbers::BSDF + 1;
+/// An area light's numbers a sample (its `LightSource::dimensions`).
+const EMITTER_NUMBERS: usize = 3;
 /// The most emitters a scene may have to be traced in packets.
 pub const MAX_EMITTERS: usize = 8;
 /// The most primitives a scene may have to be traced in packets.
@@ -349,6 +351,9 @@ pub struct PacketScene {
     emitters: Vec<Emitter>,
     max_depth: u32,
     rr_depth: u32,
+    /// Where a vertex's numbers go (each emitter's three, in order, then
+    /// the BSDF's, then Russian roulette's).
+    numbers: VertexNumbers,
     /// The numbers of a bounce that are drawn but not used, as bits: each
     /// light sample's third (for a mesh's triangle choice) and the BSDF's
     /// lobe choice (Lambert is the only lobe). A pair of dimensions both
@@ -472,6 +477,11 @@ impl PacketScene {
         if scene.render.spectral && tints.len() > MAX_TINTS {
             return None;
         }
+        // The lights are the emitters alone, each drawing its three numbers.
+        let numbers = VertexNumbers::of(scene);
+        if numbers.lights() != EMITTER_NUMBERS * emitters.len() {
+            return None;
+        }
         Some(Self {
             build: crate::simd::Build::best(),
             #[cfg(target_arch = "x86_64")]
@@ -481,7 +491,8 @@ impl PacketScene {
             surfaces,
             tints,
             // Each emitter's third number, and the BSDF's first.
-            unused: (0..emitters.len()).fold(1 << (3 * emitters.len()), |m, k| m | 1 << (3 * k + 2)),
+            unused: (0..emitters.len()).fold(1 << numbers.bsdf(), |m, k| m | 1 << (EMITTER_NUMBERS * k + 2)),
+            numbers,
             emitters,
             max_depth: scene.render.max_depth,
             rr_depth: scene.render.rr_depth,
@@ -644,7 +655,7 @@ impl PacketScene {
                 break;
             }
             rays.camera_and_bounce += count as u64;
-            let numbers = if depth == self.max_depth { 0 } else { 3 * self.emitters.len() + 3 + usize::from(depth >= self.rr_depth) };
+            let numbers = if depth == self.max_depth { 0 } else { self.numbers.count(true, depth >= self.rr_depth) };
             let mut still = 0;
             for from in (0..count).step_by(LANES) {
                 let lanes = (count - from).min(LANES);
@@ -722,11 +733,11 @@ impl PacketScene {
             return;
         }
         for (k, e) in self.emitters.iter().enumerate() {
-            self.next_event::<BUILD, C>(e, tints, &pk.sample, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[3 * k], &u[3 * k + 1]], &mut pk.radiance, rays);
+            self.next_event::<BUILD, C>(e, tints, &pk.sample, &point, &n, &kd, &pk.beta, &id, &pk.alive, [&u[EMITTER_NUMBERS * k], &u[EMITTER_NUMBERS * k + 1]], &mut pk.radiance, rays);
         }
         // Cosine-weighted BSDF sample (the lobe choice is drawn, as in
         // `Bsdf::sample`, though Lambert is the only lobe).
-        let b0 = 3 * self.emitters.len();
+        let b0 = self.numbers.bsdf();
         let (u1, u2) = (&u[b0 + 1], &u[b0 + 2]);
         for l in 0..LANES {
             let nl = lane(&n, l);
@@ -743,7 +754,7 @@ impl PacketScene {
         }
         // Russian roulette: end dim paths, reweighting the survivors.
         if depth >= self.rr_depth {
-            let u = &u[b0 + 3];
+            let u = &u[self.numbers.roulette()];
             for l in 0..LANES {
                 // As `max_element` takes it: x.max(y.max(z)).
                 let brightest = (0..C - 1).rev().fold(pk.beta[C - 1][l], |m, c| pk.beta[c][l].max(m));

@@ -25,7 +25,7 @@
 //! where every RGB input is upsampled at the path's wavelengths and a
 //! dispersive refraction leaves only the hero wavelength to go on.
 
-use super::RayCount;
+use super::{RayCount, VertexNumbers};
 use crate::color::Color;
 use crate::geometry::Hit;
 use crate::lights::LightContext;
@@ -193,7 +193,8 @@ impl<C: Channels> Path<C> {
             let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
             direct(scene, basis, &vertex, rays, rng, tally, shadows);
         }
-        let Some(s) = bsdf.sample(wo, rng.next_f64(), rng.next_f64(), rng.next_f64()) else { return false };
+        let [u0, u1, u2]: [f64; VertexNumbers::BSDF] = std::array::from_fn(|_| rng.next_f64());
+        let Some(s) = bsdf.sample(wo, u0, u1, u2) else { return false };
         if s.weight == zero {
             return false;
         }
