@@ -142,8 +142,8 @@ impl Accel {
             }
         }
         order.extend((0..n_tri).filter(|&t| !seen[t as usize]));
-        // The mesh renumbered while the tree is collapsed (each is parallel
-        // in part, the renumbering not at all).
+        // The mesh is renumbered (sequentially) while the tree is collapsed:
+        // neither needs the other.
         let (mut nodes, ()) = rayon::join(|| node8::collapse(&binary.nodes), || meshes.reorder(&order));
         // The triangle leaves numbered in node order; their blocks are then
         // made in parallel, and each leaf's reference set to its first block.
@@ -169,6 +169,7 @@ impl Accel {
         let parts: Vec<Vec<Tri4>> = leaves
             .par_chunks(4096)
             .map(|chunk| {
+                // Most leaves take one block.
                 let mut part = Vec::with_capacity(chunk.len() + chunk.len() / 8);
                 for ids in chunk {
                     let (b, n) = Tri4::leaf(meshes, ids);
