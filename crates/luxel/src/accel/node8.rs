@@ -37,7 +37,8 @@ pub struct Node8 {
     q: [[u8; WIDTH]; 6],
     /// The grid's origin: the minimum corner of the children's joint box.
     origin: [f32; 3],
-    /// The grid's step on each axis, a power of two (so `q · step` is exact).
+    /// The grid's step on each axis, of eight significant bits (so
+    /// `q · step` is exact).
     step: [f32; 3],
     /// Bit `k` set where slot `k` holds a child.
     used: u32,
@@ -141,15 +142,19 @@ impl Node8 {
     }
 }
 
-/// The least power of two `s` (at least the least normal `f32`) whose
-/// grid from `min` reaches `max` in [`STEPS`] steps, as decoded.
+/// The least step `s` of eight significant bits (at least the least
+/// normal `f32`) whose grid from `min` reaches `max` in [`STEPS`] steps, as
+/// decoded. A plane's byte times such a step has at most sixteen
+/// significant bits, so the product is exact.
 fn grid_step(min: f32, max: f32) -> f32 {
     const TOP: f32 = f32::from_bits(254 << 23); // 2¹²⁷
-    let want = ((f64::from(max) - f64::from(min)) / f64::from(STEPS)) as f32;
-    // The power of two at or below `want`, then doubled while short.
-    let mut s = if want > f32::MIN_POSITIVE { f32::from_bits(want.to_bits() & 0x7f80_0000) } else { f32::MIN_POSITIVE };
-    while (f64::from(s) * f64::from(STEPS) < f64::from(max) - f64::from(min) || decode(255, min, s) < max) && s < TOP {
-        s *= 2.0;
+    // The last of the eight significant bits (the implicit one and seven).
+    const LAST: u32 = 1 << 16;
+    let span = f64::from(max) - f64::from(min);
+    let want = (span / f64::from(STEPS)) as f32;
+    let mut s = if want > f32::MIN_POSITIVE { f32::from_bits(want.to_bits().next_multiple_of(LAST)) } else { f32::MIN_POSITIVE };
+    while (f64::from(s) * f64::from(STEPS) < span || decode(255, min, s) < max) && s < TOP {
+        s = f32::from_bits(s.to_bits() + LAST);
     }
     s
 }
