@@ -97,12 +97,7 @@ impl Node8 {
                 (n.q[2 * a][k], n.q[2 * a + 1][k]) = (lo, hi);
             }
         }
-        // Unused slots: an empty box (and no bit in `used`).
-        for k in children.len()..WIDTH {
-            for a in 0..3 {
-                (n.q[2 * a][k], n.q[2 * a + 1][k]) = (255, 0);
-            }
-        }
+        // Unused slots keep no bit in `used`, which the box tests mask by.
         n
     }
 

@@ -115,10 +115,16 @@ impl Tri4 {
         self.first + l as u32
     }
 
+    /// The column of `corners` that corner `c` of lane `l` takes.
+    #[inline(always)]
+    fn column(&self, c: usize, l: usize) -> usize {
+        usize::from(self.slot[c][l] & 7)
+    }
+
     /// Corner `c` of lane `l`, in `f64`.
     #[inline(always)]
     fn corner(&self, c: usize, l: usize) -> Vec3 {
-        let j = usize::from(self.slot[c][l] & 7);
+        let j = self.column(c, l);
         Vec3::new(self.corners[0][j].into(), self.corners[1][j].into(), self.corners[2][j].into())
     }
 
@@ -171,7 +177,7 @@ impl Gather for Portable {
         let mut v = [[[0.0; LANES]; 3]; 3];
         for c in 0..3 {
             for l in 0..LANES {
-                let j = usize::from(b.slot[c][l] & 7);
+                let j = b.column(c, l);
                 for k in 0..3 {
                     v[c][k][l] = b.corners[k][j];
                 }
@@ -362,7 +368,7 @@ mod tests {
     }
 
     #[test]
-    fn a_fan_of_four_shares_its_corners_in_one_block() {
+    fn a_strip_of_four_shares_its_corners_in_one_block() {
         // Six corners, four triangles (a strip): one block, all lanes used.
         let c: Vec<[f32; 3]> = (0..6).map(|i| [i as f32, (i % 2) as f32, 0.5]).collect();
         let m = meshes(&c, &[[0, 1, 2], [1, 3, 2], [2, 3, 4], [3, 5, 4]]);
