@@ -51,6 +51,18 @@ pub struct Overrides {
     /// ([render] spectral = true).
     #[arg(long)]
     pub spectral: bool,
+    /// Path tracing: which lights each vertex samples (overrides [render]
+    /// light_sampler).
+    #[arg(long, value_enum)]
+    pub light_sampler: Option<LightSamplerArg>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LightSamplerArg {
+    /// One light a vertex, each equally likely: one shadow ray a vertex.
+    Uniform,
+    /// Every light at every vertex: less noise a sample, more time.
+    All,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -133,6 +145,11 @@ impl Overrides {
             r.spectral = false;
         }
         r.spectral |= self.spectral;
+        match self.light_sampler {
+            Some(LightSamplerArg::Uniform) => r.light_sampler = luxel::lights::LightSampler::Uniform,
+            Some(LightSamplerArg::All) => r.light_sampler = luxel::lights::LightSampler::All,
+            None => {}
+        }
         if let Some(s) = self.shading {
             r.raster.shading = match s {
                 ShadingArg::Flat => Shading::Flat,

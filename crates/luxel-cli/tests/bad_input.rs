@@ -141,6 +141,7 @@ fn bad_options() {
         vec!["render", "--threads", "0", "-o", "x.png"],
         vec!["render", "--tonemap", "filmic", "-o", "x.png"],
         vec!["render", "--integrator", "magic", "-o", "x.png"],
+        vec!["render", "--light-sampler", "power", "-o", "x.png"],
         vec!["render", "--time", "soon", "-o", "x.png"],
         vec!["render", "--time", "-3s", "-o", "x.png"],
         vec!["render", "--time", "0s", "-o", "x.png"],
@@ -172,6 +173,7 @@ fn path_tracing_keys() {
     refuse("roughness", "test.toml", &m("model = \"ggx\"\nroughness = 2"), &["`roughness` of [materials.teal] must be in [0, 1], got 2"]);
     refuse("metallic", "test.toml", &m("model = \"gltf\"\nmetallic = -0.5"), &["`metallic` of [materials.teal] must be in [0, 1]"]);
     refuse("sampler", "test.toml", &GOOD.replace("width = 8", "width = 8\nsampler = \"halton\""), &["`sampler` of [render] cannot be \"halton\""]);
+    refuse("light-sampler", "test.toml", &GOOD.replace("width = 8", "width = 8\nlight_sampler = \"power\""), &["`light_sampler` of [render] cannot be \"power\"", "\"uniform\", \"all\""]);
     refuse("rr-depth", "test.toml", &GOOD.replace("width = 8", "width = 8\nrr_depth = 0"), &["`rr_depth` of [render] must be between 1 and 1024"]);
     let env = |extra: &str| format!("{GOOD}\n[[lights]]\ntype = \"environment\"\n{extra}");
     refuse("env-missing", "test.toml", &env("file = \"sky.exr\""), &["lights[1] (environment)", "sky.exr", "equirectangular"]);

@@ -1,7 +1,8 @@
 //! The one light interface (`LightSource`: `sample_li`, `pdf_li`, `le`)
 //! over every light kind: the list a path samples, each sample's density
 //! against `pdf_li`, the densities' normalisation, and the radiance each
-//! kind gives.
+//! kind gives; and the choice of which lights a vertex samples
+//! (`[render] light_sampler`).
 
 mod common;
 
@@ -129,4 +130,97 @@ fn each_kind_gives_the_radiance_of_its_definition() {
             other => panic!("a source told by the wrong id: {other:?}"),
         }
     }
+}
+
+/// A light's share of an image: its mean and the mean's standard error, per channel.
+#[derive(Debug)]
+struct Share {
+    source: Source,
+    mean: [f64; 3],
+    error: [f64; 3],
+}
+
+/// Each light's share of the every-light scene's image traced under
+/// `sampler` at `spp` samples a pixel: by [`Source`], the mean over the
+/// pixels' samples of what the light gave a sample, with the standard
+/// error of that mean (per channel); and how many shadow rays it took.
+fn shares_by_source(sampler: luxel::lights::LightSampler, spp: u32) -> (Vec<Share>, u64) {
+    use luxel::integrators::path::{trace, Tally};
+    use luxel::integrators::RayCount;
+    use luxel::sampling::{Sampler, SamplerKind};
+    struct BySource(Vec<(Source, Color)>);
+    impl Tally for BySource {
+        fn add(&mut self, c: Color, source: Source, _: u32, _: Color) {
+            match self.0.iter_mut().find(|(s, _)| *s == source) {
+                Some((_, sum)) => *sum += c,
+                None => self.0.push((source, c)),
+            }
+        }
+    }
+    let mut scene = common::every_light_and_bsdf(&format!("choice-{}", sampler.name()));
+    scene.render.light_sampler = sampler;
+    scene.render.width = 24;
+    scene.render.height = 18;
+    let (w, h) = (scene.render.width, scene.render.height);
+    // Each source's sum and sum of squares over the samples.
+    let mut moments: Vec<Share> = Vec::new();
+    let mut rays = RayCount::default();
+    for y in 0..h {
+        for x in 0..w {
+            for s in 0..spp {
+                let mut rng = Sampler::new(SamplerKind::Sobol, 7, x, y, s);
+                let (u, v) = (rng.next_f64(), rng.next_f64());
+                let ray = scene.camera.ray(f64::from(x) + u, f64::from(y) + v, w, h);
+                let mut sample = BySource(Vec::new());
+                trace(&scene, &ray, &mut rays, &mut rng, &Rgb, &mut sample);
+                for (source, c) in sample.0 {
+                    let k = moments.iter().position(|m| m.source == source).unwrap_or_else(|| {
+                        moments.push(Share { source, mean: [0.0; 3], error: [0.0; 3] });
+                        moments.len() - 1
+                    });
+                    for (ch, v) in c.to_array().into_iter().enumerate() {
+                        moments[k].mean[ch] += v;
+                        moments[k].error[ch] += v * v;
+                    }
+                }
+            }
+        }
+    }
+    let n = f64::from(w * h * spp);
+    // From the sums and sums of squares to the means and their errors.
+    for m in &mut moments {
+        for ch in 0..3 {
+            let mean = m.mean[ch] / n;
+            m.error[ch] = ((m.error[ch] / n - mean * mean).max(0.0) / (n - 1.0)).sqrt();
+            m.mean[ch] = mean;
+        }
+    }
+    (moments, rays.shadow)
+}
+
+#[test]
+fn one_light_a_vertex_converges_to_what_every_light_a_vertex_gives() {
+    use luxel::lights::LightSampler;
+    // The same estimator either way: choosing one light uniformly divides
+    // its share by the choice's probability and weighs MIS by the choice's
+    // density, so each light's share of the image (emitters seen directly
+    // or found by BSDF samples, every light's next-event estimation)
+    // agrees, within five standard errors of the difference.
+    let spp = 256;
+    let (all, all_shadows) = shares_by_source(LightSampler::All, spp);
+    let (one, one_shadows) = shares_by_source(LightSampler::Uniform, spp);
+    let lights = common::every_light_and_bsdf("choice-count").light_count();
+    assert!(lights >= 7, "{lights} lights");
+    assert_eq!(all.len(), lights, "every light gives a share: {all:?}");
+    for a in &all {
+        let source = a.source;
+        let b = one.iter().find(|b| b.source == source).unwrap_or_else(|| panic!("{source:?} gave no share with one light a vertex"));
+        for c in 0..3 {
+            let se = a.error[c].hypot(b.error[c]);
+            assert!((a.mean[c] - b.mean[c]).abs() <= 5.0 * se + 1e-9, "{source:?}, channel {c}: every light {} ± {}, one light {} ± {}", a.mean[c], a.error[c], b.mean[c], b.error[c]);
+            assert!(se <= 0.1 * a.mean[c], "{source:?}, channel {c}: the test is too noisy to tell (±{se} on {})", a.mean[c]);
+        }
+    }
+    // One shadow ray a vertex instead of one a light.
+    assert!((one_shadows as f64) < 0.3 * all_shadows as f64, "shadow rays: one light {one_shadows}, every light {all_shadows}");
 }

@@ -106,6 +106,10 @@ fn packets_trace_triangles_and_triangle_lights_as_the_path_integrator_does() {
     scene.render.height = 32;
     scene.render.spp = 8;
     assert_eq!(scene.emitters.len(), 2);
+    // The packets sample every emitter at every vertex; they decline the
+    // default choice of one light a vertex.
+    assert!(PacketScene::new(&scene).is_none());
+    scene.render.light_sampler = luxel::lights::LightSampler::All;
     assert_agree(&scene);
 }
 

@@ -354,13 +354,22 @@ fn progressive_rendering_reaches_more_samples_and_less_noise_with_time() {
 /// from the same type.
 #[test]
 fn each_vertex_draws_the_numbers_its_layout_gives() {
+    use luxel::integrators::VertexNumbers;
+    for sampler in [luxel::lights::LightSampler::Uniform, luxel::lights::LightSampler::All] {
+        let mut scene = common::every_light_and_bsdf("vertex-numbers");
+        scene.render.light_sampler = sampler;
+        let layout = VertexNumbers::of(&scene);
+        assert!(layout.lights() > 3, "the scene has several lights");
+        assert_vertices_draw(&scene, layout);
+    }
+}
+
+/// Every continuing vertex of `scene`'s paths draws the numbers `layout` gives.
+fn assert_vertices_draw(scene: &luxel::scene::Scene, layout: luxel::integrators::VertexNumbers) {
     use luxel::color::Color;
     use luxel::integrators::path::{Path, Traced};
-    use luxel::integrators::{RayCount, VertexNumbers};
+    use luxel::integrators::RayCount;
     use luxel::sampling::{Sampler, SamplerKind};
-    let scene = common::every_light_and_bsdf("vertex-numbers");
-    let layout = VertexNumbers::of(&scene);
-    assert!(layout.lights() > 3, "the scene has several lights");
     let drawn = |s: &Sampler| match s {
         Sampler::Sobol { dim, .. } => *dim as usize,
         Sampler::Independent(_) => unreachable!("a Sobol sampler"),
@@ -372,12 +381,12 @@ fn each_vertex_draws_the_numbers_its_layout_gives() {
         for x in 0..w {
             let mut rng = Sampler::new(SamplerKind::Sobol, 1, x, y, 0);
             let ray = scene.camera.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-            let Some(mut path) = Path::<Color>::start(&scene, &ray) else { continue };
+            let Some(mut path) = Path::<Color>::start(scene, &ray) else { continue };
             for depth in 1.. {
                 let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
                 let before = drawn(&rng);
                 let mut radiance = Color::ZERO;
-                if !path.vertex(&scene, &luxel::spectrum::Rgb, hit.as_ref(), &mut rays, &mut rng, &mut radiance, &mut Traced) {
+                if !path.vertex(scene, &luxel::spectrum::Rgb, hit.as_ref(), &mut rays, &mut rng, &mut radiance, &mut Traced) {
                     break;
                 }
                 let roulette = depth >= scene.render.rr_depth;

@@ -58,12 +58,15 @@ fn every_example_scene_renders_the_same_by_both_drivers() {
 
 #[test]
 fn every_light_and_bsdf_renders_the_same_by_both_drivers() {
-    let scene = common::every_light_and_bsdf("drivers");
-    for portable in [true, false] {
-        assert_same(&scene, &format!("every light and BSDF (portable {portable})"), portable);
-        let mut spectral = scene.clone();
-        spectral.render.spectral = true;
-        assert_same(&spectral, &format!("every light and BSDF, spectral (portable {portable})"), portable);
+    let mut scene = common::every_light_and_bsdf("drivers");
+    for sampler in [luxel::lights::LightSampler::Uniform, luxel::lights::LightSampler::All] {
+        scene.render.light_sampler = sampler;
+        for portable in [true, false] {
+            assert_same(&scene, &format!("every light and BSDF ({sampler:?}, portable {portable})"), portable);
+            let mut spectral = scene.clone();
+            spectral.render.spectral = true;
+            assert_same(&spectral, &format!("every light and BSDF, spectral ({sampler:?}, portable {portable})"), portable);
+        }
     }
 }
 

@@ -26,7 +26,9 @@
 //! - Lambertian materials (`diffuse` only: no `specular`, mirror, glass or
 //!   texture), emitting or not;
 //! - light from at most [`MAX_EMITTERS`] emitting quads and triangles (no
-//!   point, spot, directional or environment lights, black background).
+//!   point, spot, directional or environment lights, black background),
+//!   each sampled at every vertex: one emitter, or several with
+//!   `light_sampler = "all"`.
 //!
 //! That is the Cornell box class of scene (`luxel bench render` says which
 //! way a scene was traced), in RGB or spectrally: a path carries three
@@ -477,9 +479,10 @@ impl PacketScene {
         if scene.render.spectral && tints.len() > MAX_TINTS {
             return None;
         }
-        // The lights are the emitters alone, each drawing its three numbers.
+        // The lights are the emitters alone, each sampled at every vertex
+        // with its three numbers.
         let numbers = VertexNumbers::of(scene);
-        if numbers.lights() != EMITTER_NUMBERS * emitters.len() {
+        if scene.light_choice().picks_one() || numbers.lights() != EMITTER_NUMBERS * emitters.len() {
             return None;
         }
         Some(Self {

@@ -2,8 +2,9 @@
 //! `L_o = L_e + ∫ f_r L_i cos θ_i dω_i` solved by Monte Carlo path tracing.
 //!
 //! - Next-event estimation at every vertex with a smooth lobe: one sample
-//!   of every light the scene has, through one interface
-//!   ([`crate::lights::LightSource`], in the order of
+//!   of one light chosen uniformly, or of every light
+//!   (`[render] light_sampler`, [`crate::lights::LightSampler`]), through
+//!   one interface ([`crate::lights::LightSource`], in the order of
 //!   [`Scene::light_sources`]): each point, spot and directional light
 //!   (delta lights: light sampling only), each area light (sampled by area
 //!   or solid angle), the uniform environment (`background` + the ambient
@@ -28,7 +29,7 @@
 use super::{RayCount, VertexNumbers};
 use crate::color::Color;
 use crate::geometry::Hit;
-use crate::lights::LightContext;
+use crate::lights::{LightChoice, LightContext, LightSource};
 use crate::materials::bsdf::{Bsdf, LobeColors};
 use crate::math::{surface_epsilon, Ray, Vec3};
 use crate::sampling::{power_heuristic, Sampler};
@@ -154,8 +155,9 @@ impl<C: Channels> Path<C> {
         let bounce = depth - 1;
         let Some(hit) = hit else {
             let d = ray.dir.normalize();
+            let chosen = scene.light_choice().probability();
             for (source, light) in scene.infinite_lights() {
-                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, light.pdf_li(&prev.at, d, Vec3::ZERO, Vec3::ZERO)) };
+                let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, chosen * light.pdf_li(&prev.at, d, Vec3::ZERO, Vec3::ZERO)) };
                 tally.add(beta * light.le(d, basis) * w, source, bounce, split);
             }
             return false;
@@ -168,7 +170,7 @@ impl<C: Channels> Path<C> {
         // Light the surface gives off toward the path.
         if material.emission != Color::ZERO && (material.two_sided_emission || hit.normal.dot(wo) > 0.0) {
             let w = match (prev.delta, scene.area_light(hit.object)) {
-                (false, Some(light)) => power_heuristic(prev.pdf, light.pdf_li(&prev.at, -wo, hit.point, hit.normal)),
+                (false, Some(light)) => power_heuristic(prev.pdf, scene.light_choice().probability() * light.pdf_li(&prev.at, -wo, hit.point, hit.normal)),
                 _ => 1.0,
             };
             tally.add(beta * basis.illuminant(material.emission) * w, Source::Emitter(hit.object), bounce, split);
@@ -288,36 +290,55 @@ impl<C: Channels> Vertex<'_, C> {
     }
 }
 
-/// Next-event estimation: one sample of every light ([`Scene::light_sources`],
-/// in order, each drawing its own numbers), each sample's share handed to
-/// `shadows` with its shadow ray. Lights that BSDF sampling also finds
-/// take the power heuristic's weight.
+/// Next-event estimation, as the scene's [`crate::lights::LightChoice`]
+/// says: one sample of the one light it picks, or of every light
+/// ([`Scene::light_sources`], in order, each drawing its own numbers).
+/// Each sample's share goes to `shadows` with its shadow ray.
 fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
-    let zero = B::Value::ZERO;
-    let (bsdf, hit, n, wo) = (v.bsdf, v.hit, v.n, v.wo);
-    let ctx = LightContext { p: hit.point, n, time: v.time };
+    let choice = scene.light_choice();
+    if choice.picks_one() {
+        let k = choice.pick(rng.next_f64());
+        let u: [f64; LightChoice::DIMENSIONS] = std::array::from_fn(|_| rng.next_f64());
+        if let Some((source, light)) = scene.light_sources().nth(k) {
+            sample_light(scene, basis, v, source, &light, &u, choice.probability(), rays, tally, shadows);
+        }
+        return;
+    }
     for (source, light) in scene.light_sources() {
-        let mut u = [0.0; 4];
+        let mut u = [0.0; LightChoice::DIMENSIONS];
         for x in &mut u[..light.dimensions()] {
             *x = rng.next_f64();
         }
-        let Some(s) = light.sample_li(&ctx, &u, basis) else { continue };
-        let cos = n.dot(s.wi);
-        if cos <= 0.0 {
-            continue;
-        }
-        let f = bsdf.eval(wo, s.wi);
-        if f == zero {
-            continue;
-        }
-        let w = if s.delta { 1.0 } else { power_heuristic(s.pdf, bsdf.pdf(wo, s.wi)) };
-        let share = v.share::<T>(f, s.li * (cos / s.pdf) * w, s.wi, source);
-        if s.shadows {
-            rays.shadow += 1;
-            let (ray, t_max) = scene.shadow_ray(hit.point, hit.normal, s.wi, s.distance, v.time);
-            shadows.unless_occluded(scene, ray, t_max, share, tally);
-        } else {
-            tally.add(share.c, share.source, share.bounce, share.split);
-        }
+        sample_light(scene, basis, v, source, &light, &u, 1.0, rays, tally, shadows);
+    }
+}
+
+/// One sample of `light`, which the vertex chose with probability
+/// `chosen`, from the numbers `u`. Lights that BSDF sampling also finds
+/// take the power heuristic's weight, against the density of the choice
+/// and the sample together.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn sample_light<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, source: Source, light: &LightSource<'_>, u: &[f64; LightChoice::DIMENSIONS], chosen: f64, rays: &mut RayCount, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
+    let (bsdf, hit, n, wo) = (v.bsdf, v.hit, v.n, v.wo);
+    let ctx = LightContext { p: hit.point, n, time: v.time };
+    let Some(s) = light.sample_li(&ctx, u, basis) else { return };
+    let cos = n.dot(s.wi);
+    if cos <= 0.0 {
+        return;
+    }
+    let f = bsdf.eval(wo, s.wi);
+    if f == B::Value::ZERO {
+        return;
+    }
+    let pdf = chosen * s.pdf;
+    let w = if s.delta { 1.0 } else { power_heuristic(pdf, bsdf.pdf(wo, s.wi)) };
+    let share = v.share::<T>(f, s.li * (cos / pdf) * w, s.wi, source);
+    if s.shadows {
+        rays.shadow += 1;
+        let (ray, t_max) = scene.shadow_ray(hit.point, hit.normal, s.wi, s.distance, v.time);
+        shadows.unless_occluded(scene, ray, t_max, share, tally);
+    } else {
+        tally.add(share.c, share.source, share.bounce, share.split);
     }
 }

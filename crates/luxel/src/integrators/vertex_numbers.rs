@@ -8,9 +8,11 @@ use crate::scene::Scene;
 
 /// The numbers a surface vertex draws, in order:
 ///
-/// 1. next-event estimation, where the BSDF has a smooth lobe: each
-///    light's [`crate::lights::LightSource::dimensions`], in the order of
-///    [`Scene::light_sources`];
+/// 1. next-event estimation, where the BSDF has a smooth lobe: where the
+///    scene's [`crate::lights::LightChoice`] picks one light, the number
+///    that picks it and [`crate::lights::LightChoice::DIMENSIONS`] for its
+///    sample; else each light's [`crate::lights::LightSource::dimensions`],
+///    in the order of [`Scene::light_sources`];
 /// 2. the BSDF's sample: [`VertexNumbers::BSDF`] (the lobe choice, then
 ///    the two of the direction);
 /// 3. Russian roulette, once the path is `rr_depth` vertices deep: one.
@@ -29,7 +31,7 @@ impl VertexNumbers {
     /// The layout of `scene`'s vertices.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
-        Self { lights: scene.light_sources().map(|(_, l)| l.dimensions()).sum() }
+        Self { lights: scene.light_choice().numbers(scene.light_sources().map(|(_, l)| l.dimensions())) }
     }
 
     /// Next-event estimation's numbers (the first of a vertex's).

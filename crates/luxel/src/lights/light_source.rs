@@ -10,9 +10,8 @@
 //!   direction that a BSDF sample found (for multiple importance sampling);
 //! - [`LightSource::le`]: what a ray that escapes the scene sees of it.
 //!
-//! Each light draws [`LightSource::dimensions`] uniform numbers a sample:
-//! the random-number layout of a vertex's light samples is the list of
-//! lights, in order.
+//! Each light draws [`LightSource::dimensions`] uniform numbers a sample
+//! (`integrators::VertexNumbers` lays them out at a vertex).
 
 use super::{AreaLight, EnvironmentMap, Light, LightKind};
 use crate::color::Color;
@@ -21,6 +20,9 @@ use crate::math::Vec3;
 use crate::sampling::{cosine_hemisphere, Frame};
 use crate::spectrum::{Basis, Channels};
 use std::f64::consts::FRAC_1_PI;
+
+/// The most uniform numbers any light's sample uses.
+pub const MAX_DIMENSIONS: usize = 4;
 
 /// Which light a share of a path's radiance came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,7 +106,8 @@ impl<'a> LightSource<'a> {
         }
     }
 
-    /// How many uniform numbers [`LightSource::sample_li`] uses.
+    /// How many uniform numbers [`LightSource::sample_li`] uses (at most
+    /// [`MAX_DIMENSIONS`]).
     #[must_use]
     pub fn dimensions(&self) -> usize {
         match self {
@@ -126,7 +129,7 @@ impl<'a> LightSource<'a> {
     /// (the first [`LightSource::dimensions`] of them), in `basis`;
     /// `None` where it gives the point nothing.
     #[must_use]
-    pub fn sample_li<B: Basis>(&self, ctx: &LightContext, u: &[f64; 4], basis: &B) -> Option<LiSample<B::Value>> {
+    pub fn sample_li<B: Basis>(&self, ctx: &LightContext, u: &[f64; MAX_DIMENSIONS], basis: &B) -> Option<LiSample<B::Value>> {
         match *self {
             Self::Delta(light) => {
                 let inc = light.incident_at(ctx.p, ctx.time)?;

@@ -21,14 +21,16 @@
 //! [`Light`] is a struct of the common keys around a closed enum,
 //! [`LightKind`]. The path integrator sees every light, the emitting
 //! objects among them, through one interface, [`LightSource`]
-//! (`sample_li`, `pdf_li`, `le`); the lecture's integrators ask a light
-//! for its [`Incident`] light.
+//! (`sample_li`, `pdf_li`, `le`), and chooses which to sample at a vertex
+//! by [`LightSampler`]; the lecture's integrators ask a light for its
+//! [`Incident`] light.
 
 mod ambient;
 pub mod area;
 mod directional;
 pub mod environment;
 mod falloff;
+mod light_sampler;
 mod light_source;
 mod point;
 mod spot;
@@ -38,6 +40,7 @@ pub use area::{AreaLight, EmitterSample, EmitterShape};
 pub use directional::DirectionalLight;
 pub use environment::EnvironmentMap;
 pub use falloff::{DistanceFalloff, FalloffCurve};
+pub use light_sampler::{LightChoice, LightSampler};
 pub use light_source::{uniform_environment, LiSample, LightContext, LightSource, Source};
 pub use point::PointLight;
 pub use spot::{ConeCurve, SpotLight};

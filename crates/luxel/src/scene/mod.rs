@@ -128,6 +128,8 @@ pub struct RenderSettings {
     pub rr_depth: u32,
     /// `path`: the sequence its random decisions come from.
     pub sampler: crate::sampling::SamplerKind,
+    /// `path`: which lights next-event estimation samples at a vertex.
+    pub light_sampler: crate::lights::LightSampler,
     /// `path`: whether paths carry four wavelengths (360–830 nm) instead
     /// of RGB ([`crate::spectrum`]).
     pub spectral: bool,
@@ -166,6 +168,7 @@ impl Default for RenderSettings {
             transmissive_shadows: true,
             rr_depth: 5,
             sampler: crate::sampling::SamplerKind::Sobol,
+            light_sampler: crate::lights::LightSampler::Uniform,
             spectral: false,
             raster: raster_settings::RasterSettings::default(),
         }
@@ -438,6 +441,19 @@ impl Scene {
     /// uniform environment where it is not black, then each emitting object.
     pub fn light_sources(&self) -> impl Iterator<Item = (Source, LightSource<'_>)> + '_ {
         self.lights_not_area().chain(self.emitters.iter().map(|e| (Source::Emitter(e.object), self.area_source(e))))
+    }
+
+    /// How many lights [`Scene::light_sources`] gives.
+    #[must_use]
+    pub fn light_count(&self) -> usize {
+        self.lights_not_area().count() + self.emitters.len()
+    }
+
+    /// How next-event estimation chooses among the scene's lights
+    /// (`[render] light_sampler`).
+    #[must_use]
+    pub fn light_choice(&self) -> crate::lights::LightChoice {
+        crate::lights::LightChoice::new(self.render.light_sampler, self.light_count())
     }
 
     /// The lights at infinity, which rays that escape the scene see.

@@ -161,7 +161,7 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), String> {
 const TOP_KEYS: &[&str] = &["render", "camera", "materials", "objects", "lights"];
 const RENDER_KEYS: &[&str] = &[
     "width", "height", "spp", "seed", "integrator", "background", "filter", "exposure", "tonemap", "max_depth", "transmissive_shadows",
-    "rr_depth", "sampler", "spectral", "shading", "shadow_maps", "shadow_map_size", "msaa", "glsl_exact", "sphere_stacks",
+    "rr_depth", "sampler", "light_sampler", "spectral", "shading", "shadow_maps", "shadow_map_size", "msaa", "glsl_exact", "sphere_stacks",
 ];
 const PERSPECTIVE_KEYS: &[&str] = &["type", "position", "look_at", "up", "fov", "near", "far", "shutter"];
 const ORTHOGRAPHIC_KEYS: &[&str] = &["type", "position", "look_at", "up", "height", "near", "far", "shutter"];

@@ -41,6 +41,7 @@ impl Reader<'_> {
                 Some("independent") => crate::sampling::SamplerKind::Independent,
                 _ => d.sampler,
             },
+            light_sampler: self.choice(&f, "light_sampler", &crate::lights::LightSampler::NAMES).and_then(crate::lights::LightSampler::named).unwrap_or(d.light_sampler),
             spectral: self.spectral(&f, integrator.unwrap_or(d.integrator)),
             raster: self.raster_settings(&f),
         })
