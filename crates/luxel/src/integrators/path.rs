@@ -195,8 +195,11 @@ impl<C: Channels> Path<C> {
             let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
             direct(scene, basis, &vertex, rays, rng, tally, shadows);
         }
-        let [u0, u1, u2]: [f64; VertexNumbers::BSDF] = std::array::from_fn(|_| rng.next_f64());
-        let Some(s) = bsdf.sample(wo, u0, u1, u2) else { return false };
+        // The BSDF's numbers and Russian roulette's, drawn together.
+        let roulette = depth >= scene.render.rr_depth;
+        let mut u = [0.0; VertexNumbers::BSDF + 1];
+        rng.fill(&mut u[..VertexNumbers::BSDF + usize::from(roulette)]);
+        let Some(s) = bsdf.sample(wo, u[0], u[1], u[2]) else { return false };
         if s.weight == zero {
             return false;
         }
@@ -209,9 +212,9 @@ impl<C: Channels> Path<C> {
             self.hero_only = true;
         }
         // Russian roulette: end dim paths, reweighting the survivors.
-        if depth >= scene.render.rr_depth {
+        if roulette {
             let q = (1.0 - beta.max_element()).max(0.05);
-            if rng.next_f64() < q {
+            if u[VertexNumbers::BSDF] < q {
                 return false;
             }
             beta /= 1.0 - q;
@@ -297,18 +300,15 @@ impl<C: Channels> Vertex<'_, C> {
 fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
     let choice = scene.light_choice();
     if choice.picks_one() {
-        let k = choice.pick(rng.next_f64());
-        let u: [f64; LightChoice::DIMENSIONS] = std::array::from_fn(|_| rng.next_f64());
-        if let Some((source, light)) = scene.light_sources().nth(k) {
+        let [pick, u @ ..] = rng.take::<{ 1 + LightChoice::DIMENSIONS }>();
+        if let Some((source, light)) = scene.light_sources().nth(choice.pick(pick)) {
             sample_light(scene, basis, v, source, &light, &u, choice.probability(), rays, tally, shadows);
         }
         return;
     }
     for (source, light) in scene.light_sources() {
         let mut u = [0.0; LightChoice::DIMENSIONS];
-        for x in &mut u[..light.dimensions()] {
-            *x = rng.next_f64();
-        }
+        rng.fill(&mut u[..light.dimensions()]);
         sample_light(scene, basis, v, source, &light, &u, 1.0, rays, tally, shadows);
     }
 }

@@ -77,6 +77,48 @@ impl Sampler {
             }
         }
     }
+
+    /// The next `out.len()` numbers, as many calls of
+    /// [`Sampler::next_f64`] give them; but a Sobol sample's pairs are
+    /// worked out side by side, each independent of the others, so that
+    /// the processor overlaps their long chains of multiplications.
+    #[inline]
+    pub fn fill(&mut self, out: &mut [f64]) {
+        match self {
+            Sampler::Independent(r) => out.iter_mut().for_each(|o| *o = r.next_f64()),
+            Sampler::Sobol { index_reversed, seed, dim, pending } => {
+                let mut k = 0;
+                if let (Some(v), Some(first)) = (*pending, out.first_mut()) {
+                    *first = v;
+                    *pending = None;
+                    *dim += 1;
+                    k = 1;
+                }
+                // Whole pairs from here (`dim` is even): no pair waits on another.
+                while k + 1 < out.len() {
+                    let (x, y) = sobol_pair_bits(*index_reversed, pair_seed(*seed, *dim / 2));
+                    out[k] = unit(x);
+                    out[k + 1] = unit(y);
+                    k += 2;
+                    *dim += 2;
+                }
+                if k < out.len() {
+                    let (x, y) = sobol_pair_bits(*index_reversed, pair_seed(*seed, *dim / 2));
+                    out[k] = unit(x);
+                    *pending = Some(unit(y));
+                    *dim += 1;
+                }
+            }
+        }
+    }
+
+    /// The next `N` numbers ([`Sampler::fill`]).
+    #[inline]
+    pub fn take<const N: usize>(&mut self) -> [f64; N] {
+        let mut u = [0.0; N];
+        self.fill(&mut u);
+        u
+    }
 }
 
 /// The two numbers of sample `s` of pixel (x, y) that choose its instant
@@ -178,6 +220,42 @@ impl LaneSampler {
                         }
                     }
                 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_drawn_in_runs_are_the_numbers_drawn_one_by_one() {
+        for kind in [SamplerKind::Sobol, SamplerKind::Independent] {
+            for s in [0, 1, 5, 1000] {
+                let mut one = Sampler::new(kind, 3, 7, 9, s);
+                let expected: Vec<f64> = (0..40).map(|_| one.next_f64()).collect();
+                // Runs of every length, starting at odd and even dimensions.
+                for runs in [&[1usize, 2, 3, 4, 5, 6, 7, 8, 4][..], &[0, 5, 0, 9, 1, 1, 3, 21], &[40]] {
+                    let mut by_runs = Sampler::new(kind, 3, 7, 9, s);
+                    let mut got = Vec::new();
+                    for &n in runs {
+                        let mut u = vec![0.0; n];
+                        by_runs.fill(&mut u);
+                        got.extend(u);
+                    }
+                    let n = got.len();
+                    assert_eq!(got, expected[..n], "{kind:?}, sample {s}, runs {runs:?}");
+                    // And one by one after the runs, from where they left off.
+                    if n < 40 {
+                        assert_eq!(by_runs.next_f64(), expected[n]);
+                    }
+                    if let Sampler::Sobol { dim, .. } = by_runs {
+                        assert_eq!(dim as usize, n + usize::from(n < 40), "numbers drawn");
+                    }
+                }
+                let mut t = Sampler::new(kind, 3, 7, 9, s);
+                assert_eq!(t.take::<3>(), expected[..3]);
             }
         }
     }
