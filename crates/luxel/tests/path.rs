@@ -348,54 +348,102 @@ fn progressive_rendering_reaches_more_samples_and_less_noise_with_time() {
     assert!((m - fixed).abs() / fixed < 0.03, "{m} vs {fixed}");
 }
 
-/// Every vertex that goes on draws the numbers `VertexNumbers` lays out:
-/// with next-event estimation where its BSDF has a smooth lobe, without on
-/// mirrors and glass (and both kinds occur). The packets take their layout
-/// from the same type.
+/// A vertex reads its numbers where `VertexNumbers` lays them out: the
+/// light it samples is the one the first picks; its next ray follows from
+/// the BSDF's numbers alone; Russian roulette's number ends the path or
+/// not from `rr_depth` on and is unread before. The packets take their
+/// layout from the same type.
 #[test]
-fn each_vertex_draws_the_numbers_its_layout_gives() {
+fn each_vertex_reads_its_numbers_where_its_layout_puts_them() {
     use luxel::integrators::VertexNumbers;
     for sampler in [luxel::lights::LightSampler::Uniform, luxel::lights::LightSampler::All] {
         let mut scene = common::every_light_and_bsdf("vertex-numbers");
         scene.render.light_sampler = sampler;
         let layout = VertexNumbers::of(&scene);
         assert!(layout.lights() > 3, "the scene has several lights");
-        assert_vertices_draw(&scene, layout);
+        assert_eq!((layout.bsdf(), layout.roulette(), layout.count()), (layout.lights(), layout.lights() + 3, layout.lights() + 4));
+        assert_vertices_read(&scene, layout);
     }
 }
 
-/// Every continuing vertex of `scene`'s paths draws the numbers `layout` gives.
-fn assert_vertices_draw(scene: &luxel::scene::Scene, layout: luxel::integrators::VertexNumbers) {
+/// The shares a vertex hands over, with their sources and bounces.
+#[derive(Default)]
+struct Shares(Vec<(luxel::lights::Source, u32)>);
+
+impl luxel::integrators::path::Tally for Shares {
+    fn add(&mut self, c: luxel::color::Color, source: luxel::lights::Source, bounce: u32, _: luxel::color::Color) {
+        if c != luxel::color::Color::ZERO {
+            self.0.push((source, bounce));
+        }
+    }
+}
+
+/// [`each_vertex_reads_its_numbers_where_its_layout_puts_them`] on the
+/// first vertex of each pixel's camera ray (`rr_depth` set to 1 or 2).
+fn assert_vertices_read(scene: &luxel::scene::Scene, layout: luxel::integrators::VertexNumbers) {
     use luxel::color::Color;
     use luxel::integrators::path::{Path, Traced};
     use luxel::integrators::RayCount;
-    use luxel::sampling::{Sampler, SamplerKind};
-    let drawn = |s: &Sampler| match s {
-        Sampler::Sobol { dim, .. } => *dim as usize,
-        Sampler::Independent(_) => unreachable!("a Sobol sampler"),
-    };
+    use luxel::sampling::Rng;
     let (w, h) = (scene.render.width, scene.render.height);
-    let mut seen = [0usize; 2];
-    let mut rays = RayCount::default();
-    for y in 0..h {
-        for x in 0..w {
-            let mut rng = Sampler::new(SamplerKind::Sobol, 1, x, y, 0);
+    let lights: Vec<_> = scene.light_sources().map(|(s, _)| s).collect();
+    let choice = scene.light_choice();
+    let mut rng = Rng::for_sample(5, 0, 0, 0);
+    let rays = RayCount::default();
+    let mut seen = [0usize; 3];
+    for y in (0..h).step_by(2) {
+        for x in (0..w).step_by(2) {
             let ray = scene.camera.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-            let Some(mut path) = Path::<Color>::start(scene, &ray) else { continue };
-            for depth in 1.. {
-                let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
-                let before = drawn(&rng);
-                let mut radiance = Color::ZERO;
-                if !path.vertex(scene, &luxel::spectrum::Rgb, hit.as_ref(), &mut rays, &mut rng, &mut radiance, &mut Traced) {
-                    break;
-                }
-                let roulette = depth >= scene.render.rr_depth;
-                let n = drawn(&rng) - before;
-                let smooth = n == layout.count(true, roulette);
-                assert!(smooth || n == layout.count(false, roulette), "pixel ({x}, {y}), vertex {depth}: {n} numbers");
-                seen[usize::from(smooth)] += 1;
+            let Some(start) = Path::<Color>::start(scene, &ray) else { continue };
+            let hit = scene.intersect(&ray, 0.0, f64::INFINITY);
+            let u: Vec<f64> = (0..layout.count()).map(|_| rng.next_f64()).collect();
+            let run = |u: &[f64], rr_depth: u32| {
+                let mut scene_rr = scene.clone();
+                scene_rr.render.rr_depth = rr_depth;
+                let mut path = start;
+                let mut shares = Shares::default();
+                let mut r = rays;
+                let on = path.vertex(&scene_rr, &luxel::spectrum::Rgb, hit.as_ref(), &mut r, u, &mut shares, &mut Traced);
+                (on, on.then_some((path.ray.origin, path.ray.dir)), shares.0)
+            };
+            let (on, next, shares) = run(&u, 2);
+            // Next-event estimation's shares (bounce 1) come from the picked light.
+            let sampled: Vec<_> = shares.iter().filter(|(_, b)| *b == 1).map(|(s, _)| *s).collect();
+            if choice.picks_one() {
+                assert!(sampled.iter().all(|s| *s == lights[choice.pick(u[0])]), "pixel ({x}, {y}): {sampled:?} from pick {}", u[0]);
+                seen[0] += usize::from(!sampled.is_empty());
+            } else {
+                seen[0] += usize::from(sampled.len() > 1);
+            }
+            // Other light numbers, and the roulette's before rr_depth, change nothing.
+            let mut v = u.clone();
+            for k in (usize::from(choice.picks_one())..layout.lights()).chain([layout.roulette()]) {
+                v[k] = rng.next_f64();
+            }
+            if !choice.picks_one() {
+                // Each light's numbers move its own sample only; keep them.
+                v[..layout.lights()].copy_from_slice(&u[..layout.lights()]);
+            }
+            let (on_v, next_v, _) = run(&v, 2);
+            assert_eq!((on_v, next_v), (on, next), "pixel ({x}, {y}): the next ray follows from the BSDF's numbers");
+            let mut b = u.clone();
+            for x in &mut b[layout.bsdf()..layout.roulette()] {
+                *x = rng.next_f64();
+            }
+            if on && run(&b, 2).1 != next {
+                seen[1] += 1;
+            }
+            // From rr_depth on, roulette's number decides: 0 ends a path
+            // whose throughput is below 1, just under 1 keeps it.
+            if on {
+                let mut r = u.clone();
+                r[layout.roulette()] = 0.0;
+                let ends = !run(&r, 1).0;
+                r[layout.roulette()] = 1.0 - f64::EPSILON;
+                assert!(run(&r, 1).0, "pixel ({x}, {y}): roulette's number just under 1 keeps the path");
+                seen[2] += usize::from(ends);
             }
         }
     }
-    assert!(seen[0] > 0 && seen[1] > 0, "vertices with and without next-event estimation: {seen:?}");
+    assert!(seen.iter().all(|&n| n > 0), "vertices that sampled a light, turned with the BSDF's numbers, ended by roulette: {seen:?}");
 }

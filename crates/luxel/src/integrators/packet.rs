@@ -658,12 +658,14 @@ impl PacketScene {
                 break;
             }
             rays.camera_and_bounce += count as u64;
-            let numbers = if depth == self.max_depth { 0 } else { self.numbers.count(true, depth >= self.rr_depth) };
+            let numbers = if depth == self.max_depth { 0 } else { self.numbers.count() };
+            // Russian roulette's number waits for `rr_depth`.
+            let unused = self.unused | u64::from(depth < self.rr_depth) << self.numbers.roulette();
             let mut still = 0;
             for from in (0..count).step_by(LANES) {
                 let lanes = (count - from).min(LANES);
                 let mut packet = Packet::load(paths, from, lanes);
-                sampler.fill(dim, &packet.key, &mut u[..numbers], self.unused);
+                sampler.fill(dim, &packet.key, &mut u[..numbers], unused);
                 self.bounce::<BUILD, C>(&mut packet, tints, depth, &u, rays);
                 // Survivors go back packed (never ahead of where they were read).
                 if still == from && lanes == LANES && packet.alive == [true; LANES] {

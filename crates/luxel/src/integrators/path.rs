@@ -107,9 +107,22 @@ struct Previous {
 /// the other, each shadow ray traced as it is asked for.
 pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays: &mut RayCount, rng: &mut Sampler, basis: &B, tally: &mut T) {
     let Some(mut path) = Path::start(scene, camera_ray) else { return };
+    // On the stack but for scenes of many lights, all sampled.
+    let (mut stack, mut heap) = ([0.0; 16], Vec::new());
+    let numbers: &mut [f64] = match path.numbers.count() {
+        n if n <= stack.len() => &mut stack[..n],
+        n => {
+            heap.resize(n, 0.0);
+            &mut heap
+        }
+    };
     loop {
+        // A vertex's numbers do not depend on what its ray meets, so they
+        // are drawn first: the processor works them out while the ray
+        // engine waits on memory.
+        rng.fill(numbers);
         let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
-        if !path.vertex(scene, basis, hit.as_ref(), rays, rng, tally, &mut Traced) {
+        if !path.vertex(scene, basis, hit.as_ref(), rays, numbers, tally, &mut Traced) {
             return;
         }
     }
@@ -131,6 +144,8 @@ pub struct Path<C> {
     hero_only: bool,
     /// The next vertex's depth (1: the camera ray's surface).
     depth: u32,
+    /// The random-number layout of its vertices.
+    pub numbers: VertexNumbers,
 }
 
 impl<C: Channels> Path<C> {
@@ -139,16 +154,17 @@ impl<C: Channels> Path<C> {
     pub fn start(scene: &Scene, camera_ray: &Ray) -> Option<Self> {
         let ray = *camera_ray;
         let prev = Previous { at: LightContext { p: ray.origin, n: Vec3::ZERO, time: ray.time }, pdf: 0.0, delta: true };
-        (scene.render.max_depth >= 1).then_some(Self { ray, beta: C::ONE, prev, split: C::ZERO, hero_only: false, depth: 1 })
+        (scene.render.max_depth >= 1).then_some(Self { ray, beta: C::ONE, prev, split: C::ZERO, hero_only: false, depth: 1, numbers: VertexNumbers::of(scene) })
     }
 
     /// The path's next vertex, where `hit` is what [`Path::ray`] meets
     /// (`None`: it escapes): the light it sees there, next-event
     /// estimation (each light sample's share handed to `shadows` with its
-    /// shadow ray), the BSDF's sample and Russian roulette. Whether the
-    /// path goes on, along its new [`Path::ray`].
+    /// shadow ray), the BSDF's sample and Russian roulette, from the
+    /// vertex's numbers `u` (laid out as [`Path::numbers`] says). Whether
+    /// the path goes on, along its new [`Path::ray`].
     #[allow(clippy::too_many_arguments)]
-    pub fn vertex<B: Basis<Value = C>, T: Tally<C>>(&mut self, scene: &Scene, basis: &B, hit: Option<&Hit>, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<C>) -> bool {
+    pub fn vertex<B: Basis<Value = C>, T: Tally<C>>(&mut self, scene: &Scene, basis: &B, hit: Option<&Hit>, rays: &mut RayCount, u: &[f64], tally: &mut T, shadows: &mut impl Shadows<C>) -> bool {
         let zero = C::ZERO;
         let (depth, beta, prev, split, ray) = (self.depth, self.beta, self.prev, self.split, self.ray);
         rays.camera_and_bounce += 1;
@@ -193,13 +209,10 @@ impl<C: Channels> Path<C> {
         let first = depth == 1;
         if bsdf.has_smooth() {
             let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
-            direct(scene, basis, &vertex, rays, rng, tally, shadows);
+            direct(scene, basis, &vertex, rays, &u[..self.numbers.lights()], tally, shadows);
         }
-        // The BSDF's numbers and Russian roulette's, drawn together.
-        let roulette = depth >= scene.render.rr_depth;
-        let mut u = [0.0; VertexNumbers::BSDF + 1];
-        rng.fill(&mut u[..VertexNumbers::BSDF + usize::from(roulette)]);
-        let Some(s) = bsdf.sample(wo, u[0], u[1], u[2]) else { return false };
+        let b = self.numbers.bsdf();
+        let Some(s) = bsdf.sample(wo, u[b], u[b + 1], u[b + 2]) else { return false };
         if s.weight == zero {
             return false;
         }
@@ -212,9 +225,9 @@ impl<C: Channels> Path<C> {
             self.hero_only = true;
         }
         // Russian roulette: end dim paths, reweighting the survivors.
-        if roulette {
+        if depth >= scene.render.rr_depth {
             let q = (1.0 - beta.max_element()).max(0.05);
-            if u[VertexNumbers::BSDF] < q {
+            if u[self.numbers.roulette()] < q {
                 return false;
             }
             beta /= 1.0 - q;
@@ -294,22 +307,26 @@ impl<C: Channels> Vertex<'_, C> {
 }
 
 /// Next-event estimation, as the scene's [`crate::lights::LightChoice`]
-/// says: one sample of the one light it picks, or of every light
-/// ([`Scene::light_sources`], in order, each drawing its own numbers).
-/// Each sample's share goes to `shadows` with its shadow ray.
-fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, rng: &mut Sampler, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
+/// says, from the vertex's light numbers `u`: one sample of the one light
+/// their first picks, or of every light ([`Scene::light_sources`], in
+/// order, each taking its own numbers in turn). Each sample's share goes
+/// to `shadows` with its shadow ray.
+fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, u: &[f64], tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
     let choice = scene.light_choice();
+    let mut numbers = [0.0; LightChoice::DIMENSIONS];
     if choice.picks_one() {
-        let [pick, u @ ..] = rng.take::<{ 1 + LightChoice::DIMENSIONS }>();
-        if let Some((source, light)) = scene.light_sources().nth(choice.pick(pick)) {
-            sample_light(scene, basis, v, source, &light, &u, choice.probability(), rays, tally, shadows);
+        numbers.copy_from_slice(&u[1..=LightChoice::DIMENSIONS]);
+        if let Some((source, light)) = scene.light_sources().nth(choice.pick(u[0])) {
+            sample_light(scene, basis, v, source, &light, &numbers, choice.probability(), rays, tally, shadows);
         }
         return;
     }
+    let mut at = 0;
     for (source, light) in scene.light_sources() {
-        let mut u = [0.0; LightChoice::DIMENSIONS];
-        rng.fill(&mut u[..light.dimensions()]);
-        sample_light(scene, basis, v, source, &light, &u, 1.0, rays, tally, shadows);
+        let d = light.dimensions();
+        numbers[..d].copy_from_slice(&u[at..at + d]);
+        at += d;
+        sample_light(scene, basis, v, source, &light, &numbers, 1.0, rays, tally, shadows);
     }
 }
 

@@ -1,24 +1,25 @@
 //! The random-number layout of a path vertex: which of the uniform numbers
-//! a vertex draws serve which decision, in order. [`super::path`] draws
-//! them one after another and [`super::packet`] a run of them for eight
-//! paths at once; both take the layout from here, so the two cannot
-//! drift apart.
+//! a vertex takes serve which decision, in order. The drivers of
+//! [`super::path`] draw a vertex's numbers before they trace its ray and
+//! [`super::packet`] a run of them for eight paths at once; all take the
+//! layout from here, so they cannot drift apart.
 
 use crate::scene::Scene;
 
-/// The numbers a surface vertex draws, in order:
+/// The numbers of a path vertex, in order:
 ///
-/// 1. next-event estimation, where the BSDF has a smooth lobe: where the
-///    scene's [`crate::lights::LightChoice`] picks one light, the number
-///    that picks it and [`crate::lights::LightChoice::DIMENSIONS`] for its
-///    sample; else each light's [`crate::lights::LightSource::dimensions`],
-///    in the order of [`Scene::light_sources`];
-/// 2. the BSDF's sample: [`VertexNumbers::BSDF`] (the lobe choice, then
+/// 1. next-event estimation's: where the scene's
+///    [`crate::lights::LightChoice`] picks one light, the number that picks
+///    it and [`crate::lights::LightChoice::DIMENSIONS`] for its sample;
+///    else each light's [`crate::lights::LightSource::dimensions`], in the
+///    order of [`Scene::light_sources`];
+/// 2. the BSDF sample's: [`VertexNumbers::BSDF`] (the lobe choice, then
 ///    the two of the direction);
-/// 3. Russian roulette, once the path is `rr_depth` vertices deep: one.
+/// 3. Russian roulette's: one.
 ///
-/// A vertex that ends its path (on an emitter at `max_depth`, or on a
-/// black BSDF) draws fewer; the path draws nothing after it.
+/// Every vertex takes them all, whatever its ray meets (a vertex without a
+/// smooth lobe leaves the lights' unused, one before `rr_depth` the
+/// roulette's), so a driver draws them before it traces the ray.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct VertexNumbers {
     lights: usize,
@@ -40,23 +41,21 @@ impl VertexNumbers {
         self.lights
     }
 
-    /// Where the BSDF sample's numbers start, at a vertex with a smooth lobe.
+    /// Where the BSDF sample's numbers start.
     #[must_use]
     pub fn bsdf(self) -> usize {
         self.lights
     }
 
-    /// Where Russian roulette's number is, at a vertex with a smooth lobe.
+    /// Where Russian roulette's number is.
     #[must_use]
     pub fn roulette(self) -> usize {
         self.lights + Self::BSDF
     }
 
-    /// The numbers of a vertex that goes on: with next-event estimation
-    /// (`smooth`) or not, with Russian roulette (`roulette`) or not.
+    /// The numbers of a vertex.
     #[must_use]
-    pub fn count(self, smooth: bool, roulette: bool) -> usize {
-        let lights = if smooth { self.lights } else { 0 };
-        lights + Self::BSDF + usize::from(roulette)
+    pub fn count(self) -> usize {
+        self.lights + Self::BSDF + 1
     }
 }

@@ -7,17 +7,18 @@
 //! streams at each depth ([`Choice`]) and keeps the faster. Both give the
 //! same hits, so the choice changes the speed and never the image.
 //!
-//! Each round traces every live path's ray as one stream; takes each
-//! path's vertex with [`Path::vertex`] (the estimator itself, its light
-//! samples' shadow rays gathered instead of traced); traces the gathered
-//! shadow rays as one stream of any-hit queries; adds the shares whose
-//! rays got through; and drops the paths that ended. A path draws its own
-//! sampler's numbers in the order [`super::path::trace`] draws them and
+//! Each round draws every live path's vertex numbers; traces their rays as
+//! one stream; takes each path's vertex with [`Path::vertex`] (the
+//! estimator itself, its light samples' shadow rays gathered instead of
+//! traced); traces the gathered shadow rays as one stream of any-hit
+//! queries; adds the shares whose rays got through; and drops the paths
+//! that ended. A path draws its own sampler's numbers as
+//! [`super::path::trace`] draws them and
 //! adds its shares in the same order, so every sample is bit for bit the
 //! one the scalar driver gives (tests/wavefront.rs).
 
 use super::path::{Path, Share, Shadows, Tally};
-use super::RayCount;
+use super::{RayCount, VertexNumbers};
 use crate::accel::Traversal;
 use crate::geometry::Hit;
 use crate::math::Ray;
@@ -121,6 +122,8 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
     let mut round: Vec<Ray> = Vec::new();
     let mut hits: Vec<Option<Hit>> = Vec::new();
     let mut blocked: Vec<Option<usize>> = Vec::new();
+    let per = VertexNumbers::of(scene).count();
+    let mut numbers: Vec<f64> = Vec::new();
     let mut shadows = Gathered { lane: 0, rays: Vec::new(), t_max: Vec::new(), shares: Vec::new() };
     let [mut extend, mut occlude] = CHOICES.get();
     for first in (0..n).step_by(WAVE) {
@@ -143,6 +146,10 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             }
             let d = depth.min(DEPTHS - 1);
             let t0 = Instant::now();
+            numbers.resize(live.len() * per, 0.0);
+            for (&i, u) in live.iter().zip(numbers.chunks_exact_mut(per)) {
+                lanes[i].rng.fill(u);
+            }
             round.clear();
             round.extend(live.iter().filter_map(|&i| lanes[i].path.as_ref().map(|p| p.ray)));
             hits.clear();
@@ -157,10 +164,10 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             let mut kept = 0;
             for k in 0..live.len() {
                 let i = live[k];
-                let Lane { path, rng, basis, sum } = &mut lanes[i];
+                let Lane { path, basis, sum, .. } = &mut lanes[i];
                 let Some(p) = path else { continue };
                 shadows.lane = i;
-                if p.vertex(scene, basis, hits[k].as_ref(), rays, rng, sum, &mut shadows) {
+                if p.vertex(scene, basis, hits[k].as_ref(), rays, &numbers[k * per..(k + 1) * per], sum, &mut shadows) {
                     live[kept] = i;
                     kept += 1;
                 }
