@@ -361,7 +361,10 @@ fn each_vertex_reads_its_numbers_where_its_layout_puts_them() {
         scene.render.light_sampler = sampler;
         let layout = VertexNumbers::of(&scene);
         assert!(layout.lights() > 3, "the scene has several lights");
-        assert_eq!((layout.bsdf(), layout.roulette(), layout.count()), (layout.lights(), layout.lights() + 3, layout.lights() + 4));
+        let n = layout.lights();
+        assert_eq!((layout.pick(), layout.bsdf(), layout.roulette(), layout.count()), (n, n + 1, n + 4, n + 6));
+        // Pairs of the sampler: a whole number a vertex, the BSDF's direction one of them.
+        assert!(n.is_multiple_of(2) && (layout.bsdf() + 1).is_multiple_of(2), "{layout:?}");
         assert_vertices_read(&scene, layout);
     }
 }
@@ -410,24 +413,21 @@ fn assert_vertices_read(scene: &luxel::scene::Scene, layout: luxel::integrators:
             // Next-event estimation's shares (bounce 1) come from the picked light.
             let sampled: Vec<_> = shares.iter().filter(|(_, b)| *b == 1).map(|(s, _)| *s).collect();
             if choice.picks_one() {
-                assert!(sampled.iter().all(|s| *s == lights[choice.pick(u[0])]), "pixel ({x}, {y}): {sampled:?} from pick {}", u[0]);
+                let pick = u[layout.pick()];
+                assert!(sampled.iter().all(|s| *s == lights[choice.pick(pick)]), "pixel ({x}, {y}): {sampled:?} from pick {pick}");
                 seen[0] += usize::from(!sampled.is_empty());
             } else {
                 seen[0] += usize::from(sampled.len() > 1);
             }
-            // Other light numbers, and the roulette's before rr_depth, change nothing.
+            // The light numbers, and roulette's before rr_depth, leave the next ray as it is.
             let mut v = u.clone();
-            for k in (usize::from(choice.picks_one())..layout.lights()).chain([layout.roulette()]) {
+            for k in (0..layout.count()).filter(|k| !(layout.bsdf()..layout.bsdf() + 3).contains(k)) {
                 v[k] = rng.next_f64();
-            }
-            if !choice.picks_one() {
-                // Each light's numbers move its own sample only; keep them.
-                v[..layout.lights()].copy_from_slice(&u[..layout.lights()]);
             }
             let (on_v, next_v, _) = run(&v, 2);
             assert_eq!((on_v, next_v), (on, next), "pixel ({x}, {y}): the next ray follows from the BSDF's numbers");
             let mut b = u.clone();
-            for x in &mut b[layout.bsdf()..layout.roulette()] {
+            for x in &mut b[layout.bsdf()..layout.bsdf() + 3] {
                 *x = rng.next_f64();
             }
             if on && run(&b, 2).1 != next {

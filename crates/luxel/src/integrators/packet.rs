@@ -66,11 +66,13 @@ const AVX2: u8 = 1;
 const AVX512: u8 = 2;
 /// The most paths in a wavefront (the samples of one pixel traced together).
 const WAVE: usize = 64;
-/// The most numbers a bounce draws: three per emitter, three for the BSDF
-/// sample, one for Russian roulette ([`PacketScene::new`] limits the emitters).
-const MAX_NUMBERS: usize = EMITTER_NUMBERS * MAX_EMITTERS + VertexNumbers::BSDF + 1;
-/// An area light's numbers a sample (its `LightSource::dimensions`).
-const EMITTER_NUMBERS: usize = 3;
+/// The most numbers a bounce draws: those of every emitter, then six (the
+/// light choice, the BSDF sample, Russian roulette, one unused), as
+/// `VertexNumbers` lays them out ([`PacketScene::new`] limits the emitters).
+const MAX_NUMBERS: usize = EMITTER_NUMBERS * MAX_EMITTERS + 6;
+/// An area light's numbers a sample: its `LightSource::dimensions`, three,
+/// padded to two pairs (`VertexNumbers::padded`).
+const EMITTER_NUMBERS: usize = 4;
 /// The most emitters a scene may have to be traced in packets.
 pub const MAX_EMITTERS: usize = 8;
 /// The most primitives a scene may have to be traced in packets.
@@ -480,7 +482,7 @@ impl PacketScene {
             return None;
         }
         // The lights are the emitters alone, each sampled at every vertex
-        // with its three numbers.
+        // with its numbers.
         let numbers = VertexNumbers::of(scene);
         if scene.light_choice().picks_one() || numbers.lights() != EMITTER_NUMBERS * emitters.len() {
             return None;
@@ -493,8 +495,10 @@ impl PacketScene {
             occluders,
             surfaces,
             tints,
-            // Each emitter's third number, and the BSDF's first.
-            unused: (0..emitters.len()).fold(1 << numbers.bsdf(), |m, k| m | 1 << (EMITTER_NUMBERS * k + 2)),
+            // Each emitter's third and fourth numbers, the light choice's,
+            // the BSDF's first (the lobe: Lambert is the only one) and the
+            // one after roulette's.
+            unused: (0..emitters.len()).fold(1 << numbers.pick() | 1 << numbers.bsdf() | 1 << (numbers.roulette() + 1), |m, k| m | 0b11 << (EMITTER_NUMBERS * k + 2)),
             numbers,
             emitters,
             max_depth: scene.render.max_depth,

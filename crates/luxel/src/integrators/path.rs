@@ -209,7 +209,7 @@ impl<C: Channels> Path<C> {
         let first = depth == 1;
         if bsdf.has_smooth() {
             let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
-            direct(scene, basis, &vertex, rays, &u[..self.numbers.lights()], tally, shadows);
+            direct(scene, basis, &vertex, rays, &u[..self.numbers.lights()], u[self.numbers.pick()], tally, shadows);
         }
         let b = self.numbers.bsdf();
         let Some(s) = bsdf.sample(wo, u[b], u[b + 1], u[b + 2]) else { return false };
@@ -308,15 +308,16 @@ impl<C: Channels> Vertex<'_, C> {
 
 /// Next-event estimation, as the scene's [`crate::lights::LightChoice`]
 /// says, from the vertex's light numbers `u`: one sample of the one light
-/// their first picks, or of every light ([`Scene::light_sources`], in
+/// that `pick` picks, or of every light ([`Scene::light_sources`], in
 /// order, each taking its own numbers in turn). Each sample's share goes
 /// to `shadows` with its shadow ray.
-fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, u: &[f64], tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
+#[allow(clippy::too_many_arguments)]
+fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, u: &[f64], pick: f64, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
     let choice = scene.light_choice();
     let mut numbers = [0.0; LightChoice::DIMENSIONS];
     if choice.picks_one() {
-        numbers.copy_from_slice(&u[1..=LightChoice::DIMENSIONS]);
-        if let Some((source, light)) = scene.light_sources().nth(choice.pick(u[0])) {
+        numbers.copy_from_slice(u);
+        if let Some((source, light)) = scene.light_sources().nth(choice.pick(pick)) {
             sample_light(scene, basis, v, source, &light, &numbers, choice.probability(), rays, tally, shadows);
         }
         return;
@@ -325,7 +326,7 @@ fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_,
     for (source, light) in scene.light_sources() {
         let d = light.dimensions();
         numbers[..d].copy_from_slice(&u[at..at + d]);
-        at += d;
+        at += VertexNumbers::padded(d);
         sample_light(scene, basis, v, source, &light, &numbers, 1.0, rays, tally, shadows);
     }
 }

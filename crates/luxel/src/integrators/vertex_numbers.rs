@@ -8,14 +8,21 @@ use crate::scene::Scene;
 
 /// The numbers of a path vertex, in order:
 ///
-/// 1. next-event estimation's: where the scene's
-///    [`crate::lights::LightChoice`] picks one light, the number that picks
-///    it and [`crate::lights::LightChoice::DIMENSIONS`] for its sample;
-///    else each light's [`crate::lights::LightSource::dimensions`], in the
-///    order of [`Scene::light_sources`];
-/// 2. the BSDF sample's: [`VertexNumbers::BSDF`] (the lobe choice, then
-///    the two of the direction);
-/// 3. Russian roulette's: one.
+/// 1. the light samples': where the scene's [`crate::lights::LightChoice`]
+///    picks one light, [`crate::lights::LightChoice::DIMENSIONS`] for the
+///    chosen light's sample; else each light's
+///    [`crate::lights::LightSource::dimensions`], in the order of
+///    [`Scene::light_sources`], each padded to a whole pair
+///    ([`VertexNumbers::padded`]);
+/// 2. the number that picks the light (unused where all are sampled);
+/// 3. the BSDF sample's [`VertexNumbers::BSDF`]: the lobe choice, then the
+///    two of the direction;
+/// 4. Russian roulette's one, and one left unused.
+///
+/// The sampler deals its numbers in pairs, each pair a 2D low-discrepancy
+/// pattern of its own; a vertex takes a whole number of pairs and every
+/// two numbers that make one 2D choice (a light's point or texel, the
+/// BSDF's direction) are a pair.
 ///
 /// Every vertex takes them all, whatever its ray meets (a vertex without a
 /// smooth lobe leaves the lights' unused, one before `rr_depth` the
@@ -32,30 +39,43 @@ impl VertexNumbers {
     /// The layout of `scene`'s vertices.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
-        Self { lights: scene.light_choice().numbers(scene.light_sources().map(|(_, l)| l.dimensions())) }
+        Self { lights: scene.light_choice().numbers(scene.light_sources().map(|(_, l)| Self::padded(l.dimensions()))) }
     }
 
-    /// Next-event estimation's numbers (the first of a vertex's).
+    /// The numbers a light that uses `dimensions` of them takes: a whole
+    /// number of pairs.
+    #[must_use]
+    pub fn padded(dimensions: usize) -> usize {
+        dimensions.next_multiple_of(2)
+    }
+
+    /// The light samples' numbers (the first of a vertex's).
     #[must_use]
     pub fn lights(self) -> usize {
         self.lights
     }
 
-    /// Where the BSDF sample's numbers start.
+    /// Where the number that picks the light is.
+    #[must_use]
+    pub fn pick(self) -> usize {
+        self.lights
+    }
+
+    /// Where the BSDF sample's numbers start (its direction's two are a pair).
     #[must_use]
     pub fn bsdf(self) -> usize {
-        self.lights
+        self.lights + 1
     }
 
     /// Where Russian roulette's number is.
     #[must_use]
     pub fn roulette(self) -> usize {
-        self.lights + Self::BSDF
+        self.lights + 4
     }
 
-    /// The numbers of a vertex.
+    /// The numbers of a vertex (an even count).
     #[must_use]
     pub fn count(self) -> usize {
-        self.lights + Self::BSDF + 1
+        self.lights + 6
     }
 }

@@ -90,13 +90,13 @@ impl LightChoice {
         }
     }
 
-    /// The numbers next-event estimation draws at a vertex, given the
-    /// lights' own counts: a sample of every light, or the choice and one
-    /// light's [`LightChoice::DIMENSIONS`].
+    /// The numbers of a vertex's light samples, given each light's: every
+    /// light's, or one light's [`LightChoice::DIMENSIONS`] (the number
+    /// that picks it is apart).
     #[must_use]
     pub fn numbers(self, each: impl Iterator<Item = usize>) -> usize {
         if self.picks_one() {
-            1 + Self::DIMENSIONS
+            Self::DIMENSIONS
         } else {
             each.sum()
         }
@@ -118,7 +118,7 @@ mod tests {
         }
         assert_eq!(seen, [100; 3]);
         assert_eq!(c.pick(1.0 - f64::EPSILON / 2.0), 2);
-        assert_eq!(c.numbers([0, 3, 4].into_iter()), 1 + LightChoice::DIMENSIONS);
+        assert_eq!(c.numbers([0, 3, 4].into_iter()), LightChoice::DIMENSIONS);
     }
 
     #[test]
