@@ -107,6 +107,34 @@ enum Best {
     Exact(Found),
 }
 
+/// The blocks of `parts`, in order, in one vector: each part copied into
+/// its place in parallel (a sequential copy of a million triangles'
+/// blocks, and the first touch of its pages, took a tenth of the build on
+/// two threads).
+#[allow(unsafe_code)]
+fn concat(parts: &[Vec<Tri4>]) -> Vec<Tri4> {
+    use rayon::prelude::*;
+    let total = parts.iter().map(Vec::len).sum();
+    let mut out: Vec<Tri4> = Vec::with_capacity(total);
+    let mut rest = &mut out.spare_capacity_mut()[..total];
+    let mut places = Vec::with_capacity(parts.len());
+    for part in parts {
+        let (place, after) = rest.split_at_mut(part.len());
+        places.push(place);
+        rest = after;
+    }
+    places.into_par_iter().zip(parts).for_each(|(place, part)| {
+        for (slot, block) in place.iter_mut().zip(part) {
+            slot.write(*block);
+        }
+    });
+    // SAFETY: the loop above wrote each of the first `total` slots (the
+    // places split them exactly, each as long as its part), and `Tri4` is
+    // `Copy`, so nothing is dropped twice.
+    unsafe { out.set_len(total) };
+    out
+}
+
 impl Accel {
     /// Builds the aggregate over every triangle of `meshes` (renumbered
     /// into leaf order, so a leaf's data lies together) and the objects
@@ -178,10 +206,7 @@ impl Accel {
                 part
             })
             .collect();
-        let mut tris = Vec::with_capacity(parts.iter().map(Vec::len).sum());
-        for part in parts {
-            tris.extend_from_slice(&part);
-        }
+        let tris = concat(&parts);
         assert!(tris.len() <= INDEX as usize, "more leaf blocks than a child reference can name");
         // A leaf starts where the block before it does not go on.
         let first: Vec<u32> = (0..tris.len() as u32).filter(|&b| b == 0 || !tris[b as usize - 1].more()).collect();
