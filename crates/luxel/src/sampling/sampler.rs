@@ -80,8 +80,7 @@ impl Sampler {
 
     /// The next `out.len()` numbers, as many calls of
     /// [`Sampler::next_f64`] give them; but a Sobol sample's pairs are
-    /// worked out side by side, each independent of the others, so that
-    /// the processor overlaps their long chains of multiplications.
+    /// worked out eight at a time in lanes ([`pairs_in_lanes`]).
     #[inline]
     pub fn fill(&mut self, out: &mut [f64]) {
         match self {
@@ -94,19 +93,25 @@ impl Sampler {
                     *dim += 1;
                     k = 1;
                 }
-                // Whole pairs from here (`dim` is even): no pair waits on another.
-                while k + 1 < out.len() {
-                    let (x, y) = sobol_pair_bits(*index_reversed, pair_seed(*seed, *dim / 2));
-                    out[k] = unit(x);
-                    out[k + 1] = unit(y);
-                    k += 2;
-                    *dim += 2;
-                }
-                if k < out.len() {
-                    let (x, y) = sobol_pair_bits(*index_reversed, pair_seed(*seed, *dim / 2));
-                    out[k] = unit(x);
-                    *pending = Some(unit(y));
-                    *dim += 1;
+                // Whole pairs from here (`dim` is even), the last one's
+                // second number kept where `out` ends halfway through it.
+                let first_pair = *dim / 2;
+                let rest = &mut out[k..];
+                *dim += rest.len() as u32;
+                for (c, run) in rest.chunks_mut(2 * PAIR_LANES).enumerate() {
+                    let mut seeds = [0; PAIR_LANES];
+                    let pairs = run.len().div_ceil(2);
+                    for (l, s) in seeds[..pairs].iter_mut().enumerate() {
+                        *s = pair_seed(*seed, first_pair + (c * PAIR_LANES + l) as u32);
+                    }
+                    let (xs, ys) = pairs_in_lanes(crate::simd::Build::best(), *index_reversed, &seeds);
+                    for (l, two) in run.chunks_mut(2).enumerate() {
+                        two[0] = unit(xs[l]);
+                        match two.get_mut(1) {
+                            Some(second) => *second = unit(ys[l]),
+                            None => *pending = Some(unit(ys[l])),
+                        }
+                    }
                 }
             }
         }
@@ -119,6 +124,25 @@ impl Sampler {
         self.fill(&mut u);
         u
     }
+}
+
+/// The pairs [`Sampler::fill`] works out at once.
+const PAIR_LANES: usize = 8;
+
+/// The Sobol pairs of the sample whose reversed index is `index_reversed`
+/// under the pair scrambles `seeds`, one pair a lane, in `build`: the AVX2
+/// build where the processor has it (the portable one has no 32-bit lane
+/// multiply and emulates it; both give the same bits).
+#[inline]
+fn pairs_in_lanes(build: crate::simd::Build, index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> ([u32; PAIR_LANES], [u32; PAIR_LANES]) {
+    let lanes = || {
+        let (mut xs, mut ys) = ([0; PAIR_LANES], [0; PAIR_LANES]);
+        for l in 0..PAIR_LANES {
+            (xs[l], ys[l]) = sobol_pair_bits(index_reversed, seeds[l]);
+        }
+        (xs, ys)
+    };
+    build.run(lanes)
 }
 
 /// The two numbers of sample `s` of pixel (x, y) that choose its instant
@@ -256,6 +280,19 @@ mod tests {
                 }
                 let mut t = Sampler::new(kind, 3, 7, 9, s);
                 assert_eq!(t.take::<3>(), expected[..3]);
+            }
+        }
+    }
+
+    #[test]
+    fn both_builds_work_out_the_pairs_bit_for_bit() {
+        let mut rng = Rng::for_sample(1, 2, 3, 4);
+        for _ in 0..1000 {
+            let index = (rng.next_f64() * 4_294_967_296.0) as u32;
+            let seeds: [u32; PAIR_LANES] = std::array::from_fn(|_| (rng.next_f64() * 4_294_967_296.0) as u32);
+            let one_by_one: ([u32; PAIR_LANES], [u32; PAIR_LANES]) = (seeds.map(|s| sobol_pair_bits(index, s).0), seeds.map(|s| sobol_pair_bits(index, s).1));
+            for build in [crate::simd::Build::PORTABLE, crate::simd::Build::best()] {
+                assert_eq!(pairs_in_lanes(build, index, &seeds), one_by_one, "{build:?}");
             }
         }
     }
