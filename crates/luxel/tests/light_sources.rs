@@ -25,6 +25,12 @@ fn every_light_is_one_source_in_the_order_paths_sample_them() {
     // and the lamp quad (#8).
     let want = [(Source::Light(0), 0), (Source::Light(1), 0), (Source::Light(2), 0), (Source::Light(4), 4), (Source::Environment, 2), (Source::Emitter(7), 3), (Source::Emitter(8), 3)];
     assert_eq!(sources, want);
+    // Each by its place in the list, as a vertex that picks one finds it.
+    assert_eq!(scene.light_count(), want.len());
+    for (k, w) in want.iter().enumerate() {
+        assert_eq!(scene.light_source(k).map(|(s, l)| (s, l.dimensions())), Some(*w), "light {k}");
+    }
+    assert!(scene.light_source(want.len()).is_none());
     let infinite: Vec<Source> = scene.infinite_lights().map(|(s, _)| s).collect();
     assert_eq!(infinite, [Source::Light(4), Source::Environment]);
     assert!(scene.area_light(7).is_some() && scene.area_light(8).is_some() && scene.area_light(0).is_none());

@@ -171,7 +171,7 @@ impl<C: Channels> Path<C> {
         let bounce = depth - 1;
         let Some(hit) = hit else {
             let d = ray.dir.normalize();
-            let chosen = scene.light_choice().probability();
+            let chosen = self.numbers.choice().probability();
             for (source, light) in scene.infinite_lights() {
                 let w = if prev.delta { 1.0 } else { power_heuristic(prev.pdf, chosen * light.pdf_li(&prev.at, d, Vec3::ZERO, Vec3::ZERO)) };
                 tally.add(beta * light.le(d, basis) * w, source, bounce, split);
@@ -186,7 +186,7 @@ impl<C: Channels> Path<C> {
         // Light the surface gives off toward the path.
         if material.emission != Color::ZERO && (material.two_sided_emission || hit.normal.dot(wo) > 0.0) {
             let w = match (prev.delta, scene.area_light(hit.object)) {
-                (false, Some(light)) => power_heuristic(prev.pdf, scene.light_choice().probability() * light.pdf_li(&prev.at, -wo, hit.point, hit.normal)),
+                (false, Some(light)) => power_heuristic(prev.pdf, self.numbers.choice().probability() * light.pdf_li(&prev.at, -wo, hit.point, hit.normal)),
                 _ => 1.0,
             };
             tally.add(beta * basis.illuminant(material.emission) * w, Source::Emitter(hit.object), bounce, split);
@@ -209,7 +209,8 @@ impl<C: Channels> Path<C> {
         let first = depth == 1;
         if bsdf.has_smooth() {
             let vertex = Vertex { bsdf: &bsdf, hit, n, wo, beta, bounce: depth, time: ray.time, split: if first { None } else { Some(split) } };
-            direct(scene, basis, &vertex, rays, &u[..self.numbers.lights()], u[self.numbers.pick()], tally, shadows);
+            let picked = (self.numbers.choice(), u[self.numbers.pick()]);
+            direct(scene, basis, &vertex, rays, &u[..self.numbers.lights()], picked, tally, shadows);
         }
         let b = self.numbers.bsdf();
         let Some(s) = bsdf.sample(wo, u[b], u[b + 1], u[b + 2]) else { return false };
@@ -307,17 +308,16 @@ impl<C: Channels> Vertex<'_, C> {
 }
 
 /// Next-event estimation, as the scene's [`crate::lights::LightChoice`]
-/// says, from the vertex's light numbers `u`: one sample of the one light
-/// that `pick` picks, or of every light ([`Scene::light_sources`], in
-/// order, each taking its own numbers in turn). Each sample's share goes
-/// to `shadows` with its shadow ray.
+/// `choice` says, from the vertex's light numbers `u`: one sample of the
+/// one light that the number `pick` picks, or of every light
+/// ([`Scene::light_sources`], in order, each taking its own numbers in
+/// turn). Each sample's share goes to `shadows` with its shadow ray.
 #[allow(clippy::too_many_arguments)]
-fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, u: &[f64], pick: f64, tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
-    let choice = scene.light_choice();
+fn direct<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vertex<'_, B::Value>, rays: &mut RayCount, u: &[f64], (choice, pick): (LightChoice, f64), tally: &mut T, shadows: &mut impl Shadows<B::Value>) {
     let mut numbers = [0.0; LightChoice::DIMENSIONS];
     if choice.picks_one() {
         numbers.copy_from_slice(u);
-        if let Some((source, light)) = scene.light_sources().nth(choice.pick(pick)) {
+        if let Some((source, light)) = scene.light_source(choice.pick(pick)) {
             sample_light(scene, basis, v, source, &light, &numbers, choice.probability(), rays, tally, shadows);
         }
         return;

@@ -4,6 +4,7 @@
 //! [`super::packet`] a run of them for eight paths at once; all take the
 //! layout from here, so they cannot drift apart.
 
+use crate::lights::LightChoice;
 use crate::scene::Scene;
 
 /// The numbers of a path vertex, in order:
@@ -30,6 +31,7 @@ use crate::scene::Scene;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct VertexNumbers {
     lights: usize,
+    choice: LightChoice,
 }
 
 impl VertexNumbers {
@@ -39,7 +41,14 @@ impl VertexNumbers {
     /// The layout of `scene`'s vertices.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
-        Self { lights: scene.light_choice().numbers(scene.light_sources().map(|(_, l)| Self::padded(l.dimensions()))) }
+        let choice = scene.light_choice();
+        Self { lights: choice.numbers(scene.light_sources().map(|(_, l)| Self::padded(l.dimensions()))), choice }
+    }
+
+    /// The choice among the lights that the layout is for.
+    #[must_use]
+    pub fn choice(self) -> LightChoice {
+        self.choice
     }
 
     /// The numbers a light that uses `dimensions` of them takes: a whole

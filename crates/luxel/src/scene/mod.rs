@@ -443,6 +443,17 @@ impl Scene {
         self.lights_not_area().chain(self.emitters.iter().map(|e| (Source::Emitter(e.object), self.area_source(e))))
     }
 
+    /// The `k`-th of [`Scene::light_sources`] (an emitter without walking
+    /// the list).
+    #[must_use]
+    pub fn light_source(&self, k: usize) -> Option<(Source, LightSource<'_>)> {
+        let front = self.light_count() - self.emitters.len();
+        match k.checked_sub(front) {
+            Some(e) => self.emitters.get(e).map(|e| (Source::Emitter(e.object), self.area_source(e))),
+            None => self.lights_not_area().nth(k),
+        }
+    }
+
     /// How many lights [`Scene::light_sources`] gives.
     #[must_use]
     pub fn light_count(&self) -> usize {
