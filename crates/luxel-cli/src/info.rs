@@ -35,6 +35,15 @@ pub fn describe(scene: &Scene) -> String {
         "render: {}×{} pixels, {} spp, seed {}, integrator {}, filter {}, background {}, exposure {} stops, tonemap {}, max_depth {}, transmissive_shadows {}",
         r.width, r.height, r.spp, r.seed, r.integrator.name(), r.filter.name(), v(r.background), r.exposure, r.tonemap.name(), r.max_depth, r.transmissive_shadows
     );
+    if r.integrator == luxel::scene::IntegratorKind::Path {
+        let each = match scene.light_count() {
+            0 => "no lights to sample: emitters are found by BSDF samples alone".to_string(),
+            1 => "its one light sampled at every vertex".to_string(),
+            n if scene.light_choice().picks_one() => format!("one of its {n} lights sampled a vertex, each with probability 1/{n}"),
+            n => format!("all {n} of its lights sampled at every vertex"),
+        };
+        let _ = writeln!(s, "path: light_sampler {} ({each}), rr_depth {}", r.light_sampler.name(), r.rr_depth);
+    }
     let c = &scene.camera;
     let projection = match c.projection {
         luxel::camera::Projection::Perspective { fov } => format!("perspective, vertical fov {}°", fov.to_degrees()),

@@ -176,6 +176,16 @@ fn info_lists_resolved_parameters() {
     ] {
         assert!(text.contains(want), "info lacks {want:?}:\n{text}");
     }
+    // A path-traced scene says which lights a vertex samples.
+    let path = SCENE.replace("[render]", "[render]\nintegrator = \"path\"");
+    std::fs::write(dir.join("p.toml"), &path).unwrap();
+    std::fs::write(dir.join("a.toml"), path.replace("[render]", "[render]\nlight_sampler = \"all\"")).unwrap();
+    for (file, want) in [("p.toml", "path: light_sampler uniform (one of its 2 lights sampled a vertex, each with probability 1/2), rr_depth 5"), ("a.toml", "path: light_sampler all (all 2 of its lights sampled at every vertex)")] {
+        let out = luxel().current_dir(&dir).args(["info", file]).output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains(want), "info lacks {want:?}:\n{text}");
+    }
+    assert!(!text.contains("light_sampler"), "only path-traced scenes name their light sampler:\n{text}");
     // And the built-in scene.
     let out = luxel().arg("info").output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
