@@ -25,6 +25,7 @@
 //! | BRDFs: Lambert, normalised Phong and Blinn-Phong, GGX, glTF metallic-roughness, mirror, dielectric | [`materials::bsdf`] and one module each |
 //! | area lights and environment maps | [`lights::AreaLight`], [`lights::EnvironmentMap`] |
 //! | every light sampled through one interface: `sample_li`, `pdf_li`, `le` (pbrt-v4's) | [`lights::LightSource`], [`scene::Scene::light_sources`] |
+//! | which lights a vertex samples: one chosen uniformly, or all (pbrt-v4's light sampler) | [`lights::LightSampler`], [`lights::LightChoice`] |
 //! | low-discrepancy sampling (Owen-scrambled Sobol) | [`sampling::Sampler`], in lanes [`sampling::LaneSampler`] |
 //! | the hot loops compiled for AVX2 / AVX-512 as well, chosen at run time | [`simd`] |
 //! | the lecture's GLSL shader, rasterised exactly as OpenGL does | [`raster::gl_exact`] |

@@ -107,7 +107,7 @@ impl<'a> LightSource<'a> {
     }
 
     /// How many uniform numbers [`LightSource::sample_li`] uses (at most
-    /// [`MAX_DIMENSIONS`]).
+    /// four).
     #[must_use]
     pub fn dimensions(&self) -> usize {
         match self {

@@ -80,7 +80,8 @@ impl Sampler {
 
     /// The next `out.len()` numbers, as many calls of
     /// [`Sampler::next_f64`] give them; but a Sobol sample's pairs are
-    /// worked out eight at a time in lanes ([`pairs_in_lanes`]).
+    /// worked out eight at a time in lanes (in AVX2 where the processor
+    /// has it).
     #[inline]
     pub fn fill(&mut self, out: &mut [f64]) {
         match self {
