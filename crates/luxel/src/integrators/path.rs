@@ -117,9 +117,8 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
         }
     };
     loop {
-        // A vertex's numbers do not depend on what its ray meets, so they
-        // are drawn first: the processor works them out while the ray
-        // engine waits on memory.
+        // A vertex's numbers do not depend on what its ray meets: they are
+        // drawn all at once, before the ray is traced.
         rng.fill(numbers);
         let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
         if !path.vertex(scene, basis, hit.as_ref(), rays, numbers, tally, &mut Traced) {
