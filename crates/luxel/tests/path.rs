@@ -393,6 +393,12 @@ fn assert_vertices_read(scene: &luxel::scene::Scene, layout: luxel::integrators:
     let choice = scene.light_choice();
     let mut rng = Rng::for_sample(5, 0, 0, 0);
     let rays = RayCount::default();
+    // The scene with Russian roulette from the first vertex on, and from the second.
+    let by_rr_depth = [1, 2].map(|rr_depth| {
+        let mut s = scene.clone();
+        s.render.rr_depth = rr_depth;
+        s
+    });
     let mut seen = [0usize; 3];
     for y in (0..h).step_by(2) {
         for x in (0..w).step_by(2) {
@@ -401,12 +407,11 @@ fn assert_vertices_read(scene: &luxel::scene::Scene, layout: luxel::integrators:
             let hit = scene.intersect(&ray, 0.0, f64::INFINITY);
             let u: Vec<f64> = (0..layout.count()).map(|_| rng.next_f64()).collect();
             let run = |u: &[f64], rr_depth: u32| {
-                let mut scene_rr = scene.clone();
-                scene_rr.render.rr_depth = rr_depth;
+                let scene_rr = &by_rr_depth[rr_depth as usize - 1];
                 let mut path = start;
                 let mut shares = Shares::default();
                 let mut r = rays;
-                let on = path.vertex(&scene_rr, &luxel::spectrum::Rgb, hit.as_ref(), &mut r, u, &mut shares, &mut Traced);
+                let on = path.vertex(scene_rr, &luxel::spectrum::Rgb, hit.as_ref(), &mut r, u, &mut shares, &mut Traced);
                 (on, on.then_some((path.ray.origin, path.ray.dir)), shares.0)
             };
             let (on, next, shares) = run(&u, 2);

@@ -71,8 +71,8 @@ const WAVE: usize = 64;
 /// `VertexNumbers` lays them out ([`PacketScene::new`] limits the emitters).
 const MAX_NUMBERS: usize = EMITTER_NUMBERS * MAX_EMITTERS + 6;
 /// An area light's numbers a sample: its `LightSource::dimensions`, three,
-/// padded to two pairs (`VertexNumbers::padded`).
-const EMITTER_NUMBERS: usize = 4;
+/// padded to two pairs.
+const EMITTER_NUMBERS: usize = VertexNumbers::padded(3);
 /// The most emitters a scene may have to be traced in packets.
 pub const MAX_EMITTERS: usize = 8;
 /// The most primitives a scene may have to be traced in packets.
@@ -355,13 +355,15 @@ pub struct PacketScene {
     emitters: Vec<Emitter>,
     max_depth: u32,
     rr_depth: u32,
-    /// Where a vertex's numbers go (each emitter's three, in order, then
-    /// the BSDF's, then Russian roulette's).
+    /// Where a vertex's numbers go (each emitter's, padded to two pairs,
+    /// in order; then the pick, the BSDF's, Russian roulette's and one
+    /// unused).
     numbers: VertexNumbers,
     /// The numbers of a bounce that are drawn but not used, as bits: each
-    /// light sample's third (for a mesh's triangle choice) and the BSDF's
-    /// lobe choice (Lambert is the only lobe). A pair of dimensions both
-    /// unused is not computed.
+    /// light sample's third (for a mesh's triangle choice) and its
+    /// padding, the pick (every emitter is sampled), the BSDF's lobe
+    /// choice (Lambert is the only lobe) and the number after roulette's.
+    /// A pair of dimensions both unused is not computed.
     unused: u64,
     /// Which build of the lane loops traces the packets.
     build: crate::simd::Build,
@@ -484,7 +486,7 @@ impl PacketScene {
         // The lights are the emitters alone, each sampled at every vertex
         // with its numbers.
         let numbers = VertexNumbers::of(scene);
-        if scene.light_choice().picks_one() || numbers.lights() != EMITTER_NUMBERS * emitters.len() {
+        if numbers.choice().picks_one() || numbers.lights() != EMITTER_NUMBERS * emitters.len() {
             return None;
         }
         Some(Self {

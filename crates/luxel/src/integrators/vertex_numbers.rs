@@ -54,7 +54,7 @@ impl VertexNumbers {
     /// The numbers a light that uses `dimensions` of them takes: a whole
     /// number of pairs.
     #[must_use]
-    pub fn padded(dimensions: usize) -> usize {
+    pub const fn padded(dimensions: usize) -> usize {
         dimensions.next_multiple_of(2)
     }
 

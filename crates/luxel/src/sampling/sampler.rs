@@ -117,14 +117,6 @@ impl Sampler {
             }
         }
     }
-
-    /// The next `N` numbers ([`Sampler::fill`]).
-    #[inline]
-    pub fn take<const N: usize>(&mut self) -> [f64; N] {
-        let mut u = [0.0; N];
-        self.fill(&mut u);
-        u
-    }
 }
 
 /// The pairs [`Sampler::fill`] works out at once.
@@ -279,8 +271,6 @@ mod tests {
                         assert_eq!(dim as usize, n + usize::from(n < 40), "numbers drawn");
                     }
                 }
-                let mut t = Sampler::new(kind, 3, 7, 9, s);
-                assert_eq!(t.take::<3>(), expected[..3]);
             }
         }
     }

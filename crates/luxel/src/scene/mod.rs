@@ -447,8 +447,7 @@ impl Scene {
     /// the list).
     #[must_use]
     pub fn light_source(&self, k: usize) -> Option<(Source, LightSource<'_>)> {
-        let front = self.light_count() - self.emitters.len();
-        match k.checked_sub(front) {
+        match k.checked_sub(self.lights_not_area().count()) {
             Some(e) => self.emitters.get(e).map(|e| (Source::Emitter(e.object), self.area_source(e))),
             None => self.lights_not_area().nth(k),
         }
