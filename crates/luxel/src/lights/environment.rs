@@ -36,6 +36,9 @@ pub struct EnvironmentMap {
     rows: Vec<f64>,
     /// Per row, cumulative texel weights (`width` + 1 entries each).
     cols: Vec<f64>,
+    /// Per row, what turns a texel's weight into the solid-angle density
+    /// of directions within it (see [`EnvironmentMap::texel_pdf`]).
+    row_scale: Vec<f64>,
     /// Mean radiance over the sphere.
     mean: Color,
 }
@@ -58,7 +61,10 @@ impl EnvironmentMap {
             }
             rows.push(rows[y] + acc);
         }
-        let mut env = Self { image, rotate: rotate_deg.to_radians(), rows, cols, mean: Color::ZERO };
+        // A texel's probability is its weight over the total; its solid
+        // angle ≈ (2π/w)(π/h) sin θ.
+        let row_scale = (0..h).map(|y| (w * h) as f64 / (2.0 * PI * PI * (PI * (y as f64 + 0.5) / h as f64).sin().max(1e-9)) / rows[h]).collect();
+        let mut env = Self { image, rotate: rotate_deg.to_radians(), rows, cols, row_scale, mean: Color::ZERO };
         env.mean = env.compute_mean();
         env
     }
@@ -129,13 +135,11 @@ impl EnvironmentMap {
     }
 
     /// The solid-angle density of directions within texel (`x`, `y`).
+    #[inline]
     fn texel_pdf(&self, x: usize, y: usize) -> f64 {
-        let (w, h) = (self.image.width as usize, self.image.height as usize);
-        let row = &self.cols[y * (w + 1)..(y + 1) * (w + 1)];
-        let p_texel = (row[x + 1] - row[x]) / self.rows[h];
-        let sin = (PI * (y as f64 + 0.5) / h as f64).sin().max(1e-9);
-        // Texel solid angle ≈ (2π/w)(π/h) sin θ.
-        p_texel * (w * h) as f64 / (2.0 * PI * PI * sin)
+        let w = self.image.width as usize;
+        let at = y * (w + 1) + x;
+        (self.cols[at + 1] - self.cols[at]) * self.row_scale[y]
     }
 }
 

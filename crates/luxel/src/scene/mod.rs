@@ -443,14 +443,26 @@ impl Scene {
         self.lights_not_area().chain(self.emitters.iter().map(|e| (Source::Emitter(e.object), self.area_source(e))))
     }
 
-    /// The `k`-th of [`Scene::light_sources`] (an emitter without walking
-    /// the list).
+    /// The `k`-th of [`Scene::light_sources`], in one pass over the
+    /// scene's lights (next-event estimation asks for one a vertex); an
+    /// emitter without walking the emitters.
     #[must_use]
-    pub fn light_source(&self, k: usize) -> Option<(Source, LightSource<'_>)> {
-        match k.checked_sub(self.lights_not_area().count()) {
-            Some(e) => self.emitters.get(e).map(|e| (Source::Emitter(e.object), self.area_source(e))),
-            None => self.lights_not_area().nth(k),
+    pub fn light_source(&self, mut k: usize) -> Option<(Source, LightSource<'_>)> {
+        for (i, l) in self.lights.iter().enumerate() {
+            if let Some(light) = LightSource::of(l) {
+                if k == 0 {
+                    return Some((Source::Light(i), light));
+                }
+                k -= 1;
+            }
         }
+        if self.environment() != Color::ZERO {
+            if k == 0 {
+                return Some((Source::Environment, self.uniform_source()));
+            }
+            k -= 1;
+        }
+        self.emitters.get(k).map(|e| (Source::Emitter(e.object), self.area_source(e)))
     }
 
     /// How many lights [`Scene::light_sources`] gives.
@@ -478,8 +490,13 @@ impl Scene {
     }
 
     fn lights_not_area(&self) -> impl Iterator<Item = (Source, LightSource<'_>)> + '_ {
-        let uniform = (self.environment() != Color::ZERO).then_some((Source::Environment, LightSource::Uniform { background: self.render.background, lights: &self.lights }));
+        let uniform = (self.environment() != Color::ZERO).then(|| (Source::Environment, self.uniform_source()));
         self.lights.iter().enumerate().filter_map(|(i, l)| Some((Source::Light(i), LightSource::of(l)?))).chain(uniform)
+    }
+
+    /// The uniform environment as a light.
+    fn uniform_source(&self) -> LightSource<'_> {
+        LightSource::Uniform { background: self.render.background, lights: &self.lights }
     }
 
     fn area_source<'a>(&'a self, e: &'a crate::lights::AreaLight) -> LightSource<'a> {
