@@ -263,6 +263,18 @@ fn rays(path: &std::path::Path, threads: Option<usize>, incoherent: usize, width
         };
         outln!("mesh: {} ({} triangles, {} 8-wide nodes, {} four-triangle leaf blocks), loaded in {load_seconds:.3} s", path.display(), tris, accel.node_count(), accel.block_count());
         outln!("BVH build: {build:.3} s on {}", crate::render::threads(n));
+        // A refit to the mesh with every corner moved (by up to 1 % of the
+        // mesh's size, smoothly): the same tree, its boxes and blocks made again.
+        let mut moved = scene.meshes().clone();
+        let size = accel.bounds().max.iter().zip(accel.bounds().min).map(|(hi, lo)| hi - lo).fold(0.0f32, f32::max);
+        for p in &mut moved.positions {
+            *p = [p[0] + 0.01 * size * (p[1] / size * 6.0).sin(), p[1], p[2] + 0.01 * size * (p[0] / size * 6.0).cos()];
+        }
+        let mut refitted = accel.clone();
+        let refit_start = Instant::now();
+        let refit = refitted.refit(&moved, &[]);
+        outln!("BVH refit: {:.3} s on {} (every corner moved; boxes and leaf blocks made again{})", refit_start.elapsed().as_secs_f64(), crate::render::threads(n), if refit { "" } else { "; refused: a new build is needed" });
+        drop((moved, refitted));
         let (visits, tests, fill) = accel.expected_work();
         outln!("layout: bvh8 (8-wide nodes of byte-quantised boxes, {fill:.2} children a node; leaves of four f32 triangles sharing their corners; SAH: {visits:.1} node visits and {tests:.1} leaf tests a ray), {} rays a query", match w { bench::Width::Single => "single", bench::Width::Packet => "packets of 8", bench::Width::Stream => "streams of 1,024" });
         outln!("memory: {:.1} bytes/triangle (mesh {mesh_bytes:.1} + BVH {:.1})", mesh_bytes + accel.bytes() as f64 / tris as f64, accel.bytes() as f64 / tris as f64);

@@ -28,7 +28,7 @@ mod stream;
 pub use stream::Traversal;
 pub mod tri4;
 
-use crate::geometry::bvh::{below, build_binary, reach, MAX_DEPTH};
+use crate::geometry::bvh::{below, build_binary, item_box, reach, MAX_DEPTH};
 use crate::geometry::{Aabb, Meshes, TriangleHit};
 use crate::math::Ray;
 use crate::simd::Build;
@@ -77,6 +77,8 @@ pub struct Accel {
     tris: Vec<Tri4>,
     /// Objects without bounds (planes), tested after the tree.
     unbounded: Vec<u32>,
+    /// The number of mesh triangles it was built over.
+    triangles: u32,
     bounds: Aabb,
     build: Build,
 }
@@ -156,7 +158,7 @@ impl Accel {
         let m = &*meshes;
         let prim = |i: usize| if i < n_tri as usize { (i as u32, m.triangle_bounds(i as u32)) } else { bounded[i - n_tri as usize] };
         let Some(mut binary) = build_binary(n_tri as usize + bounded.len(), prim, |id| id >= n_tri) else {
-            return Self { unbounded, build, ..Self::default() };
+            return Self { unbounded, triangles: n_tri, build, ..Self::default() };
         };
         // Triangles (and their vertices) in leaf order; any left out of the
         // tree (empty boxes) after them.
@@ -217,7 +219,106 @@ impl Accel {
                 }
             }
         }
-        Self { nodes, tris, unbounded, bounds: binary.nodes[0].bounds(), build }
+        Self { nodes, tris, unbounded, triangles: n_tri, bounds: binary.nodes[0].bounds(), build }
+    }
+
+    /// Refits the aggregate to geometry that has moved but kept its
+    /// topology: `meshes` holds the same triangles in the leaf order
+    /// [`Accel::new`] gave them (only the corners have moved) and `objects`
+    /// the same objects with their new world bounds. Every leaf's blocks
+    /// are made again from the new corners, and every node's boxes from
+    /// its children's, bottom up; the tree keeps its shape, so the same
+    /// geometry gives the same aggregate, and tracing stays exact however
+    /// far the geometry moves (only slower, as the boxes grow apart from
+    /// what the build chose). Triangles the build left out (empty boxes)
+    /// stay out. Returns `false`, leaving the aggregate as it was, where
+    /// the tree cannot hold the new geometry: a different number of
+    /// triangles, an object in the tree that has lost its bounds (or any
+    /// object bounded where the build had nothing to bound),
+    /// or a leaf whose triangles now need another number of blocks (its
+    /// corners shared by value before and no longer, or the reverse); a new
+    /// build is then needed.
+    #[must_use]
+    pub fn refit(&mut self, meshes: &Meshes, objects: &[(u32, Option<Aabb>)]) -> bool {
+        use rayon::prelude::*;
+        if meshes.triangles.len() != self.triangles as usize {
+            return false;
+        }
+        if self.nodes.is_empty() {
+            // Nothing was bounded, and nothing may be now.
+            return objects.iter().all(|(_, b)| b.is_none());
+        }
+        let mut object_bounds = vec![None; objects.iter().map(|&(i, _)| i as usize + 1).max().unwrap_or(0)];
+        for &(i, b) in objects {
+            object_bounds[i as usize] = b.map(item_box);
+        }
+        // Each leaf's blocks made again in a copy (so that a refusal leaves
+        // the aggregate as it was), in parallel, and its bounds kept.
+        let mut tris = self.tris.clone();
+        let leaves: Vec<Option<Aabb>> = tris
+            .par_chunk_by_mut(|block, _| block.more())
+            .map(|blocks| {
+                let (mut ids, mut len) = ([0u32; tri4::LANES], 0);
+                for b in &*blocks {
+                    for l in 0..b.used().count_ones() as usize {
+                        ids[len] = b.id(l);
+                        len += 1;
+                    }
+                }
+                let (made, n) = Tri4::leaf(meshes, &ids[..len]);
+                (n == blocks.len()).then(|| {
+                    blocks.copy_from_slice(&made[..n]);
+                    ids[..len].iter().fold(Aabb::EMPTY, |a, &t| a.union(&item_box(meshes.triangle_bounds(t))))
+                })
+            })
+            .collect();
+        let Some(leaves) = leaves.into_iter().collect::<Option<Vec<_>>>() else { return false };
+        // A leaf's bounds by its first block.
+        let mut leaf_bounds = vec![Aabb::EMPTY; tris.len()];
+        let firsts = (0..tris.len()).filter(|&b| b == 0 || !tris[b - 1].more());
+        for (first, b) in firsts.zip(leaves) {
+            leaf_bounds[first] = b;
+        }
+        // The child boxes of every node, from the last: a node's interior
+        // children come after it.
+        let child_box = |c: u32, node_bounds: &[Aabb]| -> Option<Aabb> {
+            if c & LEAF == 0 {
+                Some(node_bounds[c as usize])
+            } else if c & OBJECT != 0 {
+                object_bounds.get((c & INDEX) as usize).copied().flatten()
+            } else {
+                Some(leaf_bounds[(c & INDEX) as usize])
+            }
+        };
+        let mut node_bounds = vec![Aabb::EMPTY; self.nodes.len()];
+        for i in (0..self.nodes.len()).rev() {
+            let n = &self.nodes[i];
+            let mut joint = Aabb::EMPTY;
+            for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                debug_assert!(n.child[k] & LEAF != 0 || n.child[k] as usize > i, "an interior child before its node");
+                let Some(b) = child_box(n.child[k], &node_bounds) else { return false };
+                joint = joint.union(&b);
+            }
+            node_bounds[i] = joint;
+        }
+        // The nodes quantised again, in parallel.
+        let nodes: Vec<Node8> = self
+            .nodes
+            .par_iter()
+            .map(|n| {
+                let used = n.used_mask().count_ones() as usize;
+                debug_assert_eq!(n.used_mask(), (1 << used) - 1, "the build fills a node's slots in order");
+                let mut children = [(Aabb::EMPTY, LEAF); WIDTH];
+                for (k, child) in children.iter_mut().enumerate().take(used) {
+                    *child = (child_box(n.child[k], &node_bounds).expect("checked above"), n.child[k]);
+                }
+                Node8::new(&children[..used])
+            })
+            .collect();
+        self.tris = tris;
+        self.nodes = nodes;
+        self.bounds = node_bounds[0];
+        true
     }
 
     /// The bounds of everything bounded.
@@ -771,6 +872,83 @@ mod tests {
             }
         }
         hits
+    }
+
+    /// A refit to the same geometry gives the same aggregate; to moved
+    /// geometry, the hits of testing every primitive where it now is; and
+    /// where a leaf's blocks no longer fit, it is refused and changes
+    /// nothing.
+    #[test]
+    fn a_refit_follows_moved_geometry_exactly() {
+        let (meshes, spheres) = soup(3000, 12);
+        let objects: Vec<(u32, Option<Aabb>)> = spheres.iter().enumerate().map(|(i, s)| (i as u32 + 1, crate::geometry::Shape::Sphere(*s).bounds(None))).collect();
+        let mut m = meshes.clone();
+        let built = Accel::new(&mut m, &objects, Build::best());
+        let mut same = built.clone();
+        assert!(same.refit(&m, &objects));
+        assert_eq!(same, built, "a refit to unmoved geometry");
+        // Every corner moved (a smooth warp, up to 0.4 m), every sphere shifted.
+        let mut moved = m.clone();
+        for p in &mut moved.positions {
+            let [x, y, z] = p.map(f64::from);
+            *p = [(x + 0.4 * (0.7 * y).sin()) as f32, (y + 0.3 * (0.5 * z).cos()) as f32, (z + 0.2 * x.sin()) as f32];
+        }
+        let spheres: Vec<_> = spheres.iter().map(|s| crate::geometry::Sphere { center: s.center + Vec3::new(0.5, -0.3, 0.2), radius: s.radius }).collect();
+        let objects: Vec<(u32, Option<Aabb>)> = spheres.iter().enumerate().map(|(i, s)| (i as u32 + 1, crate::geometry::Shape::Sphere(*s).bounds(None))).collect();
+        let mut accel = built.clone();
+        assert!(accel.refit(&moved, &objects));
+        assert_ne!(accel, built);
+        let shape = |i: u32, r: &Ray, t0: f64, t1: f64| spheres[i as usize - 1].intersect(r, t0, t1).map(|h| h.t);
+        let mut hits = 0;
+        for build in [Build::PORTABLE, Build::best()] {
+            let accel = accel.clone().with_simd(build);
+            for i in 0..3000 {
+                let r = ray(i);
+                let frame = crate::geometry::RayFrame::new(&r);
+                let mut want = (0..moved.triangles.len() as u32).filter_map(|t| { let [a, b, c] = moved.corners(t); frame.intersect(a, b, c, 0.0, f64::INFINITY).map(|h| h.t) }).fold(f64::INFINITY, f64::min);
+                for o in 1..=spheres.len() as u32 {
+                    want = shape(o, &r, 0.0, want).unwrap_or(want);
+                }
+                let got = accel.closest(&r, 0.0, f64::INFINITY, |o, t| shape(o, &r, 0.0, t)).map(|f| f.t());
+                assert_eq!(got, want.is_finite().then_some(want), "ray {i} ({build:?}) after the refit");
+                assert_eq!(accel.any(&r, 0.0, f64::INFINITY, |o, t| shape(o, &r, 0.0, t).is_some()).is_some(), want.is_finite(), "ray {i} ({build:?}): any-hit");
+                hits += usize::from(want.is_finite());
+            }
+        }
+        assert!(hits > 1000, "{hits} hits: too few to mean anything");
+        // Refused, and nothing changed: a sphere without bounds, a
+        // triangle fewer, and a leaf whose corners no longer fit one block.
+        let mut refused = accel.clone();
+        let mut unbounded = objects.clone();
+        unbounded[3].1 = None;
+        assert!(!refused.refit(&moved, &unbounded));
+        let mut fewer = moved.clone();
+        fewer.triangles.pop();
+        assert!(!refused.refit(&fewer, &objects));
+        assert_eq!(refused, accel);
+        // Four copies of one triangle, each with vertices of its own: one
+        // leaf, whose three distinct corners take one block. Shifted
+        // together they still do; pulled apart (twelve corners) they need
+        // two blocks, and the refit is refused.
+        let copies = TriangleMesh {
+            positions: (0..12).map(|v| [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]][v % 3]).collect(),
+            triangles: (0..4).map(|k| [3 * k, 3 * k + 1, 3 * k + 2]).collect(),
+            ..Default::default()
+        };
+        let mut cm = Meshes::default();
+        cm.add(&copies, 0).unwrap();
+        let one = Accel::new(&mut cm, &[], Build::best());
+        assert_eq!(one.block_count(), 1);
+        let mut shifted = cm.clone();
+        shifted.positions.iter_mut().for_each(|p| p[2] += 0.5);
+        let mut fit = one.clone();
+        assert!(fit.refit(&shifted, &[]));
+        assert!((0.4999..=0.5).contains(&fit.bounds().min[2]), "the refit bounds {:?}", fit.bounds());
+        let mut apart = cm.clone();
+        apart.positions.iter_mut().enumerate().for_each(|(v, p)| p[2] += 0.01 * v as f32);
+        let mut refused = one.clone();
+        assert!(!refused.refit(&apart, &[]));
+        assert_eq!(refused, one);
     }
 
     /// With no tree at all (only planes), streams still answer every ray

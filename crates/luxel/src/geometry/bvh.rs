@@ -209,6 +209,14 @@ struct Item {
     hi: Lanes,
 }
 
+/// The box the build gives a primitive of bounds `bounds` (and so a refit
+/// must): [`Aabb::padded`] unless it is empty.
+#[inline]
+#[must_use]
+pub(crate) fn item_box(bounds: Aabb) -> Aabb {
+    if bounds.is_empty() { Aabb::EMPTY } else { bounds.padded() }
+}
+
 /// Marks an item that fills a leaf alone (in the low half of its id).
 const ALONE: f32 = 65536.0;
 
@@ -218,7 +226,7 @@ impl Item {
     #[inline]
     fn new(id: u32, bounds: Aabb, alone: bool) -> Self {
         assert!(id < 1 << 31, "primitive id {id} too large");
-        let bounds = if bounds.is_empty() { Aabb::EMPTY } else { bounds.padded() };
+        let bounds = item_box(bounds);
         let (low, high) = ((id & 0xffff) as f32 + if alone { ALONE } else { 0.0 }, (id >> 16) as f32);
         let [x0, y0, z0] = bounds.min;
         let [x1, y1, z1] = bounds.max;
