@@ -48,7 +48,7 @@ fn reference(name: &str) -> Option<Vec<[f32; 3]>> {
 fn compare(name: &str, toml: &str) -> Option<(f64, f64)> {
     let want = reference(name)?;
     let scene = common::scene(toml);
-    let film = common::render_with(&scene, None);
+    let film = common::render_by_both_drivers(&scene, None);
     assert_eq!(film.pixels().len(), want.len(), "{name}: size");
     let (mut sum, mut over, mut n) = (0.0, 0usize, 0usize);
     for (a, r) in film.pixels().iter().zip(&want) {
@@ -152,7 +152,7 @@ fn floating_sphere_passes_mitsubas_z_test() {
         sphere = meshes.join("sphere.obj").display()
     );
     let scene = common::scene(&toml);
-    let film = common::render_with(&scene, None);
+    let film = common::render_by_both_drivers(&scene, None);
     let (reference, variance) = (common::read_exr(&mean_path), common::read_exr(&var_path));
     let n = reference.len() * 3;
     let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / n as f64);

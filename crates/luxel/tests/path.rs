@@ -46,7 +46,7 @@ fn pbrt_analytic_scenes_have_mean_radiance_one() {
             ("four point lights of π/4", four_lights.clone()),
             ("the sphere as an area emitter, Le = 0.5", "emission = 0.5\ntwo_sided_emission = true".to_string()),
         ] {
-            let film = common::render_with(&inside_sphere(&extra, camera), None);
+            let film = common::render_by_both_drivers(&inside_sphere(&extra, camera), None);
             let m = mean(&film);
             assert!((m - 1.0).abs() <= 0.025, "{name}: mean radiance {m}, expected 1 ± 0.025");
         }
@@ -59,11 +59,11 @@ fn direct_lighting_only_gives_the_first_bounce() {
     let mut scene = inside_sphere("[[lights]]\ntype = \"point\"\nintensity = 3.141592653589793", PERSPECTIVE);
     scene.render.max_depth = 2;
     scene.render.spp = 4;
-    let m = mean(&common::render_with(&scene, None));
+    let m = mean(&common::render_by_both_drivers(&scene, None));
     assert!((m - 0.5).abs() < 1e-6, "{m}");
     // max_depth 1 sees emitters only: nothing here.
     scene.render.max_depth = 1;
-    assert_eq!(mean(&common::render_with(&scene, None)), 0.0);
+    assert_eq!(mean(&common::render_by_both_drivers(&scene, None)), 0.0);
 }
 
 #[test]
@@ -91,7 +91,7 @@ fn white_furnace_sphere_is_invisible() {
         intensity = 1
         "#,
     );
-    let film = common::render_with(&scene, None);
+    let film = common::render_by_both_drivers(&scene, None);
     let m = mean(&film);
     assert!((m - 1.0).abs() < 0.01, "mean {m}");
     for p in film.pixels() {
@@ -126,7 +126,7 @@ fn furnace(material: &str) -> (f64, f64) {
         material = "m"
         "#
     ));
-    let film = common::render_with(&scene, None);
+    let film = common::render_by_both_drivers(&scene, None);
     let brightest = film.pixels().iter().flat_map(|p| p.iter()).fold(0f64, |m, &c| m.max(f64::from(c)));
     (mean(&film), brightest)
 }
@@ -210,7 +210,7 @@ fn area_light_irradiance_matches_its_closed_form() {
     let (a, h): (f64, f64) = (0.05, 1.0);
     let e = 10.0 * 4.0 * (a * a / (h * (2.0 * a * a + h * h).sqrt())).atan();
     let want = 0.8 / std::f64::consts::PI * e;
-    let got = common::render_with(&scene, None).pixel(0, 0).x;
+    let got = common::render_by_both_drivers(&scene, None).pixel(0, 0).x;
     assert!((got - want).abs() / want < 0.02, "{got} vs {want}");
 }
 
@@ -218,7 +218,7 @@ fn area_light_irradiance_matches_its_closed_form() {
 fn path_images_do_not_depend_on_threads() {
     let mut scene = inside_sphere("[[lights]]\ntype = \"point\"\nintensity = 3.141592653589793", PERSPECTIVE);
     scene.render.spp = 8;
-    assert_eq!(common::render_with(&scene, Some(1)).pixels(), common::render_with(&scene, Some(2)).pixels());
+    assert_eq!(common::render_by_both_drivers(&scene, Some(1)).pixels(), common::render_by_both_drivers(&scene, Some(2)).pixels());
 }
 
 #[test]
@@ -230,7 +230,7 @@ fn packet_images_do_not_depend_on_threads() {
     (scene.render.width, scene.render.height, scene.render.spp) = (24, 24, 12);
     let build = luxel::simd::Build::best();
     assert_eq!(luxel::render::packets_for(&scene, build).is_some(), build.avx2());
-    assert_eq!(common::render_with(&scene, Some(1)).pixels(), common::render_with(&scene, Some(2)).pixels());
+    assert_eq!(common::render_by_both_drivers(&scene, Some(1)).pixels(), common::render_by_both_drivers(&scene, Some(2)).pixels());
 }
 
 #[test]
@@ -256,7 +256,7 @@ fn closed_room_of_emitting_walls_converges_to_le_over_one_minus_kd() {
         }
     }
     let scene = common::scene(&toml);
-    let m = mean(&common::render_with(&scene, None));
+    let m = mean(&common::render_by_both_drivers(&scene, None));
     let want = 1.0 - 0.5f64.powi(8);
     assert!((m - want).abs() / want < 0.01, "{m} vs {want}");
 }
@@ -271,7 +271,7 @@ fn cornell_box_mean_radiance_within_one_percent_of_mitsuba() {
     // The mean over the image is resolution-independent: 128² at 64 spp.
     scene.render.width = 128;
     scene.render.height = 128;
-    let film = common::render_with(&scene, None);
+    let film = common::render_by_both_drivers(&scene, None);
     let px = film.pixels();
     for c in 0..3 {
         let got = px.iter().map(|p| f64::from(p[c])).sum::<f64>() / px.len() as f64;
@@ -290,7 +290,7 @@ fn cornell_box_error_per_sample_is_below_mitsubas() {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box.toml");
     let mut scene = luxel::scene::load(&path).unwrap();
     scene.render.spp = 16;
-    let film = common::render_with(&scene, None);
+    let film = common::render_by_both_drivers(&scene, None);
     let c = luxel::film::compare(&film, &pixels, 512, 512).unwrap();
     let mitsuba_at_16 = 4.5e-4 * 64.0 / 16.0;
     assert!(c.mse < mitsuba_at_16, "MSE {} at 16 spp; Mitsuba's is about {mitsuba_at_16}", c.mse);
@@ -320,14 +320,14 @@ fn environment_map_furnace_and_importance_sampling() {
         std::fs::write(&path, toml).unwrap();
         luxel::scene::load(&path).unwrap()
     };
-    let m = mean(&common::render_with(&scene_for("white.exr", 32), None));
+    let m = mean(&common::render_by_both_drivers(&scene_for("white.exr", 32), None));
     assert!((m - 1.0).abs() < 0.01, "furnace under a constant map: {m}");
     // With a small bright patch, two sample counts agree on the mean (low variance
     // thanks to importance sampling).
-    let a = mean(&common::render_with(&scene_for("sun.exr", 16), None));
+    let a = mean(&common::render_by_both_drivers(&scene_for("sun.exr", 16), None));
     let mut s = scene_for("sun.exr", 256);
     s.render.seed = 99;
-    let b = mean(&common::render_with(&s, None));
+    let b = mean(&common::render_by_both_drivers(&s, None));
     assert!((a - b).abs() / b < 0.05, "{a} vs {b}");
 }
 
@@ -344,7 +344,7 @@ fn progressive_rendering_reaches_more_samples_and_less_noise_with_time() {
     assert!(long.noise < short.noise, "{} then {}", short.noise, long.noise);
     // The progressive image converges to the same mean as a fixed render.
     let m = mean(&long.film);
-    let fixed = mean(&common::render_with(&scene, None));
+    let fixed = mean(&common::render_by_both_drivers(&scene, None));
     assert!((m - fixed).abs() / fixed < 0.03, "{m} vs {fixed}");
 }
 

@@ -15,6 +15,18 @@ pub fn render_with(scene: &Scene, threads: Option<usize>) -> Film {
     render(scene, &RenderOptions { threads, ..RenderOptions::default() }).expect("render").0
 }
 
+/// Renders on `threads` threads by both drivers of the path estimator,
+/// one sample at a time and by the wavefront, asserts that they give the
+/// same image bit for bit, and returns it (scenes of other integrators,
+/// and those the packets take, render the same way twice).
+#[allow(dead_code)]
+pub fn render_by_both_drivers(scene: &Scene, threads: Option<usize>) -> Film {
+    let one = render(scene, &RenderOptions { threads, ..RenderOptions::default() }).expect("render").0;
+    let wavefront = render(scene, &RenderOptions { threads, wavefront: true, ..RenderOptions::default() }).expect("render").0;
+    assert!(one.pixels() == wavefront.pixels(), "{}: the wavefront driver's image differs from the scalar driver's", scene.source);
+    one
+}
+
 // `../shared` and the EXR reader, also used by the command-line tests.
 mod files;
 #[allow(unused_imports)]
