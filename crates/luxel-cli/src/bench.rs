@@ -99,9 +99,11 @@ enum BenchCommand {
         /// sample count: with --reference, the error at equal time.
         #[arg(long, value_parser = crate::render::parse_duration)]
         time: Option<std::time::Duration>,
-        /// Run the portable build even where the processor has AVX2 or
-        /// AVX-512 (to compare speeds): paths are then traced one sample at
-        /// a time, as on processors without AVX2.
+        /// Run the portable build of the ray engine and the lane loops even
+        /// where the processor has AVX2 or AVX-512 (to compare speeds; the
+        /// image is the same): paths are then traced one sample at a time,
+        /// as on processors without AVX2. (The sampler's lanes keep the
+        /// processor's best build.)
         #[arg(long)]
         portable: bool,
         /// Trace the path integrator with the wavefront driver (each row's
@@ -136,6 +138,9 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         BenchCommand::Render { scene, overrides, reference, time, portable, wavefront } => {
             let mut scene = load_scene(scene.as_deref())?;
             overrides.apply(&mut scene)?;
+            if *portable {
+                scene.set_ray_engine_build(luxel::simd::Build::PORTABLE);
+            }
             let reference = match reference {
                 Some(path) => {
                     let image = luxel::textures::ImageTexture::load(path, false, luxel::textures::Wrap::Clamp).map_err(|e| Failure::Input(format!("error: {}: {e}", path.display())))?;
@@ -157,11 +162,12 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 outln!("{}: {}×{} rasterised in {:.4} s ({:.1} frames/s) on {}", scene.source, scene.render.width, scene.render.height, stats.seconds, 1.0 / stats.seconds, threads(stats.threads));
             } else {
                 // How the path integrator traced: in packets (and which build) or one sample at a time.
+                let engine = if scene.accel().simd().avx2() { "ray engine: AVX2" } else { "ray engine: portable" };
                 let how = match scene.render.integrator {
                     luxel::scene::IntegratorKind::Path => match luxel::render::packets_for(&scene, options.build()) {
                         Some(p) => format!(", in packets ({})", p.build_name()),
-                        None if options.wavefront => format!(", by the wavefront driver ({} paths a wave)", luxel::integrators::wavefront::WAVE),
-                        None => ", one sample at a time".to_string(),
+                        None if options.wavefront => format!(", by the wavefront driver ({} paths a wave; {engine})", luxel::integrators::wavefront::WAVE),
+                        None => format!(", one sample at a time ({engine})"),
                     },
                     _ => String::new(),
                 };

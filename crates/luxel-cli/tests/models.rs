@@ -136,10 +136,11 @@ fn bench_render_says_how_the_paths_were_traced() {
     assert_eq!(out.contains(", in packets ("), luxel::simd::Build::best().avx2(), "{out}");
     // One thread is "1 thread", as every report says it.
     assert!(out.contains(" on 1 thread,") || out.contains(" on 1 thread\n"), "{out}");
-    // The portable build of the packets is slower than one sample at a time.
+    // The portable build of the packets is slower than one sample at a time,
+    // which then traces with the ray engine's portable build.
     let (code, out, err) = output(luxel().arg("bench").arg("render").arg(&cornell).args(small).arg("--portable"));
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains(", one sample at a time"), "{out}");
+    assert!(out.contains(", one sample at a time (ray engine: portable)"), "{out}");
 }
 
 #[test]

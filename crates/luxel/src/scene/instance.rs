@@ -15,6 +15,13 @@ pub struct Instance {
 }
 
 impl Instance {
+    /// The same instance, its ray engine queried with `build`.
+    #[must_use]
+    pub fn with_simd(mut self, build: crate::simd::Build) -> Self {
+        self.accel = self.accel.with_simd(build);
+        self
+    }
+
     /// The instance of `mesh` (object space).
     ///
     /// # Errors

@@ -248,6 +248,13 @@ impl Scene {
         &self.meshes
     }
 
+    /// Queries the scene's ray engines (its own and its moving meshes')
+    /// with `build` (to compare the builds' speeds: hits are the same).
+    pub fn set_ray_engine_build(&mut self, build: crate::simd::Build) {
+        self.accel = std::mem::take(&mut self.accel).with_simd(build);
+        self.instances = std::mem::take(&mut self.instances).into_iter().map(|i| i.with_simd(build)).collect();
+    }
+
     /// The scene's ray engine.
     #[must_use]
     pub fn accel(&self) -> &Accel {
