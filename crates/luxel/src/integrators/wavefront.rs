@@ -122,6 +122,7 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
     let mut round: Vec<Ray> = Vec::new();
     let mut hits: Vec<Option<Hit>> = Vec::new();
     let mut blocked: Vec<Option<usize>> = Vec::new();
+    let mut buffers = crate::scene::StreamBuffers::default();
     let per = VertexNumbers::of(scene).count();
     let mut numbers: Vec<f64> = Vec::new();
     let mut shadows = Gathered { lane: 0, rays: Vec::new(), t_max: Vec::new(), shares: Vec::new() };
@@ -155,7 +156,7 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             hits.clear();
             hits.resize(round.len(), None);
             let how = extend[d].pick();
-            scene.intersect_stream(&round, how, &mut hits);
+            scene.intersect_stream(&round, how, &mut hits, &mut buffers);
             let t1 = Instant::now();
             extend[d].record(how, round.len(), (t1 - t0).as_nanos() as u64);
             shadows.rays.clear();
@@ -177,7 +178,7 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             blocked.clear();
             blocked.resize(shadows.rays.len(), None);
             let how = occlude[d].pick();
-            scene.occluded_stream(&shadows.rays, &shadows.t_max, how, &mut blocked);
+            scene.occluded_stream(&shadows.rays, &shadows.t_max, how, &mut blocked, &mut buffers);
             occlude[d].record(how, shadows.rays.len(), (Instant::now() - t2).as_nanos() as u64);
             for (&(i, c), b) in shadows.shares.iter().zip(&blocked) {
                 if b.is_none() {

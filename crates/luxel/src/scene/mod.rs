@@ -48,6 +48,16 @@ struct Nearest {
     instance: Option<(crate::geometry::Keyframe, u32, crate::geometry::TriangleHit)>,
 }
 
+/// What [`Scene::intersect_stream`] and [`Scene::occluded_stream`] work
+/// in, kept by the caller from one stream to the next.
+#[derive(Clone, Debug, Default)]
+pub struct StreamBuffers {
+    best: Vec<Nearest>,
+    found: Vec<Option<Found>>,
+    t_max: Vec<f64>,
+    first: Vec<Option<Prim>>,
+}
+
 /// The `t_max` that stops a ray from `origin` along `l` just short of the
 /// point `distance` from `from` (the un-offset start): measured from where
 /// the ray really starts, so the target surface itself never blocks.
@@ -272,14 +282,20 @@ impl Scene {
 
     /// The nearest surface hit by each ray `rays[i]` beyond 0, into
     /// `out[i]`: [`Scene::intersect`] on each, traced as a stream
-    /// ([`Accel::closest_stream`]) as `how` says.
-    pub fn intersect_stream(&self, rays: &[Ray], how: Traversal, out: &mut [Option<Hit>]) {
+    /// ([`Accel::closest_stream`]) as `how` says, in `buffers` (kept from
+    /// one stream to the next, so a stream allocates nothing).
+    pub fn intersect_stream(&self, rays: &[Ray], how: Traversal, out: &mut [Option<Hit>], buffers: &mut StreamBuffers) {
         let n = rays.len();
-        let mut best = vec![Nearest::default(); n];
-        let mut found = vec![None; n];
-        self.accel.closest_stream(rays, 0.0, &vec![f64::INFINITY; n], how, |r, i, t_max| self.object_closest(&rays[r], i, 0.0, t_max, &mut best[r]), &mut found);
-        for (((o, r), f), b) in out.iter_mut().zip(rays).zip(found).zip(best) {
-            *o = f.and_then(|f| self.hit_of(r, f, b));
+        let StreamBuffers { best, found, t_max, .. } = buffers;
+        best.clear();
+        best.resize(n, Nearest::default());
+        found.clear();
+        found.resize(n, None);
+        t_max.clear();
+        t_max.resize(n, f64::INFINITY);
+        self.accel.closest_stream(rays, 0.0, t_max, how, |r, i, t_max| self.object_closest(&rays[r], i, 0.0, t_max, &mut best[r]), found);
+        for (((o, r), f), b) in out.iter_mut().zip(rays).zip(found.iter()).zip(best.iter()) {
+            *o = f.and_then(|f| self.hit_of(r, f, *b));
         }
     }
 
@@ -392,10 +408,12 @@ impl Scene {
     /// [`Scene::occluded`] for each ray `rays[i]` within `(0, t_max[i])`,
     /// into `out[i]`, traced as a stream ([`Accel::any_stream`]) as `how`
     /// says.
-    pub fn occluded_stream(&self, rays: &[Ray], t_max: &[f64], how: Traversal, out: &mut [Option<usize>]) {
-        let mut first = vec![None; rays.len()];
-        self.accel.any_stream(rays, 0.0, t_max, how, |r, i, t_max| self.object_any(&rays[r], i, t_max), &mut first);
-        for (o, p) in out.iter_mut().zip(first) {
+    pub fn occluded_stream(&self, rays: &[Ray], t_max: &[f64], how: Traversal, out: &mut [Option<usize>], buffers: &mut StreamBuffers) {
+        let first = &mut buffers.first;
+        first.clear();
+        first.resize(rays.len(), None);
+        self.accel.any_stream(rays, 0.0, t_max, how, |r, i, t_max| self.object_any(&rays[r], i, t_max), first);
+        for (o, p) in out.iter_mut().zip(first.iter()) {
             *o = p.map(|p| self.owner_of(p));
         }
     }
