@@ -407,7 +407,7 @@ impl Scene {
 
     /// [`Scene::occluded`] for each ray `rays[i]` within `(0, t_max[i])`,
     /// into `out[i]`, traced as a stream ([`Accel::any_stream`]) as `how`
-    /// says.
+    /// says, in `buffers`.
     pub fn occluded_stream(&self, rays: &[Ray], t_max: &[f64], how: Traversal, out: &mut [Option<usize>], buffers: &mut StreamBuffers) {
         let first = &mut buffers.first;
         first.clear();
