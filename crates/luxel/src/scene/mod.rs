@@ -472,22 +472,15 @@ impl Scene {
     /// scene's lights (next-event estimation asks for one a vertex); an
     /// emitter without walking the emitters.
     #[must_use]
-    pub fn light_source(&self, mut k: usize) -> Option<(Source, LightSource<'_>)> {
-        for (i, l) in self.lights.iter().enumerate() {
-            if let Some(light) = LightSource::of(l) {
-                if k == 0 {
-                    return Some((Source::Light(i), light));
-                }
-                k -= 1;
+    pub fn light_source(&self, k: usize) -> Option<(Source, LightSource<'_>)> {
+        let mut not_area = 0;
+        for light in self.lights_not_area() {
+            if not_area == k {
+                return Some(light);
             }
+            not_area += 1;
         }
-        if self.environment() != Color::ZERO {
-            if k == 0 {
-                return Some((Source::Environment, self.uniform_source()));
-            }
-            k -= 1;
-        }
-        self.emitters.get(k).map(|e| (Source::Emitter(e.object), self.area_source(e)))
+        self.emitters.get(k - not_area).map(|e| (Source::Emitter(e.object), self.area_source(e)))
     }
 
     /// How many lights [`Scene::light_sources`] gives.
@@ -515,7 +508,8 @@ impl Scene {
     }
 
     fn lights_not_area(&self) -> impl Iterator<Item = (Source, LightSource<'_>)> + '_ {
-        let uniform = (self.environment() != Color::ZERO).then(|| (Source::Environment, self.uniform_source()));
+        // The environment is worked out only once the scene's own lights are passed.
+        let uniform = std::iter::once_with(|| (self.environment() != Color::ZERO).then(|| (Source::Environment, self.uniform_source()))).flatten();
         self.lights.iter().enumerate().filter_map(|(i, l)| Some((Source::Light(i), LightSource::of(l)?))).chain(uniform)
     }
 
