@@ -69,7 +69,7 @@ const WAVE: usize = 64;
 /// The most numbers a bounce draws: those of every emitter, then six (the
 /// light choice, the BSDF sample, Russian roulette, one unused), as
 /// `VertexNumbers` lays them out ([`PacketScene::new`] limits the emitters).
-const MAX_NUMBERS: usize = EMITTER_NUMBERS * MAX_EMITTERS + 6;
+const MAX_NUMBERS: usize = EMITTER_NUMBERS * MAX_EMITTERS + VertexNumbers::AFTER_LIGHTS;
 /// An area light's numbers a sample: its `LightSource::dimensions`, three,
 /// padded to two pairs.
 const EMITTER_NUMBERS: usize = VertexNumbers::padded(3);

@@ -38,6 +38,10 @@ impl VertexNumbers {
     /// The BSDF sample's numbers.
     pub const BSDF: usize = 3;
 
+    /// The numbers after the light samples': the pick, the BSDF's,
+    /// roulette's and the unused one.
+    pub const AFTER_LIGHTS: usize = 1 + Self::BSDF + 2;
+
     /// The layout of `scene`'s vertices.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
@@ -73,18 +77,18 @@ impl VertexNumbers {
     /// Where the BSDF sample's numbers start (its direction's two are a pair).
     #[must_use]
     pub fn bsdf(self) -> usize {
-        self.lights + 1
+        self.pick() + 1
     }
 
     /// Where Russian roulette's number is.
     #[must_use]
     pub fn roulette(self) -> usize {
-        self.lights + 4
+        self.bsdf() + Self::BSDF
     }
 
     /// The numbers of a vertex (an even count).
     #[must_use]
     pub fn count(self) -> usize {
-        self.lights + 6
+        self.lights + Self::AFTER_LIGHTS
     }
 }
