@@ -137,6 +137,12 @@ fn concat(parts: &[Vec<Tri4>]) -> Vec<Tri4> {
     out
 }
 
+/// The first block of each leaf, in order: a leaf starts where the block
+/// before it does not go on.
+fn leaf_starts(tris: &[Tri4]) -> impl Iterator<Item = u32> + '_ {
+    (0..tris.len() as u32).filter(|&b| b == 0 || !tris[b as usize - 1].more())
+}
+
 impl Accel {
     /// Builds the aggregate over every triangle of `meshes` (renumbered
     /// into leaf order, so a leaf's data lies together) and the objects
@@ -210,8 +216,7 @@ impl Accel {
             .collect();
         let tris = concat(&parts);
         assert!(tris.len() <= INDEX as usize, "more leaf blocks than a child reference can name");
-        // A leaf starts where the block before it does not go on.
-        let first: Vec<u32> = (0..tris.len() as u32).filter(|&b| b == 0 || !tris[b as usize - 1].more()).collect();
+        let first: Vec<u32> = leaf_starts(&tris).collect();
         for n in &mut nodes {
             for k in 0..WIDTH {
                 if n.used(k) && n.child[k] & (LEAF | OBJECT) == LEAF {
@@ -275,9 +280,8 @@ impl Accel {
         let Some(leaves) = leaves.into_iter().collect::<Option<Vec<_>>>() else { return false };
         // A leaf's bounds by its first block.
         let mut leaf_bounds = vec![Aabb::EMPTY; tris.len()];
-        let firsts = (0..tris.len()).filter(|&b| b == 0 || !tris[b - 1].more());
-        for (first, b) in firsts.zip(leaves) {
-            leaf_bounds[first] = b;
+        for (first, b) in leaf_starts(&tris).zip(leaves) {
+            leaf_bounds[first as usize] = b;
         }
         // The child boxes of every node, from the last: a node's interior
         // children come after it.
@@ -306,11 +310,11 @@ impl Accel {
             .nodes
             .par_iter()
             .map(|n| {
-                let used = n.used_mask().count_ones() as usize;
-                debug_assert_eq!(n.used_mask(), (1 << used) - 1, "the build fills a node's slots in order");
                 let mut children = [(Aabb::EMPTY, LEAF); WIDTH];
-                for (k, child) in children.iter_mut().enumerate().take(used) {
-                    *child = (child_box(n.child[k], &node_bounds).expect("checked above"), n.child[k]);
+                let mut used = 0;
+                for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                    children[used] = (child_box(n.child[k], &node_bounds).expect("checked above"), n.child[k]);
+                    used += 1;
                 }
                 Node8::new(&children[..used])
             })
