@@ -4,6 +4,8 @@
 
 use super::rng::{mix64, pixel_pattern, Rng};
 use super::sobol::{sobol_pair_bits, unit};
+#[cfg(target_arch = "x86_64")]
+use super::ONE_MINUS_EPSILON;
 
 /// Which sequence feeds a path's random decisions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -99,20 +101,21 @@ impl Sampler {
                 let first_pair = *dim / 2;
                 let rest = &mut out[k..];
                 *dim += rest.len() as u32;
-                for (c, run) in rest.chunks_mut(2 * PAIR_LANES).enumerate() {
+                let build = crate::simd::Build::best();
+                let (mut done, mut pair) = (0, first_pair);
+                while done < rest.len() {
+                    let n = (rest.len() - done).min(2 * PAIR_LANES);
                     let mut seeds = [0; PAIR_LANES];
-                    let pairs = run.len().div_ceil(2);
-                    for (l, s) in seeds[..pairs].iter_mut().enumerate() {
-                        *s = pair_seed(*seed, first_pair + (c * PAIR_LANES + l) as u32);
+                    for (l, s) in seeds.iter_mut().enumerate().take(n.div_ceil(2)) {
+                        *s = pair_seed(*seed, pair + l as u32);
                     }
-                    let (xs, ys) = pairs_in_lanes(crate::simd::Build::best(), *index_reversed, &seeds);
-                    for (l, two) in run.chunks_mut(2).enumerate() {
-                        two[0] = unit(xs[l]);
-                        match two.get_mut(1) {
-                            Some(second) => *second = unit(ys[l]),
-                            None => *pending = Some(unit(ys[l])),
-                        }
+                    let numbers = numbers_in_lanes(build, *index_reversed, &seeds);
+                    rest[done..done + n].copy_from_slice(&numbers[..n]);
+                    if n % 2 == 1 {
+                        *pending = Some(numbers[n]);
                     }
+                    done += n;
+                    pair += PAIR_LANES as u32;
                 }
             }
         }
@@ -123,9 +126,58 @@ impl Sampler {
 const PAIR_LANES: usize = 8;
 
 /// The Sobol pairs of the sample whose reversed index is `index_reversed`
-/// under the pair scrambles `seeds`, one pair a lane, in `build`: the AVX2
-/// build where the processor has it (the portable one has no 32-bit lane
-/// multiply and emulates it; both give the same bits).
+/// under the pair scrambles `seeds`, one pair a lane, as the numbers in
+/// [0, 1) they give, pair after pair (`x₀ y₀ x₁ y₁ …`), in `build`: the
+/// AVX2 build where the processor has it (the portable one has no 32-bit
+/// lane multiply and emulates it; both give the same bits).
+#[inline]
+#[allow(unsafe_code)]
+fn numbers_in_lanes(build: crate::simd::Build, index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> [f64; 2 * PAIR_LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if build.avx2() {
+        // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
+        return unsafe { numbers_avx2(index_reversed, seeds) };
+    }
+    let (xs, ys) = pairs_in_lanes(build, index_reversed, seeds);
+    std::array::from_fn(|k| unit(if k % 2 == 0 { xs[k / 2] } else { ys[k / 2] }))
+}
+
+/// [`numbers_in_lanes`] in AVX2: the pairs' bits in lanes, then each four
+/// turned into `f64` at once (a 32-bit fraction is exact in an `f64`, as
+/// in [`unit`]: AVX2 converts only signed integers, so the top bit is
+/// flipped and 2³¹ added back) and interleaved.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(unsafe_code)]
+fn numbers_avx2(index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> [f64; 2 * PAIR_LANES] {
+    use std::arch::x86_64::*;
+    let (mut xs, mut ys) = ([0; PAIR_LANES], [0; PAIR_LANES]);
+    for l in 0..PAIR_LANES {
+        (xs[l], ys[l]) = sobol_pair_bits(index_reversed, seeds[l]);
+    }
+    let mut out = [0.0; 2 * PAIR_LANES];
+    let flip = _mm_set1_epi32(i32::MIN);
+    let (half, scale, top) = (_mm256_set1_pd(2_147_483_648.0), _mm256_set1_pd(1.0 / 4_294_967_296.0), _mm256_set1_pd(ONE_MINUS_EPSILON));
+    let to_unit = |bits: &[u32]| {
+        // SAFETY: `bits` is four u32 (the callers take chunks of four).
+        let v = unsafe { _mm_loadu_si128(bits.as_ptr().cast()) };
+        let signed = _mm256_cvtepi32_pd(_mm_xor_si128(v, flip));
+        _mm256_min_pd(_mm256_mul_pd(_mm256_add_pd(signed, half), scale), top)
+    };
+    for (q, (x4, y4)) in xs.chunks_exact(4).zip(ys.chunks_exact(4)).enumerate() {
+        let (x, y) = (to_unit(x4), to_unit(y4));
+        // (x₀ y₀ x₂ y₂) and (x₁ y₁ x₃ y₃), then in order.
+        let (even, odd) = (_mm256_unpacklo_pd(x, y), _mm256_unpackhi_pd(x, y));
+        // SAFETY: `out[8q .. 8q + 8]` is in bounds (two chunks of four pairs).
+        unsafe {
+            _mm256_storeu_pd(out.as_mut_ptr().add(8 * q), _mm256_permute2f128_pd::<0x20>(even, odd));
+            _mm256_storeu_pd(out.as_mut_ptr().add(8 * q + 4), _mm256_permute2f128_pd::<0x31>(even, odd));
+        }
+    }
+    out
+}
+
+/// The Sobol pairs' bits of [`numbers_in_lanes`], one pair a lane.
 #[inline]
 fn pairs_in_lanes(build: crate::simd::Build, index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> ([u32; PAIR_LANES], [u32; PAIR_LANES]) {
     let lanes = || {
@@ -282,8 +334,10 @@ mod tests {
             let index = (rng.next_f64() * 4_294_967_296.0) as u32;
             let seeds: [u32; PAIR_LANES] = std::array::from_fn(|_| (rng.next_f64() * 4_294_967_296.0) as u32);
             let one_by_one: ([u32; PAIR_LANES], [u32; PAIR_LANES]) = (seeds.map(|s| sobol_pair_bits(index, s).0), seeds.map(|s| sobol_pair_bits(index, s).1));
+            let numbers: [f64; 2 * PAIR_LANES] = std::array::from_fn(|k| unit(if k % 2 == 0 { one_by_one.0[k / 2] } else { one_by_one.1[k / 2] }));
             for build in [crate::simd::Build::PORTABLE, crate::simd::Build::best()] {
                 assert_eq!(pairs_in_lanes(build, index, &seeds), one_by_one, "{build:?}");
+                assert_eq!(numbers_in_lanes(build, index, &seeds).map(f64::to_bits), numbers.map(f64::to_bits), "{build:?}");
             }
         }
     }
