@@ -191,6 +191,11 @@ impl Lanes {
     }
 
     #[inline(always)]
+    fn sub(self, o: Lanes) -> Lanes {
+        Lanes(std::array::from_fn(|k| self.0[k] - o.0[k]))
+    }
+
+    #[inline(always)]
     fn xyz(self) -> [f32; 3] {
         [self.0[0], self.0[1], self.0[2]]
     }
@@ -563,12 +568,6 @@ impl Extent {
         Extent { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi), centroid_lo: self.centroid_lo.min(o.centroid_lo), centroid_hi: self.centroid_hi.max(o.centroid_hi) }
     }
 
-    /// The items' box.
-    #[inline]
-    fn bounds(&self) -> Aabb {
-        Aabb { min: self.lo.xyz(), max: self.hi.xyz() }
-    }
-
     /// The box of their (doubled) centroids.
     #[inline]
     fn centroids(&self) -> Aabb {
@@ -753,18 +752,24 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     } else {
         fill(items)
     };
-    // Sweep from the right, then from the left, for the cost of each split.
-    let mut right = [Extent::EMPTY; BINS];
-    let mut acc = Extent::EMPTY;
+    // Sweep from the right, then from the left, for the cost of each split:
+    // boxes only (the centroid bounds are gathered for the chosen split
+    // alone), their areas as `Aabb::half_area` works them out.
+    let area = |lo: Lanes, hi: Lanes| {
+        let d = hi.sub(lo).xyz();
+        d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+    };
+    let mut right_area = [0f32; BINS];
+    let (mut lo, mut hi) = (Lanes::INFINITY, Lanes::NEG_INFINITY);
     for b in (1..BINS).rev() {
-        acc = acc.union(&bins[b]);
-        right[b] = acc;
+        (lo, hi) = (lo.min(bins[b].lo), hi.max(bins[b].hi));
+        right_area[b] = area(lo, hi);
     }
-    let (mut best, mut best_cost, mut best_left) = (0, f32::INFINITY, Extent::EMPTY);
-    let (mut left, mut left_count) = (Extent::EMPTY, 0usize);
+    let (mut best, mut best_cost) = (0, f32::INFINITY);
+    let (mut lo, mut hi, mut left_count) = (Lanes::INFINITY, Lanes::NEG_INFINITY, 0usize);
     let mut right_count = items.len();
     for b in 1..BINS {
-        left = left.union(&bins[b - 1]);
+        (lo, hi) = (lo.min(bins[b - 1].lo), hi.max(bins[b - 1].hi));
         left_count += counts[b - 1];
         right_count -= counts[b - 1];
         if left_count == 0 || right_count == 0 {
@@ -772,16 +777,18 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
         }
         // Counted in whole leaves: a leaf block costs the same however
         // few of its lanes are used.
-        let cost = left.bounds().half_area() * left_count.div_ceil(MAX_LEAF) as f32 + right[b].bounds().half_area() * right_count.div_ceil(MAX_LEAF) as f32;
+        let cost = area(lo, hi) * left_count.div_ceil(MAX_LEAF) as f32 + right_area[b] * right_count.div_ceil(MAX_LEAF) as f32;
         if cost < best_cost {
-            (best, best_cost, best_left) = (b, cost, left);
+            (best, best_cost) = (b, cost);
         }
     }
     if best == 0 {
         return None;
     }
+    let best_left = bins[..best].iter().fold(Extent::EMPTY, |e, b| e.union(b));
+    let best_right = bins[best..].iter().fold(Extent::EMPTY, |e, b| e.union(b));
     let mid = partition(items, |it| bin_of(it) < best);
-    (mid > 0 && mid < items.len()).then_some((mid, best_left, right[best]))
+    (mid > 0 && mid < items.len()).then_some((mid, best_left, best_right))
 }
 
 /// Moves the items for which `left` holds to the front (those in their
