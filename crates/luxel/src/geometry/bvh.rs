@@ -88,7 +88,8 @@ pub(crate) fn build_binary(n: usize, prim: impl Fn(usize) -> (u32, Aabb) + Sync,
     }
     let e = items.par_chunks(4096).map(Extent::of).reduce(|| Extent::EMPTY, |a, b| a.union(&b));
     let mut nodes = zeroed_nodes(2 * items.len() - 1);
-    build_node(&mut items, e, 0, Place { out: &mut nodes, base: 0, first: 0 });
+    let mut bins = vec![0u8; items.len()];
+    build_node(&mut items, &mut bins, e, 0, Place { out: &mut nodes, base: 0, first: 0 });
     Some(Binary { nodes, order: items.par_iter().map(Item::id).collect() })
 }
 
@@ -643,14 +644,16 @@ pub(crate) fn leaf_counts(df: &[Node]) -> Vec<u32> {
 /// centroid bounds are `e`, at `at`. `depth` is the node's depth (the
 /// root's is 0). Every node's bounds come from its parent's bins, so each
 /// level reads the items twice: to bin them and to partition them.
-fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
+/// `bins` is scratch, one entry an item (where the binning leaves each
+/// item's bin for the partition).
+fn build_node(items: &mut [Item], bins: &mut [u8], e: Extent, depth: usize, at: Place<'_>) {
     if items.len() == 1 || (items.len() <= MAX_LEAF && !items.iter().any(Item::alone)) {
         at.out[0] = Node { min: e.lo.xyz(), max: e.hi.xyz(), offset: at.first, count: items.len() as u32 };
         return;
     }
     if depth < MEDIAN_DEPTH {
-        if let Some((mid, l, r)) = split(items, &e.centroids()) {
-            return join(items, mid, (e, l, r), depth, at);
+        if let Some((mid, l, r)) = split(items, bins, &e.centroids()) {
+            return join(items, bins, mid, (e, l, r), depth, at);
         }
     }
     // Past MEDIAN_DEPTH (a degenerate spread, SAH peeling off a few
@@ -662,7 +665,7 @@ fn build_node(items: &mut [Item], e: Extent, depth: usize, at: Place<'_>) {
         items.select_nth_unstable_by(mid, |a, b| a.centroid2_on(axis).total_cmp(&b.centroid2_on(axis)));
     }
     let (l, r) = (Extent::of(&items[..mid]), Extent::of(&items[mid..]));
-    join(items, mid, (e, l, r), depth, at)
+    join(items, bins, mid, (e, l, r), depth, at)
 }
 
 /// The axis along which box `b` is longest, and its length along it.
@@ -673,27 +676,28 @@ fn widest(b: &Aabb) -> (usize, f32) {
 }
 
 /// Builds the two halves (in parallel when large) under a node.
-fn join(items: &mut [Item], mid: usize, (e, l, r): (Extent, Extent, Extent), depth: usize, at: Place<'_>) {
+fn join(items: &mut [Item], bins: &mut [u8], mid: usize, (e, l, r): (Extent, Extent, Extent), depth: usize, at: Place<'_>) {
     let len = items.len();
     let right = 2 * mid;
     let (head, rest) = at.out.split_at_mut(1);
     let (l_out, r_out) = rest.split_at_mut(right - 1);
     head[0] = Node { min: e.lo.xyz(), max: e.hi.xyz(), offset: at.base + right as u32, count: 0 };
     let (li, ri) = items.split_at_mut(mid);
+    let (lb, rb) = bins.split_at_mut(mid);
     let lp = Place { out: l_out, base: at.base + 1, first: at.first };
     let rp = Place { out: r_out, base: at.base + right as u32, first: at.first + mid as u32 };
     if len > PARALLEL_THRESHOLD {
-        rayon::join(|| build_node(li, l, depth + 1, lp), || build_node(ri, r, depth + 1, rp));
+        rayon::join(|| build_node(li, lb, l, depth + 1, lp), || build_node(ri, rb, r, depth + 1, rp));
     } else {
-        build_node(li, l, depth + 1, lp);
-        build_node(ri, r, depth + 1, rp);
+        build_node(li, lb, l, depth + 1, lp);
+        build_node(ri, rb, r, depth + 1, rp);
     }
 }
 
 /// The best binned-SAH split of `items` (centroid bounds `cb`): the count
 /// on the left after partitioning, and the two sides' extents; `None` when
-/// the centroids do not spread.
-fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
+/// the centroids do not spread. `bin` is scratch, one entry an item.
+fn split(items: &mut [Item], bin: &mut [u8], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     let (axis, extent) = widest(cb);
     if !(extent > 0.0) {
         return None;
@@ -707,12 +711,14 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     // one set for a few items, where clearing and merging a second costs
     // more than it saves. (The bins are the same either way: a box union
     // is exact.)
-    let fill = |items: &[Item]| {
+    // Each item's bin is kept for the partition.
+    let fill = |(items, bin): (&[Item], &mut [u8])| {
         if items.len() < 64 {
             let mut counts = [0usize; BINS];
             let mut bins = [Extent::EMPTY; BINS];
-            for it in items {
+            for (it, kept) in items.iter().zip(bin) {
                 let b = bin_of(it);
+                *kept = b as u8;
                 counts[b] += 1;
                 bins[b] = bins[b].with(it);
             }
@@ -723,11 +729,13 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
         let pairs = items.chunks_exact(2);
         if let [last] = pairs.remainder() {
             let b = bin_of(last);
+            bin[items.len() - 1] = b as u8;
             counts[1][b] += 1;
             bins[1][b] = bins[1][b].with(last);
         }
-        for pair in pairs {
+        for (pair, kept) in pairs.zip(bin.chunks_exact_mut(2)) {
             let (a, b) = (bin_of(&pair[0]), bin_of(&pair[1]));
+            (kept[0], kept[1]) = (a as u8, b as u8);
             counts[0][a] += 1;
             bins[0][a] = bins[0][a].with(&pair[0]);
             counts[1][b] += 1;
@@ -739,7 +747,7 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     // built in parallel); the bins are the same either way.
     let (counts, bins) = if items.len() > 4 * PARALLEL_THRESHOLD {
         use rayon::prelude::*;
-        items.par_chunks(PARALLEL_THRESHOLD).map(fill).reduce(
+        items.par_chunks(PARALLEL_THRESHOLD).zip(bin.par_chunks_mut(PARALLEL_THRESHOLD)).map(fill).reduce(
             || ([0; BINS], [Extent::EMPTY; BINS]),
             |(mut c, mut b), (c2, b2)| {
                 for k in 0..BINS {
@@ -750,7 +758,7 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
             },
         )
     } else {
-        fill(items)
+        fill((items, &mut *bin))
     };
     // Sweep from the right, then from the left, for the cost of each split:
     // boxes only (the centroid bounds are gathered for the chosen split
@@ -787,19 +795,21 @@ fn split(items: &mut [Item], cb: &Aabb) -> Option<(usize, Extent, Extent)> {
     }
     let best_left = bins[..best].iter().fold(Extent::EMPTY, |e, b| e.union(b));
     let best_right = bins[best..].iter().fold(Extent::EMPTY, |e, b| e.union(b));
-    let mid = partition(items, |it| bin_of(it) < best);
+    let mid = partition(items, bin, best as u8);
     (mid > 0 && mid < items.len()).then_some((mid, best_left, best_right))
 }
 
-/// Moves the items for which `left` holds to the front (those in their
-/// order, the others in some order); the count of them. Branch-free (Lomuto's scheme with the swap
-/// made every step): which side an item goes to is a coin toss the branch
-/// predictor cannot learn, so a branch on it would be mispredicted half
-/// the time.
-fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
+/// Moves the items whose bin (`bin[i]` for `items[i]`) is below `best`
+/// to the front (those in their order, the others in some order); the
+/// count of them. Branch-free (Lomuto's scheme with the swap made every
+/// step): which side an item goes to is a coin toss the branch predictor
+/// cannot learn, so a branch on it would be mispredicted half the time.
+/// Step `i` swaps only items already passed, so `bin[i]` is still the
+/// bin of the item it reads.
+fn partition(items: &mut [Item], bin: &[u8], best: u8) -> usize {
     let mut first = 0;
-    for i in 0..items.len() {
-        let goes_left = left(&items[i]);
+    for (i, &b) in bin.iter().enumerate().take(items.len()) {
+        let goes_left = b < best;
         items.swap(first, i);
         first += usize::from(goes_left);
     }
