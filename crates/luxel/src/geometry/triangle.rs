@@ -69,22 +69,30 @@ impl RayFrame {
         let a = d.abs();
         let kz = if a.x >= a.y && a.x >= a.z { 0 } else if a.y >= a.z { 1 } else { 2 };
         let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        let d = [d.x, d.y, d.z, 0.0];
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        Self { origin: ray.origin, k: [kx, ky, kz], shear: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]] }
+        Self { origin: ray.origin, k: [kx, ky, kz], shear: [d[kx & 3] / d[kz], d[ky & 3] / d[kz], 1.0 / d[kz]] }
     }
 
     /// The hit with triangle `(a, b, c)` in `(t_min, t_max)`, both sides.
     #[inline]
     #[must_use]
     pub fn intersect(&self, a: Vec3, b: Vec3, c: Vec3, t_min: f64, t_max: f64) -> Option<TriangleHit> {
-        let [kx, ky, kz] = self.k;
         let [sx, sy, sz] = self.shear;
-        let (a, b, c) = (a - self.origin, b - self.origin, c - self.origin);
-        let (ax, ay) = (a[kx] - sx * a[kz], a[ky] - sy * a[kz]);
-        let (bx, by) = (b[kx] - sx * b[kz], b[ky] - sy * b[kz]);
-        let (cx, cy) = (c[kx] - sx * c[kz], c[ky] - sy * c[kz]);
+        // The corners relative to the origin with their axes permuted (an
+        // array of four, indexed by the axis masked to two bits: indexing
+        // glam's vector by a run-time axis is a `match` that can panic).
+        let permuted = |p: Vec3| {
+            let q = p - self.origin;
+            let q = [q.x, q.y, q.z, 0.0];
+            self.k.map(|k| q[k & 3])
+        };
+        let (a, b, c) = (permuted(a), permuted(b), permuted(c));
+        let (ax, ay) = (a[0] - sx * a[2], a[1] - sy * a[2]);
+        let (bx, by) = (b[0] - sx * b[2], b[1] - sy * b[2]);
+        let (cx, cy) = (c[0] - sx * c[2], c[1] - sy * c[2]);
         let u = edge(cx, cy, bx, by);
         let v = edge(ax, ay, cx, cy);
         let w = edge(bx, by, ax, ay);
@@ -95,7 +103,7 @@ impl RayFrame {
         if det == 0.0 {
             return None;
         }
-        let t_scaled = u * (sz * a[kz]) + v * (sz * b[kz]) + w * (sz * c[kz]);
+        let t_scaled = u * (sz * a[2]) + v * (sz * b[2]) + w * (sz * c[2]);
         let t = t_scaled / det;
         if !(t > t_min && t < t_max) {
             return None;
