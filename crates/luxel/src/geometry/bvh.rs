@@ -891,8 +891,10 @@ mod tests {
         let items: Vec<Item> = (0..1000u32).map(|i| Item::new(i, Aabb { min: [0.0; 3], max: [1.0; 3] }, false)).collect();
         for (n, left) in [(0, 3), (1, 2), (1000, 3), (1000, 2), (999, 1000), (999, 1), (64, 7)] {
             let mut v = items[..n].to_vec();
+            // Each item's bin, 0 or 1, with 1 as the partition's `best`.
             let is_left = |it: &Item| (it.id() * 7919) % left < left / 2 + 1;
-            let mid = partition(&mut v, is_left);
+            let bins: Vec<u8> = v.iter().map(|it| u8::from(!is_left(it))).collect();
+            let mid = partition(&mut v, &bins, 1);
             let ids: Vec<u32> = v.iter().map(Item::id).collect();
             let want: Vec<u32> = items[..n].iter().filter(|i| is_left(i)).map(Item::id).collect();
             assert_eq!(ids[..mid], want[..], "left side, {n} items");
