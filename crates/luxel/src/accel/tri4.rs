@@ -226,11 +226,22 @@ fn lanes_avx2(b: &Tri4) -> Lanes {
 }
 
 /// A ray prepared for the `f32` test: origin and direction rounded to
-/// `f32`, their sizes (L1 norms, for the error bounds), and the ray itself
-/// for the exact test (whose frame is made only when a lane needs it).
+/// `f32`, what the origin's rounding left out (`o + o_lo` is the origin
+/// to within `u·|o_lo|`), their sizes (L1 norms, for the error bounds),
+/// and the ray itself for the exact test (whose frame is made only when a
+/// lane needs it).
+///
+/// The origin's remainder matters for a ray that leaves a surface: it
+/// starts [`crate::math::surface_epsilon`] off it, less than the origin's
+/// own rounding to `f32`, so without it the test could never tell on
+/// which side of its own triangle's plane the ray starts, and sent that
+/// triangle (and its neighbours in the leaf) to the exact test. With it,
+/// the origin's error is relative to its distance from the corners, not
+/// to its distance from the world's origin.
 #[derive(Clone, Copy, Debug)]
 pub struct TriRay<'a> {
     o: [f32; 3],
+    o_lo: [f32; 3],
     d: [f32; 3],
     size_o: f32,
     size_d: f32,
@@ -250,10 +261,12 @@ impl<'a> TriRay<'a> {
     #[must_use]
     pub fn new(ray: &'a Ray) -> Self {
         let o = [ray.origin.x as f32, ray.origin.y as f32, ray.origin.z as f32];
+        // Exact in `f64` (the rounding's error is a few bits of the origin).
+        let o_lo = [(ray.origin.x - f64::from(o[0])) as f32, (ray.origin.y - f64::from(o[1])) as f32, (ray.origin.z - f64::from(o[2])) as f32];
         let d = [ray.dir.x as f32, ray.dir.y as f32, ray.dir.z as f32];
         let size_o = o[0].abs() + o[1].abs() + o[2].abs();
         let size_d = d[0].abs() + d[1].abs() + d[2].abs();
-        Self { o, d, size_o, size_d, ray }
+        Self { o, o_lo, d, size_o, size_d, ray }
     }
 }
 
@@ -290,9 +303,9 @@ pub fn test<G: Gather>(b: &Tri4, r: &TriRay, t_min: f32, t_max: f32) -> Verdict 
         let py = dz * e2x - dx * e2z;
         let pz = dx * e2y - dy * e2x;
         let det = e1x * px + e1y * py + e1z * pz;
-        let tx = r.o[0] - v0[0][l];
-        let ty = r.o[1] - v0[1][l];
-        let tz = r.o[2] - v0[2][l];
+        let tx = (r.o[0] - v0[0][l]) + r.o_lo[0];
+        let ty = (r.o[1] - v0[1][l]) + r.o_lo[1];
+        let tz = (r.o[2] - v0[2][l]) + r.o_lo[2];
         let u = tx * px + ty * py + tz * pz;
         let qx = ty * e1z - tz * e1y;
         let qy = tz * e1x - tx * e1z;
@@ -302,7 +315,10 @@ pub fn test<G: Gather>(b: &Tri4, r: &TriRay, t_min: f32, t_max: f32) -> Verdict 
         // Error bounds from the sizes of the operands (L1 norms).
         let s1 = e1x.abs() + e1y.abs() + e1z.abs();
         let s2 = e2x.abs() + e2y.abs() + e2z.abs();
-        let st = tx.abs() + ty.abs() + tz.abs() + r.size_o;
+        // `t`'s error is that of two roundings of about its own size (the
+        // difference, the remainder added) and of the remainder's rounding:
+        // the sizes are counted as the bound counts them, twice over.
+        let st = 2.0 * (tx.abs() + ty.abs() + tz.abs()) + f32::EPSILON * r.size_o;
         let m_uv = K * st * r.size_d * (s1 + s2);
         let m_det = K * r.size_d * s1 * s2;
         let m_t = K * st * s1 * s2;
