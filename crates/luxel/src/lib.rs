@@ -84,6 +84,7 @@ pub mod color;
 pub mod film;
 pub mod inspect;
 pub mod geometry;
+mod huge_pages;
 pub mod integrators;
 pub mod job;
 pub mod lights;

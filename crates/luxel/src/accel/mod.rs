@@ -118,6 +118,7 @@ fn concat(parts: &[Vec<Tri4>]) -> Vec<Tri4> {
     use rayon::prelude::*;
     let total = parts.iter().map(Vec::len).sum();
     let mut out: Vec<Tri4> = Vec::with_capacity(total);
+    crate::huge_pages::advise(&mut out);
     let mut rest = &mut out.spare_capacity_mut()[..total];
     let mut places = Vec::with_capacity(parts.len());
     for part in parts {

@@ -76,10 +76,12 @@ pub(crate) fn build_binary(n: usize, prim: impl Fn(usize) -> (u32, Aabb) + Sync,
     // An indexed map writes each item in place (a parallel filter would
     // collect pieces and copy them together); empty boxes, rare, are then
     // taken out in place.
-    let mut items: Vec<Item> = (0..n).into_par_iter().map(|i| {
+    let mut items: Vec<Item> = Vec::with_capacity(n);
+    crate::huge_pages::advise(&mut items);
+    items.par_extend((0..n).into_par_iter().map(|i| {
         let (id, b) = prim(i);
         Item::new(id, b, alone(id))
-    }).collect();
+    }));
     if items.par_iter().any(Item::is_empty) {
         items.retain(|i| !i.is_empty());
     }
@@ -107,7 +109,9 @@ fn zeroed_nodes(n: usize) -> Vec<Node> {
         if p.is_null() {
             std::alloc::handle_alloc_error(layout);
         }
-        Vec::from_raw_parts(p, n, n)
+        let mut nodes = Vec::from_raw_parts(p, n, n);
+        crate::huge_pages::advise(&mut nodes);
+        nodes
     }
 }
 

@@ -172,6 +172,7 @@ impl Meshes {
         let mut new_index = vec![u32::MAX; self.positions.len()];
         let mut next = 0u32;
         let mut triangles = Vec::with_capacity(self.triangles.len());
+        crate::huge_pages::advise(&mut triangles);
         for &t in order {
             let tri = self.triangles[t as usize].map(|v| {
                 let slot = &mut new_index[v as usize];
@@ -194,6 +195,7 @@ impl Meshes {
                 return;
             }
             let mut out = vec![T::default(); v.len()];
+            crate::huge_pages::advise(&mut out);
             for (old, &new) in new_index.iter().enumerate() {
                 out[new as usize] = v[old];
             }
