@@ -252,7 +252,9 @@ impl Source<'_> {
 
     fn list_len(&mut self, t: Scalar, path: &Path) -> Result<usize, ImportError> {
         let n = self.value(t, path)?;
-        if n < 0.0 || n.fract() != 0.0 || n > self.remaining() as f64 {
+        // (Whole numbers tested by a round trip through an integer: `fract`
+        // is a call of libm's `trunc` on x86-64's baseline.)
+        if !(n >= 0.0 && n <= self.remaining() as f64) || (n as u64) as f64 != n {
             return Err(ImportError::new(path, format!("invalid list length {n} at {}", self.where_())));
         }
         Ok(n as usize)
@@ -326,7 +328,7 @@ fn read_faces(el: &Element, src: &mut Source<'_>, mesh: &mut TriangleMesh, path:
             corners.clear();
             for _ in 0..n {
                 let v = src.value(*i, path)?;
-                if v < 0.0 || v.fract() != 0.0 || v >= f64::from(u32::MAX) {
+                if !(v >= 0.0 && v < f64::from(u32::MAX)) || f64::from(v as u32) != v {
                     return Err(ImportError::new(path, format!("face {f} has an invalid vertex index {v} (at {})", src.where_())));
                 }
                 corners.push(v as u32);
