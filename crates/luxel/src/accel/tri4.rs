@@ -52,11 +52,15 @@ impl Tri4 {
         assert!(ids.windows(2).all(|w| w[1] == w[0] + 1), "a leaf of triangles out of order: {ids:?}");
         let empty = Tri4 { corners: [[0.0; CORNERS]; 3], slot: [[0; LANES]; 3], first: ids[0] };
         let mut blocks = [empty; MAX_BLOCKS];
-        // The current block's distinct corners, as bits (compared exactly).
-        let mut known = [[0u32; 3]; CORNERS];
+        // The current block's distinct corners, as bits (compared exactly,
+        // a corner's three as one number).
+        let mut known = [0u128; CORNERS];
         let (mut n, mut lanes, mut distinct) = (0, 0, 0);
         for &id in ids {
-            let tri = meshes.triangles[id as usize].map(|v| meshes.positions[v as usize].map(f32::to_bits));
+            let tri = meshes.triangles[id as usize].map(|v| {
+                let [x, y, z] = meshes.positions[v as usize].map(f32::to_bits);
+                u128::from(x) | u128::from(y) << 32 | u128::from(z) << 64
+            });
             let mut taken = columns(&known[..distinct], &tri);
             if taken.iter().any(|&j| j >= CORNERS) {
                 blocks[n].finish(lanes);
@@ -71,7 +75,7 @@ impl Tri4 {
                 if j == distinct {
                     known[j] = tri[c];
                     for k in 0..3 {
-                        b.corners[k][j] = f32::from_bits(tri[c][k]);
+                        b.corners[k][j] = f32::from_bits((tri[c] >> (32 * k)) as u32);
                     }
                     distinct += 1;
                 }
@@ -136,11 +140,12 @@ impl Tri4 {
     }
 }
 
-/// The columns a triangle's corners `tri` (as bits) take in a block that
+/// The columns a triangle's corners `tri` (as bits, x y z from the low
+/// end) take in a block that
 /// holds the distinct corners `known`: a known corner's own, and the next
 /// free ones, in order, for the others (a corner repeated within the
 /// triangle takes one). A column of [`CORNERS`] or more does not fit.
-fn columns(known: &[[u32; 3]], tri: &[[u32; 3]; 3]) -> [usize; 3] {
+fn columns(known: &[u128], tri: &[u128; 3]) -> [usize; 3] {
     let mut columns = [0; 3];
     let mut next = known.len();
     for c in 0..3 {
