@@ -151,10 +151,7 @@ fn numbers_in_lanes(build: crate::simd::Build, index_reversed: u32, seeds: &[u32
 #[allow(unsafe_code)]
 fn numbers_avx2(index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> [f64; 2 * PAIR_LANES] {
     use std::arch::x86_64::*;
-    let (mut xs, mut ys) = ([0; PAIR_LANES], [0; PAIR_LANES]);
-    for l in 0..PAIR_LANES {
-        (xs[l], ys[l]) = sobol_pair_bits(index_reversed, seeds[l]);
-    }
+    let (xs, ys) = pair_bits(index_reversed, seeds);
     let mut out = [0.0; 2 * PAIR_LANES];
     let flip = _mm_set1_epi32(i32::MIN);
     let (half, scale, top) = (_mm256_set1_pd(2_147_483_648.0), _mm256_set1_pd(1.0 / 4_294_967_296.0), _mm256_set1_pd(ONE_MINUS_EPSILON));
@@ -177,17 +174,20 @@ fn numbers_avx2(index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> [f64; 2 * PAI
     out
 }
 
-/// The Sobol pairs' bits of [`numbers_in_lanes`], one pair a lane.
+/// The Sobol pairs' bits of [`numbers_in_lanes`], one pair a lane, in `build`.
 #[inline]
 fn pairs_in_lanes(build: crate::simd::Build, index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> ([u32; PAIR_LANES], [u32; PAIR_LANES]) {
-    let lanes = || {
-        let (mut xs, mut ys) = ([0; PAIR_LANES], [0; PAIR_LANES]);
-        for l in 0..PAIR_LANES {
-            (xs[l], ys[l]) = sobol_pair_bits(index_reversed, seeds[l]);
-        }
-        (xs, ys)
-    };
-    build.run(lanes)
+    build.run(|| pair_bits(index_reversed, seeds))
+}
+
+/// The lane loop of [`pairs_in_lanes`], inlined into each build's caller.
+#[inline(always)]
+fn pair_bits(index_reversed: u32, seeds: &[u32; PAIR_LANES]) -> ([u32; PAIR_LANES], [u32; PAIR_LANES]) {
+    let (mut xs, mut ys) = ([0; PAIR_LANES], [0; PAIR_LANES]);
+    for l in 0..PAIR_LANES {
+        (xs[l], ys[l]) = sobol_pair_bits(index_reversed, seeds[l]);
+    }
+    (xs, ys)
 }
 
 /// The two numbers of sample `s` of pixel (x, y) that choose its instant
