@@ -17,17 +17,17 @@ pub(crate) fn advise<T>(v: &mut Vec<T>) {
         if bytes < 2 * HUGE {
             return;
         }
+        // The whole huge pages inside the allocation: at least one, as it
+        // spans two.
         let start = v.as_mut_ptr() as usize;
         let (first, end) = (start.next_multiple_of(HUGE), start + bytes);
         let len = (end - first) / HUGE * HUGE;
-        if len > 0 {
-            // SAFETY: `[first, first + len)` lies within `v`'s allocation,
-            // which this process owns; MADV_HUGEPAGE changes how it is
-            // backed, never its contents, and a refusal is harmless.
-            #[allow(unsafe_code)]
-            unsafe {
-                libc::madvise(first as *mut libc::c_void, len, libc::MADV_HUGEPAGE);
-            }
+        // SAFETY: `[first, first + len)` lies within `v`'s allocation,
+        // which this process owns; MADV_HUGEPAGE changes how it is
+        // backed, never its contents, and a refusal is harmless.
+        #[allow(unsafe_code)]
+        unsafe {
+            libc::madvise(first as *mut libc::c_void, len, libc::MADV_HUGEPAGE);
         }
     }
     #[cfg(not(target_os = "linux"))]

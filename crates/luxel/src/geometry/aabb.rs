@@ -65,6 +65,14 @@ impl Aabb {
         if d.iter().any(|&x| !(x >= 0.0)) {
             return 0.0;
         }
+        Self::half_area_of(d)
+    }
+
+    /// [`Aabb::half_area`] of a box whose extents `d` are known not to be
+    /// negative (the SAH sweep's, which skips the test).
+    #[inline(always)]
+    #[must_use]
+    pub(crate) fn half_area_of(d: [f32; 3]) -> f32 {
         d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
     }
 

@@ -766,11 +766,8 @@ fn split(items: &mut [Item], bin: &mut [u8], cb: &Aabb) -> Option<(usize, Extent
     };
     // Sweep from the right, then from the left, for the cost of each split:
     // boxes only (the centroid bounds are gathered for the chosen split
-    // alone), their areas as `Aabb::half_area` works them out.
-    let area = |lo: Lanes, hi: Lanes| {
-        let d = hi.sub(lo).xyz();
-        d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
-    };
+    // alone). A cost is taken only of boxes that hold items, never empty.
+    let area = |lo: Lanes, hi: Lanes| Aabb::half_area_of(hi.sub(lo).xyz());
     let mut right_area = [0f32; BINS];
     let (mut lo, mut hi) = (Lanes::INFINITY, Lanes::NEG_INFINITY);
     for b in (1..BINS).rev() {

@@ -73,7 +73,7 @@ impl RayFrame {
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        Self { origin: ray.origin, k: [kx, ky, kz], shear: [d[kx & 3] / d[kz], d[ky & 3] / d[kz], 1.0 / d[kz]] }
+        Self { origin: ray.origin, k: [kx, ky, kz], shear: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]] }
     }
 
     /// The hit with triangle `(a, b, c)` in `(t_min, t_max)`, both sides.
