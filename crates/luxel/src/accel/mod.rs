@@ -467,11 +467,18 @@ impl Accel {
     #[inline(always)]
     fn traverse_closest<B: BoxTest>(&self, r: &Prepared<'_, B>, t_min: f64, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) -> Nearest {
         let mut near = Nearest::new(t_min, t_max);
-        if self.nodes.is_empty() {
-            return near;
+        if !self.nodes.is_empty() {
+            self.walk_closest(0, r, &mut near, object, exact);
         }
+        near
+    }
+
+    /// The subtree of `root` searched for a hit nearer than `near`'s, which
+    /// it keeps.
+    #[inline(always)]
+    fn walk_closest<B: BoxTest>(&self, root: u32, r: &Prepared<'_, B>, near: &mut Nearest, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
         let mut stack = Stack::<(u32, f32), STACK>::new();
-        let mut node = 0u32;
+        let mut node = root;
         loop {
             let n = &self.nodes[node as usize];
             let (mask, enter) = r.boxes.enter(n, near.lo, near.prune);
@@ -507,7 +514,7 @@ impl Accel {
             }
             // Pop the nearest deferred node still within reach.
             loop {
-                let Some((c, t)) = stack.pop() else { return near };
+                let Some((c, t)) = stack.pop() else { return };
                 if t <= near.prune {
                     node = c;
                     break;
@@ -533,9 +540,15 @@ impl Accel {
         if self.nodes.is_empty() {
             return None;
         }
-        let (lo, hi) = (below(t_min), reach(t_max));
+        self.walk_any(0, r, (t_min, t_max), (below(t_min), reach(t_max)), object)
+    }
+
+    /// The first hit found in the subtree of `root` (ranges as in
+    /// [`Self::leaf_any`]).
+    #[inline(always)]
+    fn walk_any<B: BoxTest>(&self, root: u32, r: &Prepared<'_, B>, (t_min, t_max): (f64, f64), (lo, hi): (f32, f32), object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         let mut stack = Stack::<u32, STACK>::new();
-        let mut node = 0u32;
+        let mut node = root;
         loop {
             let n = &self.nodes[node as usize];
             let (mask, _) = r.boxes.enter(n, lo, hi);

@@ -3,19 +3,23 @@
 //! A packet walks the tree once for all its rays: each step tests a node's
 //! eight boxes against the eight rays in lanes (one ray a lane), so the
 //! node is fetched and the stack handled once for rays that go the same
-//! way, as coherent camera rays do. Leaves are tested ray by ray with the
-//! single-ray leaf test, so a packet returns exactly the hits of its rays
-//! traced alone.
+//! way, as coherent camera rays do. Where the rays part, a node reached by
+//! at most [`SWITCH`] of them is searched by each alone, with the
+//! single-ray traversal (as Embree's hybrid packets do): a packet's box
+//! test costs several single rays' tests, and pays only while it serves
+//! more rays than that. Leaves are tested ray by ray with the single-ray
+//! leaf test, so a packet returns exactly the hits of its rays traced
+//! alone.
 
-use super::node8::{BoxRay, WIDEN, WIDTH};
-#[cfg(target_arch = "x86_64")]
-use super::tri4::Avx2;
-use super::tri4::{Gather, Portable, TriRay};
-use super::{below, reach, sorted, Accel, Found, Nearest, Prim, Stack, LEAF, STACK};
+use super::node8::{BoxRay, BoxTest, WIDEN, WIDTH};
+use super::{below, reach, sorted, Accel, Found, Nearest, Prepared, Prim, Stack, LEAF, STACK};
 use crate::math::Ray;
 
 /// Rays in a packet.
 pub const PACKET: usize = 8;
+
+/// The most rays that reach a node for which each searches it alone.
+pub const SWITCH: u32 = 6;
 
 /// Eight rays prepared for box tests, one a lane.
 struct Lanes {
@@ -80,26 +84,26 @@ impl Accel {
             // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
             return unsafe { self.closest8_avx2(rays, active, t_min, t_max, object) };
         }
-        self.closest8_in::<Portable>(rays, active, t_min, t_max, object)
+        self.closest8_in::<BoxRay>(rays, active, t_min, t_max, object)
     }
 
     /// [`Self::closest8`] compiled for AVX2 and FMA (see [`Accel::closest`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn closest8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
-        self.closest8_in::<Avx2>(rays, active, t_min, t_max, object)
+        self.closest8_in::<super::node8::BoxRayAvx2>(rays, active, t_min, t_max, object)
     }
 
     #[inline(always)]
-    fn closest8_in<G: Gather>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
-        let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
-        let near = self.packet_closest::<G>(rays, u32::from(active), t_min, t_max, &tri, &mut object, false);
+    fn closest8_in<B: BoxTest>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+        let one: [Prepared<B>; PACKET] = std::array::from_fn(|j| Prepared::new(&rays[j]));
+        let near = self.packet_closest(rays, u32::from(active), t_min, t_max, &one, &mut object, false);
         std::array::from_fn(|j| {
             if active & (1 << j) == 0 {
                 return None;
             }
-            let found = self.finish(near[j], &tri[j], t_max[j], || {
-                let retraced = self.packet_closest::<G>(rays, 1 << j, t_min, t_max, &tri, &mut object, true);
+            let found = self.finish(near[j], &one[j].tri, t_max[j], || {
+                let retraced = self.packet_closest(rays, 1 << j, t_min, t_max, &one, &mut object, true);
                 retraced[j]
             });
             self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
@@ -116,19 +120,19 @@ impl Accel {
             // SAFETY: as in `closest8`.
             return unsafe { self.any8_avx2(rays, active, t_min, t_max, object) };
         }
-        self.any8_in::<Portable>(rays, active, t_min, t_max, object)
+        self.any8_in::<BoxRay>(rays, active, t_min, t_max, object)
     }
 
     /// [`Self::any8`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn any8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
-        self.any8_in::<Avx2>(rays, active, t_min, t_max, object)
+        self.any8_in::<super::node8::BoxRayAvx2>(rays, active, t_min, t_max, object)
     }
 
     #[inline(always)]
-    fn any8_in<G: Gather>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
-        let tri: [TriRay; PACKET] = std::array::from_fn(|j| TriRay::new(&rays[j]));
+    fn any8_in<B: BoxTest>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+        let one: [Prepared<B>; PACKET] = std::array::from_fn(|j| Prepared::new(&rays[j]));
         let mut out = [None; PACKET];
         let mut open = u32::from(active);
         if !self.nodes.is_empty() {
@@ -138,33 +142,44 @@ impl Accel {
             let mut stack = Stack::<(u32, u32), STACK>::new();
             let (mut node, mut rays_in) = (0u32, open);
             'walk: loop {
-                let n = &self.nodes[node as usize];
-                for k in (0..WIDTH).filter(|&k| n.used(k)) {
-                    let (mut m, _) = lanes.enter(n, k, rays_in & open, lo, &hi);
-                    if m == 0 {
-                        continue;
-                    }
-                    let c = n.child[k];
-                    if c & LEAF == 0 {
-                        stack.push((c, m));
-                        continue;
-                    }
-                    while m != 0 {
-                        let j = m.trailing_zeros() as usize;
-                        m &= m - 1;
-                        if let Some(p) = self.leaf_any::<G>(c, &tri[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
+                if rays_in.count_ones() <= SWITCH {
+                    while rays_in != 0 {
+                        let j = rays_in.trailing_zeros() as usize;
+                        rays_in &= rays_in - 1;
+                        if let Some(p) = self.walk_any(node, &one[j], (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
                             out[j] = Some(p);
                             open &= !(1 << j);
                         }
                     }
-                    if open == 0 {
-                        break 'walk;
+                } else {
+                    let n = &self.nodes[node as usize];
+                    for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                        let (mut m, _) = lanes.enter(n, k, rays_in & open, lo, &hi);
+                        if m == 0 {
+                            continue;
+                        }
+                        let c = n.child[k];
+                        if c & LEAF == 0 {
+                            stack.push((c, m));
+                            continue;
+                        }
+                        while m != 0 {
+                            let j = m.trailing_zeros() as usize;
+                            m &= m - 1;
+                            if let Some(p) = self.leaf_any::<B::Leaf>(c, &one[j].tri, (t_min, t_max[j]), (lo, hi[j]), &mut |i, t| object(j, i, t)) {
+                                out[j] = Some(p);
+                                open &= !(1 << j);
+                            }
+                        }
                     }
+                }
+                if open == 0 {
+                    break 'walk;
                 }
                 loop {
                     let Some((c, m)) = stack.pop() else { break 'walk };
                     if m & open != 0 {
-                        (node, rays_in) = (c, m);
+                        (node, rays_in) = (c, m & open);
                         break;
                     }
                 }
@@ -181,7 +196,7 @@ impl Accel {
     /// The tree part of a packet's closest-hit query, for the rays in `active`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn packet_closest<G: Gather>(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], tri: &[TriRay<'_>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
+    fn packet_closest<B: BoxTest>(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], one: &[Prepared<'_, B>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
         let mut near: [Nearest; PACKET] = std::array::from_fn(|j| Nearest::new(t_min, t_max[j]));
         if self.nodes.is_empty() || active == 0 {
             return near;
@@ -191,28 +206,36 @@ impl Accel {
         let mut stack = Stack::<(u32, u32, f32), STACK>::new();
         let (mut node, mut rays_in) = (0u32, active);
         loop {
-            let n = &self.nodes[node as usize];
-            let prune: [f32; PACKET] = std::array::from_fn(|j| near[j].prune);
-            // Each child's rays and nearest entry over the packet.
-            let (mut hit, mut rays_k, mut enter) = (0u32, [0u32; WIDTH], [f32::INFINITY; WIDTH]);
-            for k in (0..WIDTH).filter(|&k| n.used(k)) {
-                (rays_k[k], enter[k]) = lanes.enter(n, k, rays_in, lo, &prune);
-                hit |= u32::from(rays_k[k] != 0) << k;
-            }
-            // Leaves now, nearest first; interior children deferred far to near.
-            let mut order = [(0u32, 0f32); WIDTH];
-            let count = sorted::<BoxRay>(hit, &enter, &mut order);
-            let floor = stack.len();
-            for &(k, t) in &order[..count] {
-                let (c, mut m) = (n.child[k as usize], rays_k[k as usize]);
-                if c & LEAF == 0 {
-                    stack.insert(floor, (c, m, t), |lower, upper| lower.2 >= upper.2);
-                    continue;
+            if rays_in.count_ones() <= SWITCH {
+                while rays_in != 0 {
+                    let j = rays_in.trailing_zeros() as usize;
+                    rays_in &= rays_in - 1;
+                    self.walk_closest(node, &one[j], &mut near[j], &mut |i, t| object(j, i, t), exact);
                 }
-                while m != 0 {
-                    let j = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    near[j].leaf::<G>(self, c, &tri[j], &mut |i, t| object(j, i, t), exact);
+            } else {
+                let n = &self.nodes[node as usize];
+                let prune: [f32; PACKET] = std::array::from_fn(|j| near[j].prune);
+                // Each child's rays and nearest entry over the packet.
+                let (mut hit, mut rays_k, mut enter) = (0u32, [0u32; WIDTH], [f32::INFINITY; WIDTH]);
+                for k in (0..WIDTH).filter(|&k| n.used(k)) {
+                    (rays_k[k], enter[k]) = lanes.enter(n, k, rays_in, lo, &prune);
+                    hit |= u32::from(rays_k[k] != 0) << k;
+                }
+                // Leaves now, nearest first; interior children deferred far to near.
+                let mut order = [(0u32, 0f32); WIDTH];
+                let count = sorted::<BoxRay>(hit, &enter, &mut order);
+                let floor = stack.len();
+                for &(k, t) in &order[..count] {
+                    let (c, mut m) = (n.child[k as usize], rays_k[k as usize]);
+                    if c & LEAF == 0 {
+                        stack.insert(floor, (c, m, t), |lower, upper| lower.2 >= upper.2);
+                        continue;
+                    }
+                    while m != 0 {
+                        let j = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        near[j].leaf::<B::Leaf>(self, c, &one[j].tri, &mut |i, t| object(j, i, t), exact);
+                    }
                 }
             }
             // The next node some ray still reaches.
