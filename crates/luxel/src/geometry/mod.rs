@@ -103,7 +103,7 @@ pub struct InstanceRef {
 
 impl Shape {
     /// The nearest hit with `t_min < t < t_max`, if any.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
         match self {

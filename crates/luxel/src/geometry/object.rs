@@ -32,7 +32,7 @@ impl Object {
     /// The nearest hit in `(t_min, t_max)` as the shape reports it (its `t`
     /// is the world ray's: transforms are affine): enough to find the
     /// closest surface or any occluder, before the full record is made.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn shape_hit(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
         if let Some(m) = &self.motion {
