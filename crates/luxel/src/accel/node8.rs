@@ -304,11 +304,7 @@ fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, std::a
     let mut hi = _mm256_set1_ps(t_max);
     for a in 0..3 {
         let (origin, step) = (_mm256_set1_ps(n.origin[a]), _mm256_set1_ps(n.step[a]));
-        // SAFETY: each row is eight bytes of the node.
-        let (near, far) = unsafe { (_mm_loadl_epi64(n.q[r.near[a]].as_ptr().cast()), _mm_loadl_epi64(n.q[r.near[a] ^ 1].as_ptr().cast())) };
-        // `q · step` is exact, so the fused decode rounds as `decode` does.
-        let near = _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(near)), step, origin);
-        let far = _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(far)), step, origin);
+        let (near, far) = (row_avx2(&n.q[r.near[a]], origin, step), row_avx2(&n.q[r.near[a] ^ 1], origin, step));
         let t0 = _mm256_mul_ps(_mm256_sub_ps(near, r.origin[a]), r.inv_dir[a]);
         let t1 = _mm256_mul_ps(_mm256_sub_ps(far, r.origin[a]), r.inv_far[a]);
         // max/min return their second operand when the first is NaN.
@@ -317,6 +313,33 @@ fn enter_avx2(r: &BoxRayAvx2, n: &Node8, t_min: f32, t_max: f32) -> (u32, std::a
     }
     let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, hi)) as u32;
     (mask & n.used, lo)
+}
+
+/// Bounds row `q` on the grid `origin + q · step` in AVX2 lanes, as
+/// [`Node8::row`] decodes it (`q · step` is exact, so the fused decode
+/// rounds as `decode` does).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+#[allow(unsafe_code)]
+fn row_avx2(q: &[u8; WIDTH], origin: std::arch::x86_64::__m256, step: std::arch::x86_64::__m256) -> std::arch::x86_64::__m256 {
+    use std::arch::x86_64::*;
+    // SAFETY: a row is eight bytes.
+    let q = unsafe { _mm_loadl_epi64(q.as_ptr().cast()) };
+    _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(q)), step, origin)
+}
+
+/// The six bounds rows of `n` ([`Node8`]'s order) decoded in AVX2 lanes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub(crate) fn rows_avx2(n: &Node8) -> [std::arch::x86_64::__m256; 6] {
+    use std::arch::x86_64::*;
+    let mut rows = [_mm256_setzero_ps(); 6];
+    for (r, row) in rows.iter_mut().enumerate() {
+        *row = row_avx2(&n.q[r], _mm256_set1_ps(n.origin[r / 2]), _mm256_set1_ps(n.step[r / 2]));
+    }
+    rows
 }
 
 /// Collapses the depth-first binary tree `df` into 8-wide nodes, root

@@ -11,7 +11,7 @@
 //! leaf test, so a packet returns exactly the hits of its rays traced
 //! alone.
 
-use super::node8::{BoxRay, BoxTest, WIDEN, WIDTH};
+use super::node8::{BoxRay, BoxTest, Node8, WIDEN, WIDTH};
 use super::{below, reach, sorted, Accel, Found, Nearest, Prepared, Prim, Stack, LEAF, STACK};
 use crate::math::Ray;
 
@@ -19,16 +19,27 @@ use crate::math::Ray;
 pub const PACKET: usize = 8;
 
 /// The most rays that reach a node for which each searches it alone.
-pub const SWITCH: u32 = 6;
+pub const SWITCH: u32 = 3;
 
-/// Eight rays prepared for box tests, one a lane.
+/// A packet's rays prepared for box tests, one a lane, in one SIMD build.
+trait PacketBoxes {
+    fn new(rays: &[Ray; PACKET]) -> Self;
+
+    /// For each child `k` of `n`: which of the rays in `rays` enter its
+    /// box within `[t_min, t_max[j]]`, and the least entry distance among
+    /// them (∞ where none does). Conservative as the single-ray test is.
+    fn enter(&self, n: &Node8, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> ([u32; WIDTH], [f32; WIDTH]);
+}
+
+/// Eight rays prepared for box tests, one a lane (the portable build's
+/// lane loops).
 struct Lanes {
     origin: [[f32; PACKET]; 3],
     inv_dir: [[f32; PACKET]; 3],
     negative: [[bool; PACKET]; 3],
 }
 
-impl Lanes {
+impl PacketBoxes for Lanes {
     #[inline(always)]
     fn new(rays: &[Ray; PACKET]) -> Self {
         let mut l = Lanes { origin: [[0.0; PACKET]; 3], inv_dir: [[0.0; PACKET]; 3], negative: [[false; PACKET]; 3] };
@@ -42,34 +53,112 @@ impl Lanes {
         l
     }
 
-    /// Which of the rays in `rays` enter child `k` of `n` within
-    /// `[t_min, t_max[j]]`, and the least entry distance among them.
-    /// Conservative as the single-ray test is.
     #[inline(always)]
-    fn enter(&self, n: &super::Node8, k: usize, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> (u32, f32) {
-        let mut lo = [t_min; PACKET];
-        let mut hi = *t_max;
-        let b = n.slot_bounds(k);
-        for a in 0..3 {
-            let (bmin, bmax) = (b.min[a], b.max[a]);
+    fn enter(&self, n: &Node8, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> ([u32; WIDTH], [f32; WIDTH]) {
+        let (mut masks, mut nearest) = ([0u32; WIDTH], [f32::INFINITY; WIDTH]);
+        for k in (0..WIDTH).filter(|&k| n.used(k)) {
+            let mut lo = [t_min; PACKET];
+            let mut hi = *t_max;
+            let b = n.slot_bounds(k);
+            for a in 0..3 {
+                let (bmin, bmax) = (b.min[a], b.max[a]);
+                for j in 0..PACKET {
+                    let t_lo = (bmin - self.origin[a][j]) * self.inv_dir[a][j];
+                    let t_hi = (bmax - self.origin[a][j]) * self.inv_dir[a][j];
+                    let (t0, t1) = if self.negative[a][j] { (t_hi, t_lo) } else { (t_lo, t_hi) };
+                    let t1 = t1 * WIDEN;
+                    lo[j] = if t0 > lo[j] { t0 } else { lo[j] };
+                    hi[j] = if t1 < hi[j] { t1 } else { hi[j] };
+                }
+            }
             for j in 0..PACKET {
-                let t_lo = (bmin - self.origin[a][j]) * self.inv_dir[a][j];
-                let t_hi = (bmax - self.origin[a][j]) * self.inv_dir[a][j];
-                let (t0, t1) = if self.negative[a][j] { (t_hi, t_lo) } else { (t_lo, t_hi) };
-                let t1 = t1 * WIDEN;
-                lo[j] = if t0 > lo[j] { t0 } else { lo[j] };
-                hi[j] = if t1 < hi[j] { t1 } else { hi[j] };
+                let hit = lo[j] <= hi[j] && rays & (1 << j) != 0;
+                masks[k] |= u32::from(hit) << j;
+                nearest[k] = if hit && lo[j] < nearest[k] { lo[j] } else { nearest[k] };
             }
         }
-        let mut mask = 0u32;
-        let mut nearest = f32::INFINITY;
-        for j in 0..PACKET {
-            let hit = lo[j] <= hi[j] && rays & (1 << j) != 0;
-            mask |= u32::from(hit) << j;
-            nearest = if hit && lo[j] < nearest { lo[j] } else { nearest };
-        }
-        (mask, nearest)
+        (masks, nearest)
     }
+}
+
+/// [`Lanes`] in AVX2 registers: the node's planes decoded once, then each
+/// child's broadcast and tested against the eight rays in one pass, with
+/// the same arithmetic (so the same answers) as the lane loops.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct LanesAvx2 {
+    origin: [std::arch::x86_64::__m256; 3],
+    inv_dir: [std::arch::x86_64::__m256; 3],
+    /// All bits set in the lanes whose ray goes toward −axis.
+    negative: [std::arch::x86_64::__m256; 3],
+}
+
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+impl PacketBoxes for LanesAvx2 {
+    #[inline(always)]
+    fn new(rays: &[Ray; PACKET]) -> Self {
+        use std::arch::x86_64::{_mm256_cmp_ps, _mm256_loadu_ps, _mm256_setzero_ps, _CMP_LT_OQ};
+        let l = Lanes::new(rays);
+        // SAFETY: this type is made only in the AVX2 build, where the
+        // processor has AVX2; each row is eight `f32`.
+        unsafe {
+            let inv_dir = l.inv_dir.map(|row| _mm256_loadu_ps(row.as_ptr()));
+            Self { origin: l.origin.map(|row| _mm256_loadu_ps(row.as_ptr())), inv_dir, negative: inv_dir.map(|i| _mm256_cmp_ps::<_CMP_LT_OQ>(i, _mm256_setzero_ps())) }
+        }
+    }
+
+    #[inline(always)]
+    fn enter(&self, n: &Node8, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> ([u32; WIDTH], [f32; WIDTH]) {
+        // SAFETY: as in `new`.
+        unsafe { enter_avx2(self, n, rays, t_min, t_max) }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+#[allow(unsafe_code)]
+fn enter_avx2(l: &LanesAvx2, n: &Node8, rays: u32, t_min: f32, t_max: &[f32; PACKET]) -> ([u32; WIDTH], [f32; WIDTH]) {
+    use std::arch::x86_64::*;
+    let rows = super::node8::rows_avx2(n);
+    // SAFETY: `t_max` is eight `f32`.
+    let hi0 = unsafe { _mm256_loadu_ps(t_max.as_ptr()) };
+    let (lo0, widen, inf) = (_mm256_set1_ps(t_min), _mm256_set1_ps(WIDEN), _mm256_set1_ps(f32::INFINITY));
+    // The lanes of `rays`, as a mask.
+    let bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    let in_rays = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(rays as i32), bit), bit));
+    let (mut masks, mut nearest) = ([0u32; WIDTH], [f32::INFINITY; WIDTH]);
+    let mut used = n.used_mask();
+    while used != 0 {
+        let k = used.trailing_zeros() as usize;
+        used &= used - 1;
+        let kk = _mm256_set1_epi32(k as i32);
+        let (mut lo, mut hi) = (lo0, hi0);
+        for a in 0..3 {
+            let bmin = _mm256_permutevar8x32_ps(rows[2 * a], kk);
+            let bmax = _mm256_permutevar8x32_ps(rows[2 * a + 1], kk);
+            let t_lo = _mm256_mul_ps(_mm256_sub_ps(bmin, l.origin[a]), l.inv_dir[a]);
+            let t_hi = _mm256_mul_ps(_mm256_sub_ps(bmax, l.origin[a]), l.inv_dir[a]);
+            let t0 = _mm256_blendv_ps(t_lo, t_hi, l.negative[a]);
+            let t1 = _mm256_mul_ps(_mm256_blendv_ps(t_hi, t_lo, l.negative[a]), widen);
+            // max/min return their second operand when the first is NaN,
+            // as the lane loops keep the interval.
+            lo = _mm256_max_ps(t0, lo);
+            hi = _mm256_min_ps(t1, hi);
+        }
+        let hit = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, hi), in_rays);
+        let m = _mm256_movemask_ps(hit) as u32;
+        if m != 0 {
+            // The least entry over the lanes hit.
+            let x = _mm256_blendv_ps(inf, lo, hit);
+            let x = _mm256_min_ps(x, _mm256_permute2f128_ps::<1>(x, x));
+            let x = _mm256_min_ps(x, _mm256_shuffle_ps::<0b01_00_11_10>(x, x));
+            let x = _mm256_min_ps(x, _mm256_shuffle_ps::<0b10_11_00_01>(x, x));
+            (masks[k], nearest[k]) = (m, _mm256_cvtss_f32(x));
+        }
+    }
+    (masks, nearest)
 }
 
 impl Accel {
@@ -84,26 +173,26 @@ impl Accel {
             // SAFETY: the AVX2 build is chosen only where the processor has AVX2 and FMA.
             return unsafe { self.closest8_avx2(rays, active, t_min, t_max, object) };
         }
-        self.closest8_in::<BoxRay>(rays, active, t_min, t_max, object)
+        self.closest8_in::<BoxRay, Lanes>(rays, active, t_min, t_max, object)
     }
 
     /// [`Self::closest8`] compiled for AVX2 and FMA (see [`Accel::closest`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn closest8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
-        self.closest8_in::<super::node8::BoxRayAvx2>(rays, active, t_min, t_max, object)
+        self.closest8_in::<super::node8::BoxRayAvx2, LanesAvx2>(rays, active, t_min, t_max, object)
     }
 
     #[inline(always)]
-    fn closest8_in<B: BoxTest>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
+    fn closest8_in<B: BoxTest, P: PacketBoxes>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> Option<f64>) -> [Option<Found>; PACKET] {
         let one: [Prepared<B>; PACKET] = std::array::from_fn(|j| Prepared::new(&rays[j]));
-        let near = self.packet_closest(rays, u32::from(active), t_min, t_max, &one, &mut object, false);
+        let near = self.packet_closest::<B, P>(rays, u32::from(active), t_min, t_max, &one, &mut object, false);
         std::array::from_fn(|j| {
             if active & (1 << j) == 0 {
                 return None;
             }
             let found = self.finish(near[j], &one[j].tri, t_max[j], || {
-                let retraced = self.packet_closest(rays, 1 << j, t_min, t_max, &one, &mut object, true);
+                let retraced = self.packet_closest::<B, P>(rays, 1 << j, t_min, t_max, &one, &mut object, true);
                 retraced[j]
             });
             self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
@@ -120,23 +209,23 @@ impl Accel {
             // SAFETY: as in `closest8`.
             return unsafe { self.any8_avx2(rays, active, t_min, t_max, object) };
         }
-        self.any8_in::<BoxRay>(rays, active, t_min, t_max, object)
+        self.any8_in::<BoxRay, Lanes>(rays, active, t_min, t_max, object)
     }
 
     /// [`Self::any8`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn any8_avx2(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
-        self.any8_in::<super::node8::BoxRayAvx2>(rays, active, t_min, t_max, object)
+        self.any8_in::<super::node8::BoxRayAvx2, LanesAvx2>(rays, active, t_min, t_max, object)
     }
 
     #[inline(always)]
-    fn any8_in<B: BoxTest>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
+    fn any8_in<B: BoxTest, P: PacketBoxes>(&self, rays: &[Ray; PACKET], active: u8, t_min: f64, t_max: &[f64; PACKET], mut object: impl FnMut(usize, u32, f64) -> bool) -> [Option<Prim>; PACKET] {
         let one: [Prepared<B>; PACKET] = std::array::from_fn(|j| Prepared::new(&rays[j]));
         let mut out = [None; PACKET];
         let mut open = u32::from(active);
         if !self.nodes.is_empty() {
-            let lanes = Lanes::new(rays);
+            let lanes = P::new(rays);
             let hi: [f32; PACKET] = std::array::from_fn(|j| reach(t_max[j]));
             let lo = below(t_min);
             let mut stack = Stack::<(u32, u32), STACK>::new();
@@ -153,8 +242,10 @@ impl Accel {
                     }
                 } else {
                     let n = &self.nodes[node as usize];
-                    for k in (0..WIDTH).filter(|&k| n.used(k)) {
-                        let (mut m, _) = lanes.enter(n, k, rays_in & open, lo, &hi);
+                    let (masks, _) = lanes.enter(n, rays_in & open, lo, &hi);
+                    for k in 0..WIDTH {
+                        // The rays that enter child `k` and have found nothing yet.
+                        let mut m = masks[k] & open;
                         if m == 0 {
                             continue;
                         }
@@ -196,12 +287,12 @@ impl Accel {
     /// The tree part of a packet's closest-hit query, for the rays in `active`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn packet_closest<B: BoxTest>(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], one: &[Prepared<'_, B>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
+    fn packet_closest<B: BoxTest, P: PacketBoxes>(&self, rays: &[Ray; PACKET], active: u32, t_min: f64, t_max: &[f64; PACKET], one: &[Prepared<'_, B>; PACKET], object: &mut impl FnMut(usize, u32, f64) -> Option<f64>, exact: bool) -> [Nearest; PACKET] {
         let mut near: [Nearest; PACKET] = std::array::from_fn(|j| Nearest::new(t_min, t_max[j]));
         if self.nodes.is_empty() || active == 0 {
             return near;
         }
-        let lanes = Lanes::new(rays);
+        let lanes = P::new(rays);
         let lo = near[0].lo;
         let mut stack = Stack::<(u32, u32, f32), STACK>::new();
         let (mut node, mut rays_in) = (0u32, active);
@@ -216,11 +307,8 @@ impl Accel {
                 let n = &self.nodes[node as usize];
                 let prune: [f32; PACKET] = std::array::from_fn(|j| near[j].prune);
                 // Each child's rays and nearest entry over the packet.
-                let (mut hit, mut rays_k, mut enter) = (0u32, [0u32; WIDTH], [f32::INFINITY; WIDTH]);
-                for k in (0..WIDTH).filter(|&k| n.used(k)) {
-                    (rays_k[k], enter[k]) = lanes.enter(n, k, rays_in, lo, &prune);
-                    hit |= u32::from(rays_k[k] != 0) << k;
-                }
+                let (rays_k, enter) = lanes.enter(n, rays_in, lo, &prune);
+                let hit = (0..WIDTH).fold(0u32, |acc, k| acc | u32::from(rays_k[k] != 0) << k);
                 // Leaves now, nearest first; interior children deferred far to near.
                 let mut order = [(0u32, 0f32); WIDTH];
                 let count = sorted::<BoxRay>(hit, &enter, &mut order);
