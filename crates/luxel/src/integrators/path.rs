@@ -117,10 +117,11 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
         }
     };
     loop {
-        // A vertex's numbers do not depend on what its ray meets: they are
-        // drawn all at once, before the ray is traced.
-        rng.fill(numbers);
         let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
+        // Only the numbers the vertex uses are worked out.
+        let used = path.numbers_used(scene, hit.is_some());
+        rng.fill(&mut numbers[..used]);
+        rng.skip(numbers.len() - used);
         if !path.vertex(scene, basis, hit.as_ref(), rays, numbers, tally, &mut Traced) {
             return;
         }
@@ -154,6 +155,22 @@ impl<C: Channels> Path<C> {
         let ray = *camera_ray;
         let prev = Previous { at: LightContext { p: ray.origin, n: Vec3::ZERO, time: ray.time }, pdf: 0.0, delta: true };
         (scene.render.max_depth >= 1).then_some(Self { ray, beta: C::ONE, prev, split: C::ZERO, hero_only: false, depth: 1, numbers: VertexNumbers::of(scene) })
+    }
+
+    /// How many of the next vertex's numbers ([`Path::numbers`]) it
+    /// uses, from the first, where its ray meets a surface (`hit`) or not:
+    /// none where it escapes or is the last (`max_depth`), all but
+    /// roulette's pair before `rr_depth`. A driver need work out only those
+    /// (and pass over the rest, [`Sampler::skip`]).
+    #[must_use]
+    pub fn numbers_used(&self, scene: &Scene, hit: bool) -> usize {
+        if !hit || self.depth == scene.render.max_depth {
+            0
+        } else if self.depth < scene.render.rr_depth {
+            self.numbers.roulette()
+        } else {
+            self.numbers.count()
+        }
     }
 
     /// The path's next vertex, where `hit` is what [`Path::ray`] meets

@@ -1,6 +1,6 @@
 //! The random-number layout of a path vertex: which of the uniform numbers
 //! a vertex takes serve which decision, in order. The drivers of
-//! [`super::path`] draw a vertex's numbers before they trace its ray and
+//! [`super::path`] draw a vertex's numbers once its ray is traced and
 //! [`super::packet`] a run of them for eight paths at once; all take the
 //! layout from here, so they cannot drift apart.
 
@@ -27,7 +27,9 @@ use crate::scene::Scene;
 ///
 /// Every vertex takes them all, whatever its ray meets (a vertex without a
 /// smooth lobe leaves the lights' unused, one before `rr_depth` the
-/// roulette's), so a driver draws them before it traces the ray.
+/// roulette's), so the layout of a path's numbers never depends on what
+/// its rays meet; a driver works out only those a vertex uses
+/// ([`super::path::Path::numbers_used`]) and passes over the rest.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct VertexNumbers {
     lights: usize,

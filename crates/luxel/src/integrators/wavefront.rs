@@ -7,8 +7,9 @@
 //! streams at each depth ([`Choice`]) and keeps the faster. Both give the
 //! same hits, so the choice changes the speed and never the image.
 //!
-//! Each round draws every live path's vertex numbers; traces their rays as
-//! one stream; takes each path's vertex with [`Path::vertex`] (the
+//! Each round traces the live paths' rays as one stream; draws each
+//! path's vertex numbers (those the vertex uses,
+//! [`Path::numbers_used`]); takes each path's vertex with [`Path::vertex`] (the
 //! estimator itself, its light samples' shadow rays gathered instead of
 //! traced); traces the gathered shadow rays as one stream of any-hit
 //! queries; adds the shares whose rays got through; and drops the paths
@@ -147,10 +148,6 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             }
             let d = depth.min(DEPTHS - 1);
             let t0 = Instant::now();
-            numbers.resize(live.len() * per, 0.0);
-            for (&i, u) in live.iter().zip(numbers.chunks_exact_mut(per)) {
-                lanes[i].rng.fill(u);
-            }
             round.clear();
             round.extend(live.iter().filter_map(|&i| lanes[i].path.as_ref().map(|p| p.ray)));
             hits.clear();
@@ -159,6 +156,14 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             scene.intersect_stream(&round, how, &mut hits, &mut buffers);
             let t1 = Instant::now();
             extend[d].record(how, round.len(), (t1 - t0).as_nanos() as u64);
+            // Each vertex's numbers, those it uses worked out.
+            numbers.resize(live.len() * per, 0.0);
+            for ((&i, u), hit) in live.iter().zip(numbers.chunks_exact_mut(per)).zip(&hits) {
+                let Lane { path: Some(p), rng, .. } = &mut lanes[i] else { continue };
+                let used = p.numbers_used(scene, hit.is_some());
+                rng.fill(&mut u[..used]);
+                rng.skip(per - used);
+            }
             shadows.rays.clear();
             shadows.t_max.clear();
             shadows.shares.clear();

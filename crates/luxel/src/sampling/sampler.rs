@@ -122,6 +122,36 @@ impl Sampler {
     }
 }
 
+impl Sampler {
+    /// Passes over the next `n` numbers, as `n` calls of
+    /// [`Sampler::next_f64`] would, working out what it can leave out (a
+    /// Sobol sample's numbers are a function of their dimension).
+    #[inline]
+    pub fn skip(&mut self, n: usize) {
+        if n == 0 {
+            return;
+        }
+        let halfway = match self {
+            Sampler::Independent(r) => {
+                (0..n).for_each(|_| _ = r.next_f64());
+                false
+            }
+            Sampler::Sobol { dim, pending, .. } => {
+                // On from the start of the pair the skip ends in.
+                let end = *dim + n as u32;
+                *pending = None;
+                *dim = end & !1;
+                end % 2 == 1
+            }
+        };
+        // Ending halfway through a pair: its first number is passed over
+        // and its second kept.
+        if halfway {
+            self.next_f64();
+        }
+    }
+}
+
 /// The pairs [`Sampler::fill`] works out at once.
 const PAIR_LANES: usize = 8;
 
@@ -322,6 +352,36 @@ mod tests {
                     if let Sampler::Sobol { dim, .. } = by_runs {
                         assert_eq!(dim as usize, n + usize::from(n < 40), "numbers drawn");
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_skip_passes_over_exactly_the_numbers_it_is_asked_to() {
+        for kind in [SamplerKind::Sobol, SamplerKind::Independent] {
+            let mut one = Sampler::new(kind, 3, 7, 9, 5);
+            let expected: Vec<f64> = (0..60).map(|_| one.next_f64()).collect();
+            // (skipped, drawn) in turn, from odd and even dimensions, each
+            // draw one by one or as a run.
+            for steps in [&[(0usize, 3usize), (1, 2), (3, 1), (2, 5), (0, 0), (4, 4), (5, 3)][..], &[(1, 1), (1, 1), (7, 9), (6, 2)], &[(10, 10), (11, 0), (0, 1)]] {
+                for as_run in [false, true] {
+                    let mut s = Sampler::new(kind, 3, 7, 9, 5);
+                    let mut at = 0;
+                    for &(skipped, drawn) in steps {
+                        s.skip(skipped);
+                        at += skipped;
+                        let got: Vec<f64> = if as_run {
+                            let mut u = vec![0.0; drawn];
+                            s.fill(&mut u);
+                            u
+                        } else {
+                            (0..drawn).map(|_| s.next_f64()).collect()
+                        };
+                        assert_eq!(got, expected[at..at + drawn], "{kind:?}, steps {steps:?}, as a run: {as_run}");
+                        at += drawn;
+                    }
+                    assert_eq!(s.next_f64(), expected[at], "{kind:?}: on from where the steps left off");
                 }
             }
         }
