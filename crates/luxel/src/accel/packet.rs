@@ -339,3 +339,73 @@ impl Accel {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Aabb;
+    use crate::math::Vec3;
+
+    /// A deterministic number in [0, 1).
+    fn rnd(i: u64) -> f64 {
+        (crate::sampling::mix64(i) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The packet box test's builds agree bit for bit (the rays entering
+    /// each child and the least entry distance), on boxes flat and not,
+    /// with rays along axes (zero direction components, infinite
+    /// reciprocals) and rays starting on a box's face plane; and each ray's
+    /// answer is the one it gets in a packet of its own.
+    #[test]
+    fn both_builds_of_the_packet_box_test_agree_bit_for_bit() {
+        for i in 0..3000u64 {
+            let kids: Vec<(Aabb, u32)> = (0..1 + i % WIDTH as u64)
+                .map(|k| {
+                    let mut b = Aabb::EMPTY;
+                    for a in 0..3 {
+                        let x = 2.0 * rnd(i * 97 + k * 8 + a) - 1.0;
+                        let w = if (i + k + a) % 5 == 0 { 0.0 } else { 0.6 * rnd(i * 97 + k * 8 + a + 3) };
+                        b.min[a as usize] = x as f32;
+                        b.max[a as usize] = (x + w) as f32;
+                    }
+                    (b, LEAF | k as u32)
+                })
+                .collect();
+            let node = Node8::new(&kids);
+            let rays: [Ray; PACKET] = std::array::from_fn(|j| {
+                let s = i * 131 + j as u64 * 13;
+                let mut o = Vec3::new(rnd(s), rnd(s + 1), rnd(s + 2)) * 4.0 - 2.0;
+                let mut d = Vec3::new(rnd(s + 3), rnd(s + 4), rnd(s + 5)) * 2.0 - 1.0;
+                if (i + j as u64) % 4 == 0 {
+                    d[j % 3] = 0.0;
+                }
+                if (i + j as u64) % 7 == 0 {
+                    // On the plane of a face of the first child.
+                    o[j % 3] = f64::from(kids[0].0.min[j % 3]);
+                }
+                Ray::new(o, d)
+            });
+            let t_max: [f32; PACKET] = std::array::from_fn(|j| if j % 3 == 0 { f32::INFINITY } else { 0.5 + 4.0 * rnd(i * 131 + 200 + j as u64) as f32 });
+            let active = (i * 37 % 255) as u32 + 1;
+            let (masks, nearest) = Lanes::new(&rays).enter(&node, active, 0.0, &t_max);
+            for k in 0..WIDTH {
+                assert_eq!(masks[k] & !active, 0, "packet {i}: an inactive ray entered child {k}");
+                assert!(node.used(k) || masks[k] == 0, "packet {i}: an unused slot {k} entered");
+                assert_eq!(masks[k] == 0, nearest[k] == f32::INFINITY, "packet {i}, child {k}: a nearest entry without rays");
+            }
+            // Each ray alone gets what it gets in the packet.
+            for j in (0..PACKET).filter(|&j| active & (1 << j) != 0) {
+                let (alone, _) = Lanes::new(&rays).enter(&node, 1 << j, 0.0, &t_max);
+                for k in 0..WIDTH {
+                    assert_eq!(alone[k], masks[k] & (1 << j), "packet {i}, ray {j}, child {k}: alone and in the packet");
+                }
+            }
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::Build::best().avx2() {
+                let (m, d) = LanesAvx2::new(&rays).enter(&node, active, 0.0, &t_max);
+                assert_eq!(m, masks, "packet {i}: the AVX2 build's rays");
+                assert_eq!(d.map(f32::to_bits), nearest.map(f32::to_bits), "packet {i}: the AVX2 build's entry distances");
+            }
+        }
+    }
+}
