@@ -376,10 +376,10 @@ mod tests {
                 let s = i * 131 + j as u64 * 13;
                 let mut o = Vec3::new(rnd(s), rnd(s + 1), rnd(s + 2)) * 4.0 - 2.0;
                 let mut d = Vec3::new(rnd(s + 3), rnd(s + 4), rnd(s + 5)) * 2.0 - 1.0;
-                if (i + j as u64) % 4 == 0 {
+                if (i + j as u64).is_multiple_of(4) {
                     d[j % 3] = 0.0;
                 }
-                if (i + j as u64) % 7 == 0 {
+                if (i + j as u64).is_multiple_of(7) {
                     // On the plane of a face of the first child.
                     o[j % 3] = f64::from(kids[0].0.min[j % 3]);
                 }
