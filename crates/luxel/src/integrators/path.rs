@@ -118,10 +118,7 @@ pub fn trace<B: Basis, T: Tally<B::Value>>(scene: &Scene, camera_ray: &Ray, rays
     };
     loop {
         let hit = scene.intersect(&path.ray, 0.0, f64::INFINITY);
-        // Only the numbers the vertex uses are worked out.
-        let used = path.numbers_used(scene, hit.is_some());
-        rng.fill(&mut numbers[..used]);
-        rng.skip(numbers.len() - used);
+        path.draw_numbers(scene, hit.is_some(), rng, numbers);
         if !path.vertex(scene, basis, hit.as_ref(), rays, numbers, tally, &mut Traced) {
             return;
         }
@@ -171,6 +168,15 @@ impl<C: Channels> Path<C> {
         } else {
             self.numbers.count()
         }
+    }
+
+    /// The next vertex's numbers from `rng` into `u` (as long as
+    /// [`Path::numbers`] counts), those it uses ([`Path::numbers_used`])
+    /// worked out and the rest passed over: what both drivers draw.
+    pub fn draw_numbers(&self, scene: &Scene, hit: bool, rng: &mut Sampler, u: &mut [f64]) {
+        let used = self.numbers_used(scene, hit);
+        rng.fill(&mut u[..used]);
+        rng.skip(u.len() - used);
     }
 
     /// The path's next vertex, where `hit` is what [`Path::ray`] meets

@@ -160,9 +160,7 @@ pub fn trace<B: Basis>(scene: &Scene, n: usize, start: impl Fn(usize) -> (Ray, S
             numbers.resize(live.len() * per, 0.0);
             for ((&i, u), hit) in live.iter().zip(numbers.chunks_exact_mut(per)).zip(&hits) {
                 let Lane { path: Some(p), rng, .. } = &mut lanes[i] else { continue };
-                let used = p.numbers_used(scene, hit.is_some());
-                rng.fill(&mut u[..used]);
-                rng.skip(per - used);
+                p.draw_numbers(scene, hit.is_some(), rng, u);
             }
             shadows.rays.clear();
             shadows.t_max.clear();

@@ -120,9 +120,7 @@ impl Sampler {
             }
         }
     }
-}
 
-impl Sampler {
     /// Passes over the next `n` numbers, as `n` calls of
     /// [`Sampler::next_f64`] would, working out what it can leave out (a
     /// Sobol sample's numbers are a function of their dimension).
