@@ -17,14 +17,26 @@ pub struct Ray {
     pub dir: Vec3,
     /// The instant it travels at, seconds (what moving objects are placed by).
     pub time: f64,
+    /// The planar primitive the ray leaves, which the ray engine skips (a
+    /// ray leaving a plane cannot meet it again); [`PrimKey::NONE`] for a
+    /// ray that leaves no surface or a curved one.
+    pub from: PrimKey,
 }
 
 impl Ray {
-    /// A ray from `origin` along `dir`, at time 0.
+    /// A ray from `origin` along `dir`, at time 0, leaving no surface.
     #[inline]
     #[must_use]
     pub const fn new(origin: Vec3, dir: Vec3) -> Self {
-        Self { origin, dir, time: 0.0 }
+        Self { origin, dir, time: 0.0, from: PrimKey::NONE }
+    }
+
+    /// The same ray leaving primitive `from` (a [`crate::geometry::Hit`]'s `prim`).
+    #[inline]
+    #[must_use]
+    pub const fn leaving(mut self, from: PrimKey) -> Self {
+        self.from = from;
+        self
     }
 
     /// The same ray at instant `time`.
@@ -40,6 +52,43 @@ impl Ray {
     #[must_use]
     pub fn at(&self, t: f64) -> Vec3 {
         self.origin + t * self.dir
+    }
+}
+
+/// A primitive of the scene's ray engine as a ray names the one it leaves
+/// ([`Ray::from`]): a mesh triangle's id, or an object's index with the top
+/// bit set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PrimKey(u32);
+
+impl PrimKey {
+    /// No primitive.
+    pub const NONE: PrimKey = PrimKey(u32::MAX);
+    /// The top bit, set for objects.
+    const OBJECT: u32 = 1 << 31;
+
+    /// Triangle `t` of the scene's meshes.
+    #[inline]
+    #[must_use]
+    pub const fn triangle(t: u32) -> Self {
+        debug_assert!(t < Self::OBJECT);
+        PrimKey(t)
+    }
+
+    /// Object `i` of the scene.
+    #[inline]
+    #[must_use]
+    pub const fn object(i: u32) -> Self {
+        debug_assert!(i < Self::OBJECT - 1);
+        PrimKey(i | Self::OBJECT)
+    }
+
+    /// Bit `l` set where triangle `first + l` (`l` below `lanes`) is this one.
+    #[inline(always)]
+    #[must_use]
+    pub const fn lanes(self, first: u32, lanes: u32) -> u32 {
+        let l = self.0.wrapping_sub(first);
+        if self.0 < Self::OBJECT && l < lanes { 1 << l } else { 0 }
     }
 }
 

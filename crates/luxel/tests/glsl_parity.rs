@@ -97,7 +97,7 @@ fn integrator_equals_the_lecture_shader_for_the_same_vectors() {
         // along l, the eye along v.
         let p = n;
         let scene = lecture_scene(p + 3.0 * l);
-        let hit = Hit { t: 1.0, point: p, normal: n, shading_normal: n, uv: [0.0; 2], front_face: true, object: 0 };
+        let hit = Hit { t: 1.0, point: p, normal: n, shading_normal: n, uv: [0.0; 2], front_face: true, object: 0, prim: luxel::math::PrimKey::NONE };
         let material = &scene.materials[0];
         let colors = material.colors_at(&scene.textures, hit.uv, hit.point);
         let point = ShadingPoint { hit, n, v, colors, time: 0.0 };

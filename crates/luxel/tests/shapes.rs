@@ -158,3 +158,59 @@ fn one_sided_back_face_gets_only_ambient() {
     assert!((one.pixel(2, 2).x - 0.3).abs() < 1e-6, "{}", one.pixel(2, 2));
     assert!((two.pixel(2, 2).x - 0.8).abs() < 1e-6, "{}", two.pixel(2, 2));
 }
+
+/// A ray leaving a surface names its primitive, which the ray engine then
+/// skips, only where the surface is planar: a ray leaving a sphere or a
+/// box into it meets the same object again, on its far side.
+#[test]
+fn a_ray_leaving_a_surface_skips_it_only_where_it_is_planar() {
+    use luxel::math::{PrimKey, Ray, Vec3};
+    let scene = common::scene(
+        r#"
+        [materials.white]
+        diffuse = 1
+        [[objects]]
+        type = "sphere"
+        center = [-3, 0, 0]
+        radius = 0.5
+        material = "white"
+        [[objects]]
+        type = "box"
+        min = [-1.5, -0.5, -0.5]
+        max = [-0.5, 0.5, 0.5]
+        material = "white"
+        transform = { rotate = [0, 10, 0] }
+        [[objects]]
+        type = "quad"
+        origin = [0.5, 0, -0.5]
+        edge_u = [0, 0, 1]
+        edge_v = [1, 0, 0]
+        material = "white"
+        [[objects]]
+        type = "triangle"
+        a = [2, 0, -0.5]
+        b = [2, 0, 0.5]
+        c = [3, 0, 0]
+        material = "white"
+        [[objects]]
+        type = "plane"
+        point = [0, -2, 0]
+        normal = [0, 1, 0]
+        material = "white"
+        "#,
+    );
+    for (object, x, planar) in [(0, -3.0, false), (1, -1.0, false), (2, 1.0, true), (3, 2.5, true), (4, 5.0, true)] {
+        let down = Ray::new(Vec3::new(x, 5.0, 0.01), Vec3::NEG_Y);
+        let hit = scene.intersect(&down, 0.0, f64::INFINITY).expect("a hit");
+        assert_eq!(hit.object, object);
+        assert_eq!(hit.prim != PrimKey::NONE, planar, "object {object}: {:?}", hit.prim);
+        // On from the hit point itself, with no offset at all.
+        let on = Ray::new(hit.point, Vec3::NEG_Y).leaving(hit.prim);
+        let next = scene.intersect(&on, 0.0, f64::INFINITY).map(|h| h.object);
+        if planar {
+            assert_ne!(next, Some(object), "object {object} met again");
+        } else {
+            assert_eq!(next, Some(object), "object {object}'s far side");
+        }
+    }
+}

@@ -30,7 +30,7 @@ pub mod tri4;
 
 use crate::geometry::bvh::{below, build_binary, item_box, reach, MAX_DEPTH};
 use crate::geometry::{Aabb, Meshes, TriangleHit};
-use crate::math::Ray;
+use crate::math::{PrimKey, Ray};
 use crate::simd::Build;
 use stack::Stack;
 use node8::{BoxRay, BoxTest, Node8, INDEX, LEAF, OBJECT, WIDTH};
@@ -48,6 +48,17 @@ pub enum Prim {
     Triangle(u32),
     /// An analytic shape: the object's index.
     Object(u32),
+}
+
+impl Prim {
+    /// How a ray leaving this primitive names it ([`Ray::from`]).
+    #[must_use]
+    pub const fn key(self) -> PrimKey {
+        match self {
+            Prim::Triangle(t) => PrimKey::triangle(t),
+            Prim::Object(i) => PrimKey::object(i),
+        }
+    }
 }
 
 /// The nearest hit of a closest-hit query.
@@ -430,7 +441,7 @@ impl Accel {
         let r = Prepared::<B>::new(ray);
         let near = self.traverse_closest(&r, t_min, t_max, &mut object, false);
         let found = self.finish(near, &r.tri, t_max, || self.traverse_closest(&r, t_min, t_max, &mut object, true));
-        self.unbounded_closest(found, t_max, &mut object)
+        self.unbounded_closest(found, ray.from, t_max, &mut object)
     }
 
     /// The exact hit of a query's nearest, re-tracing exactly (`retrace`)
@@ -451,10 +462,13 @@ impl Accel {
         }
     }
 
-    /// `found`, or a nearer hit on an unbounded object.
+    /// `found`, or a nearer hit on an unbounded object other than `from`.
     #[inline(always)]
-    fn unbounded_closest(&self, mut found: Option<Found>, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
+    fn unbounded_closest(&self, mut found: Option<Found>, from: PrimKey, t_max: f64, object: &mut impl FnMut(u32, f64) -> Option<f64>) -> Option<Found> {
         for &i in &self.unbounded {
+            if PrimKey::object(i) == from {
+                continue;
+            }
             if let Some(t) = object(i, found.map_or(t_max, |f| f.t())) {
                 found = Some(Found::Object(i, t));
             }
@@ -526,13 +540,13 @@ impl Accel {
     #[inline(always)]
     fn any_in<B: BoxTest>(&self, ray: &Ray, t_min: f64, t_max: f64, mut object: impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         let r = Prepared::<B>::new(ray);
-        self.traverse_any(&r, t_min, t_max, &mut object).or_else(|| self.unbounded_any(t_max, &mut object))
+        self.traverse_any(&r, t_min, t_max, &mut object).or_else(|| self.unbounded_any(ray.from, t_max, &mut object))
     }
 
-    /// The first unbounded object along a ray, if any.
+    /// The first unbounded object other than `from` along a ray, if any.
     #[inline(always)]
-    fn unbounded_any(&self, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
-        self.unbounded.iter().find(|&&i| object(i, t_max)).map(|&i| Prim::Object(i))
+    fn unbounded_any(&self, from: PrimKey, t_max: f64, object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
+        self.unbounded.iter().find(|&&i| PrimKey::object(i) != from && object(i, t_max)).map(|&i| Prim::Object(i))
     }
 
     #[inline(always)]
@@ -575,16 +589,21 @@ impl Accel {
     #[inline(always)]
     fn leaf_any<G: Gather>(&self, c: u32, r: &TriRay<'_>, (t_min, t_max): (f64, f64), (lo, hi): (f32, f32), object: &mut impl FnMut(u32, f64) -> bool) -> Option<Prim> {
         if c & OBJECT != 0 {
-            return object(c & INDEX, t_max).then_some(Prim::Object(c & INDEX));
+            let i = c & INDEX;
+            return (PrimKey::object(i) != r.from() && object(i, t_max)).then_some(Prim::Object(i));
         }
         let mut at = (c & INDEX) as usize;
         loop {
             let b = &self.tris[at];
             let v = tri4::test::<G>(b, r, lo, hi);
-            if v.sure != 0 {
-                return Some(Prim::Triangle(b.id(v.sure.trailing_zeros() as usize)));
+            let (mut sure, mut doubt) = (v.sure, v.doubt);
+            if sure | doubt != 0 {
+                let own = b.lanes_of(r.from());
+                (sure, doubt) = (sure & !own, doubt & !own);
             }
-            let mut doubt = v.doubt;
+            if sure != 0 {
+                return Some(Prim::Triangle(b.id(sure.trailing_zeros() as usize)));
+            }
             while doubt != 0 {
                 let l = doubt.trailing_zeros() as usize;
                 doubt &= doubt - 1;
@@ -624,6 +643,9 @@ impl Nearest {
     fn leaf<G: Gather>(&mut self, accel: &Accel, c: u32, r: &TriRay<'_>, object: &mut impl FnMut(u32, f64) -> Option<f64>, exact: bool) {
         if c & OBJECT != 0 {
             let i = c & INDEX;
+            if PrimKey::object(i) == r.from() {
+                return;
+            }
             if let Some(t) = object(i, self.best_t) {
                 self.best_t = t;
                 self.prune = self.prune.min(reach(t));
@@ -636,6 +658,10 @@ impl Nearest {
             let b = &accel.tris[block as usize];
             let v = tri4::test::<G>(b, r, self.lo, self.prune);
             let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
+            if sure | doubt != 0 {
+                let own = b.lanes_of(r.from());
+                (sure, doubt) = (sure & !own, doubt & !own);
+            }
             while sure != 0 {
                 let l = sure.trailing_zeros() as usize;
                 sure &= sure - 1;
@@ -765,6 +791,7 @@ mod tests {
         objects.push((41, None));
         let plane = crate::geometry::Plane { point: Vec3::new(0.0, -1.0, 0.0), normal: Vec3::Y };
         let shape = |i: u32, r: &Ray, t0: f64, t1: f64| if i == 41 { plane.intersect(r, t0, t1).map(|h| h.t) } else { spheres[i as usize - 1].intersect(r, t0, t1).map(|h| h.t) };
+        let mut left = [0; 2];
         for build in [Build::PORTABLE, Build::best()] {
             // `m`: the triangles renumbered into the aggregate's leaf order.
             let mut m = meshes.clone();
@@ -791,8 +818,24 @@ mod tests {
                 }
                 let any = accel.any(&r, 0.0, t_max, |o, t| shape(o, &r, 0.0, t).is_some());
                 assert_eq!(any.is_some(), brute.1.is_some(), "ray {i} ({build:?}): any-hit {any:?}, brute force {brute:?}");
+                // The same ray leaving the primitive it hit: the next one.
+                let Some(p) = brute.1 else { continue };
+                let r = r.leaving(p.key());
+                let mut next = (0..m.triangles.len() as u32).filter(|&t| Prim::Triangle(t) != p).filter_map(|t| { let [a, b, c] = m.corners(t); frame.intersect(a, b, c, 0.0, t_max).map(|h| (h.t, Some(Prim::Triangle(t)))) }).fold((t_max, None), |acc, h| if h.0 < acc.0 { h } else { acc });
+                for o in (1..=41).filter(|&o| Prim::Object(o) != p) {
+                    if let Some(t) = shape(o, &r, 0.0, next.0) {
+                        next = (t, Some(Prim::Object(o)));
+                    }
+                }
+                let got = accel.closest(&r, 0.0, t_max, |o, t| shape(o, &r, 0.0, t));
+                assert_eq!(got.map(|f| f.t()), next.1.map(|_| next.0), "ray {i} ({build:?}) leaving {p:?}: {got:?}, brute force {next:?}");
+                // Just past the primitive left, nothing else in between.
+                let any = accel.any(&r, 0.0, brute.0 * (1.0 + 1e-9), |o, t| shape(o, &r, 0.0, t).is_some());
+                assert_eq!(any.is_some(), next.0 <= brute.0 * (1.0 + 1e-9), "ray {i} ({build:?}) leaving {p:?}: any-hit {any:?}, brute force {next:?}");
+                left[usize::from(matches!(p, Prim::Object(_)))] += 1;
             }
         }
+        assert!(left[0] > 500 && left[1] > 100, "rays left triangles and objects: {left:?}");
     }
 
     /// Packets (with partial masks) and streams give each ray exactly the
@@ -815,6 +858,15 @@ mod tests {
             }
         }
         rays.extend((0..1000).map(|i| ray(i + 10_000)));
+        // Every third ray leaves the primitive it would hit first.
+        for (i, r) in rays.iter_mut().enumerate().filter(|(i, _)| i % 3 == 1) {
+            let prim = match accel0.closest(r, 0.0, 9.0, |o, t| shape(o, r, t)) {
+                Some(Found::Triangle(t, _)) => Prim::Triangle(t),
+                Some(Found::Object(o, _)) => Prim::Object(o),
+                None => Prim::Triangle(i as u32),
+            };
+            *r = r.leaving(prim.key());
+        }
         for build in [Build::PORTABLE, Build::best()] {
             let accel = accel0.clone().with_simd(build);
             let single: Vec<Option<Found>> = rays.iter().map(|r| accel.closest(r, 0.0, 9.0, |o, t| shape(o, r, t))).collect();

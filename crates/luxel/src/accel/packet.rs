@@ -195,7 +195,7 @@ impl Accel {
                 let retraced = self.packet_closest::<B, P>(rays, 1 << j, t_min, t_max, &one, &mut object, true);
                 retraced[j]
             });
-            self.unbounded_closest(found, t_max[j], &mut |i, t| object(j, i, t))
+            self.unbounded_closest(found, rays[j].from, t_max[j], &mut |i, t| object(j, i, t))
         })
     }
 
@@ -278,7 +278,7 @@ impl Accel {
         }
         for j in 0..PACKET {
             if open & (1 << j) != 0 {
-                out[j] = self.unbounded_any(t_max[j], &mut |i, t| object(j, i, t));
+                out[j] = self.unbounded_any(rays[j].from, t_max[j], &mut |i, t| object(j, i, t));
             }
         }
         out

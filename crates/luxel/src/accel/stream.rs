@@ -110,7 +110,7 @@ impl Accel {
             |object, q| {
                 let at = q.at;
                 let found = self.finish(q.near, &q.r.tri, t_max[at], || self.traverse_closest(&q.r, t_min, t_max[at], &mut |i, t| object(at, i, t), true));
-                out[at] = self.unbounded_closest(found, t_max[at], &mut |i, t| object(at, i, t));
+                out[at] = self.unbounded_closest(found, rays[at].from, t_max[at], &mut |i, t| object(at, i, t));
             },
         );
     }
@@ -165,7 +165,7 @@ impl Accel {
             |object, q, stack: &mut Stack<u32, STACK>| self.step_any(q, stack, object),
             |object, q| {
                 let at = q.at;
-                out[at] = q.found.or_else(|| self.unbounded_any(t_max[at], &mut |i, t| object(at, i, t)));
+                out[at] = q.found.or_else(|| self.unbounded_any(rays[at].from, t_max[at], &mut |i, t| object(at, i, t)));
             },
         );
     }

@@ -14,7 +14,7 @@
 //! aimed exactly at a shared edge still hits.
 
 use crate::geometry::{Meshes, RayFrame, TriangleHit};
-use crate::math::{Ray, Vec3};
+use crate::math::{PrimKey, Ray, Vec3};
 
 /// Lanes of a block.
 pub const LANES: usize = 4;
@@ -117,6 +117,13 @@ impl Tri4 {
     #[must_use]
     pub fn id(&self, l: usize) -> u32 {
         self.first + l as u32
+    }
+
+    /// Bit `l` set where lane `l` holds primitive `key`.
+    #[inline(always)]
+    #[must_use]
+    pub fn lanes_of(&self, key: PrimKey) -> u32 {
+        key.lanes(self.first, LANES as u32)
     }
 
     /// The column of `corners` that corner `c` of lane `l` takes.
@@ -272,6 +279,13 @@ impl<'a> TriRay<'a> {
         let size_o = o[0].abs() + o[1].abs() + o[2].abs();
         let size_d = d[0].abs() + d[1].abs() + d[2].abs();
         Self { o, o_lo, d, size_o, size_d, ray }
+    }
+
+    /// The primitive the ray leaves, which the leaf tests skip.
+    #[inline(always)]
+    #[must_use]
+    pub fn from(&self) -> PrimKey {
+        self.ray.from
     }
 }
 

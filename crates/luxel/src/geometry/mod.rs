@@ -32,7 +32,7 @@ pub use sphere::Sphere;
 pub use transform::Transform;
 pub use triangle::{RayFrame, Triangle, TriangleHit};
 
-use crate::math::{Ray, Vec3};
+use crate::math::{PrimKey, Ray, Vec3};
 
 /// Where a ray meets a shape, in the shape's own coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,6 +65,11 @@ pub struct Hit {
     pub front_face: bool,
     /// Index of the object in [`crate::scene::Scene::objects`].
     pub object: usize,
+    /// The planar primitive hit, which a ray leaving the point names in
+    /// [`Ray::from`] so that the ray engine skips it; [`PrimKey::NONE`] on
+    /// a curved shape (which a ray leaving it may meet again) or a moving
+    /// mesh.
+    pub prim: PrimKey,
 }
 
 /// A closed set of analytic shapes.
@@ -114,6 +119,13 @@ impl Shape {
             Shape::Cuboid(s) => s.intersect(ray, t_min, t_max),
             Shape::Mesh(_) | Shape::Instance(_) => None,
         }
+    }
+
+    /// Whether the shape lies in one plane, so that a ray leaving it never
+    /// meets it again.
+    #[must_use]
+    pub fn is_planar(&self) -> bool {
+        matches!(self, Shape::Plane(_) | Shape::Quad(_) | Shape::Triangle(_))
     }
 
     /// The scene-file name of the shape's kind.

@@ -1,7 +1,7 @@
 //! An object: a shape, placed in the world, with a material.
 
 use super::{Hit, Motion, Shape, ShapeHit, Transform};
-use crate::math::Ray;
+use crate::math::{PrimKey, Ray};
 
 /// One `[[objects]]` entry of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,6 +54,7 @@ impl Object {
             (None, Some(xf)) => xf.normal_to_world(hit.normal),
         };
         let front_face = normal.dot(ray.dir) < 0.0;
-        Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index }
+        let prim = if self.shape.is_planar() { PrimKey::object(index as u32) } else { PrimKey::NONE };
+        Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index, prim }
     }
 }

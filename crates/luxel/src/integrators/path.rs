@@ -258,7 +258,7 @@ impl<C: Channels> Path<C> {
         let side = if hit.normal.dot(s.wi) > 0.0 { hit.normal } else { -hit.normal };
         self.beta = beta;
         self.prev = Previous { at: LightContext { p: hit.point, n, time: ray.time }, pdf: s.pdf, delta: s.delta };
-        self.ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi).at_time(ray.time);
+        self.ray = Ray::new(hit.point + side * surface_epsilon(hit.point), s.wi).at_time(ray.time).leaving(hit.prim);
         self.depth = depth + 1;
         true
     }
@@ -376,7 +376,7 @@ fn sample_light<B: Basis, T: Tally<B::Value>>(scene: &Scene, basis: &B, v: &Vert
     let share = v.share::<T>(f, s.li * (cos / pdf) * w, s.wi, source);
     if s.shadows {
         rays.shadow += 1;
-        let (ray, t_max) = scene.shadow_ray(hit.point, hit.normal, s.wi, s.distance, v.time);
+        let (ray, t_max) = scene.shadow_ray(hit, s.wi, s.distance, v.time);
         shadows.unless_occluded(scene, ray, t_max, share, tally);
     } else {
         tally.add(share.c, share.source, share.bounce, share.split);

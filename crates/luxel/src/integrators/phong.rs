@@ -101,10 +101,10 @@ impl Visibility for Shadows {
         match self {
             Shadows::Opaque => {
                 rays.shadow += 1;
-                let o = scene.occluder_at(point.hit.point, point.hit.normal, incident.l, incident.distance, point.time);
+                let o = scene.occluder_at(&point.hit, incident.l, incident.distance, point.time);
                 (o, if o.is_some() { Color::ZERO } else { Color::ONE })
             }
-            Shadows::Transmissive => scene.transmittance(point.hit.point, point.hit.normal, incident.l, incident.distance, point.time, rays),
+            Shadows::Transmissive => scene.transmittance(&point.hit, incident.l, incident.distance, point.time, rays),
             Shadows::Off => (None, Color::ONE),
         }
     }

@@ -88,12 +88,12 @@ fn trace(scene: &Scene, ray: &Ray, depth: u32, inside: Option<Color>, rays: &mut
     // Total internal reflection the Fresnel-free split did not foresee (shading normals).
     let kr = if refracted.is_none() { w.kr + w.kt } else { w.kr };
     if kr != Color::ZERO {
-        let r = Ray::new(hit.point + ng * eps, reflect(d, n));
+        let r = Ray::new(hit.point + ng * eps, reflect(d, n)).leaving(hit.prim);
         color += kr * trace(scene, &r, depth + 1, inside, rays);
     }
     if let Some(t) = refracted {
         let next_inside = if entering && material.absorption != Color::ZERO { Some(material.absorption) } else { None };
-        let r = Ray::new(hit.point - ng * eps, t);
+        let r = Ray::new(hit.point - ng * eps, t).leaving(hit.prim);
         color += w.kt * trace(scene, &r, depth + 1, next_inside, rays);
     }
     color * fade

@@ -158,7 +158,7 @@ fn shade_at(scene: &Scene, object: usize, p: Vec3, normal: Vec3, shading_normal:
 #[inline]
 fn shade_hit(scene: &Scene, ray: &Ray, object: usize, p: Vec3, normal: Vec3, shading_normal: Vec3, uv: [f64; 2], shadows: Option<&ShadowMaps>) -> Color {
     let material = &scene.materials[scene.objects[object].material];
-    let hit = Hit { t: (p - ray.origin).length(), point: p, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object };
+    let hit = Hit { t: (p - ray.origin).length(), point: p, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object, prim: crate::math::PrimKey::NONE };
     let point = ShadingPoint::new(hit, ray, material, scene);
     shade(scene, &point, material, shadows, &mut RayCount::default(), |_| {})
 }

@@ -30,7 +30,7 @@ use crate::accel::{Accel, Found, Prim, Traversal};
 use crate::geometry::{Hit, Meshes, Object, Shape};
 use crate::lights::{Light, LightKind, LightSource, Source};
 use crate::materials::Material;
-use crate::math::{surface_epsilon, Ray, Vec3};
+use crate::math::{surface_epsilon, PrimKey, Ray, Vec3};
 
 /// A shadow ray's origin: `p` moved off its surface (geometric normal
 /// `normal`) to the side the ray leaves toward (`l`), so it cannot hit the
@@ -56,6 +56,15 @@ pub struct StreamBuffers {
     found: Vec<Option<Found>>,
     t_max: Vec<f64>,
     first: Vec<Option<Prim>>,
+}
+
+/// A ray from `from` (on primitive `prim`, geometric normal `normal`)
+/// along the unit vector `l` and its `t_max`: from just off the surface,
+/// stopping just short of the point `distance` away.
+#[inline]
+fn ray_between(from: Vec3, normal: Vec3, prim: PrimKey, l: Vec3, distance: f64, time: f64) -> (Ray, f64) {
+    let origin = leave_surface(from, normal, l);
+    (Ray::new(origin, l).at_time(time).leaving(prim), short_of(from, origin, l, distance))
 }
 
 /// The `t_max` that stops a ray from `origin` along `l` just short of the
@@ -369,7 +378,9 @@ impl Scene {
             }
             uv
         };
-        Hit { t: h.t, point, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object }
+        // A moving mesh's triangles are not the scene ray engine's.
+        let prim = if place.is_none() { PrimKey::triangle(t) } else { PrimKey::NONE };
+        Hit { t: h.t, point, normal, shading_normal, uv, front_face: normal.dot(ray.dir) < 0.0, object, prim }
     }
 
     /// The first object found between `from` (a surface point with
@@ -378,13 +389,15 @@ impl Scene {
     #[inline]
     #[must_use]
     pub fn occluder(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64) -> Option<usize> {
-        self.occluder_at(from, normal, l, distance, 0.0)
+        let (ray, t_max) = ray_between(from, normal, PrimKey::NONE, l, distance, 0.0);
+        self.occluded(&ray, t_max)
     }
 
-    /// [`Scene::occluder`] at instant `time` (moving objects where they are then).
+    /// [`Scene::occluder`] from `hit`'s point at instant `time` (moving
+    /// objects where they are then).
     #[must_use]
-    pub fn occluder_at(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64) -> Option<usize> {
-        let (ray, t_max) = self.shadow_ray(from, normal, l, distance, time);
+    pub fn occluder_at(&self, hit: &Hit, l: Vec3, distance: f64, time: f64) -> Option<usize> {
+        let (ray, t_max) = self.shadow_ray(hit, l, distance, time);
         self.occluded(&ray, t_max)
     }
 
@@ -392,9 +405,8 @@ impl Scene {
     /// off the surface, stopping just short of the point it aims at.
     #[inline]
     #[must_use]
-    pub fn shadow_ray(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64) -> (Ray, f64) {
-        let origin = leave_surface(from, normal, l);
-        (Ray::new(origin, l).at_time(time), short_of(from, origin, l, distance))
+    pub fn shadow_ray(&self, hit: &Hit, l: Vec3, distance: f64, time: f64) -> (Ray, f64) {
+        ray_between(hit.point, hit.normal, hit.prim, l, distance, time)
     }
 
     /// The first object found along `ray` within `(0, t_max)`, if any.
@@ -442,20 +454,21 @@ impl Scene {
     /// `transmission` pass that fraction, others stop it. Returns the first
     /// object met, if any, and the transmitted fraction.
     #[must_use]
-    pub fn transmittance(&self, from: Vec3, normal: Vec3, l: Vec3, distance: f64, time: f64, rays: &mut crate::job::RayCount) -> (Option<usize>, Color) {
+    pub fn transmittance(&self, hit: &Hit, l: Vec3, distance: f64, time: f64, rays: &mut crate::job::RayCount) -> (Option<usize>, Color) {
         let mut first = None;
         let mut through = Color::ONE;
-        let mut origin = leave_surface(from, normal, l);
+        let from = hit.point;
+        let (mut origin, mut leaving) = (leave_surface(from, hit.normal, l), hit.prim);
         for _ in 0..32 {
             rays.shadow += 1;
             let t_max = short_of(from, origin, l, distance);
-            let Some(hit) = self.intersect(&Ray::new(origin, l).at_time(time), 0.0, t_max) else { return (first, through) };
+            let Some(hit) = self.intersect(&Ray::new(origin, l).at_time(time).leaving(leaving), 0.0, t_max) else { return (first, through) };
             first.get_or_insert(hit.object);
             through *= self.materials[self.objects[hit.object].material].transmission;
             if through == Color::ZERO {
                 return (first, Color::ZERO);
             }
-            origin = leave_surface(hit.point, hit.normal, l);
+            (origin, leaving) = (leave_surface(hit.point, hit.normal, l), hit.prim);
         }
         (first, Color::ZERO)
     }
