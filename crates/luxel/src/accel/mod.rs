@@ -496,6 +496,7 @@ impl Accel {
         loop {
             let n = &self.nodes[node as usize];
             let (mask, enter) = r.boxes.enter(n, near.lo, near.prune);
+            self.prefetch_children(n, mask);
             // Leaves first, nearest first, each only while it is within reach.
             let leaves = mask & n.leaf_mask();
             let mut inner = mask & !leaves;
@@ -566,6 +567,7 @@ impl Accel {
         loop {
             let n = &self.nodes[node as usize];
             let (mask, _) = r.boxes.enter(n, lo, hi);
+            self.prefetch_children(n, mask);
             let leaves = mask & n.leaf_mask();
             let mut m = leaves;
             while m != 0 {

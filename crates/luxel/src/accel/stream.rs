@@ -208,11 +208,22 @@ impl Accel {
         true
     }
 
+    /// [`Self::prefetch`] of the children of `n` in `mask`: their loads,
+    /// cache misses on a large scene, then overlap one another and the
+    /// tests of the leaves before them.
+    #[inline(always)]
+    pub(super) fn prefetch_children(&self, n: &super::node8::Node8, mut mask: u32) {
+        while mask != 0 {
+            self.prefetch(n.child[mask.trailing_zeros() as usize]);
+            mask &= mask - 1;
+        }
+    }
+
     /// Asks for node or leaf block `c` to be brought into cache (a hint:
     /// nothing is read, and no address is ever out of bounds).
     #[inline(always)]
     #[allow(unsafe_code)]
-    fn prefetch(&self, c: u32) {
+    pub(super) fn prefetch(&self, c: u32) {
         #[cfg(target_arch = "x86_64")]
         {
             use super::{node8::Node8, tri4::Tri4, INDEX, OBJECT};
