@@ -41,7 +41,9 @@ pub struct ShapeHit {
     pub t: f64,
     /// The shape's outward normal at the hit (not necessarily unit length).
     pub normal: Vec3,
-    /// Texture coordinates of the hit (see each shape).
+    /// Texture coordinates of the hit (see each shape), but for a sphere,
+    /// whose come from [`Shape::uv`] (an arctangent and an arccosine, worked
+    /// out only for the hit that is shaded, never for a shadow ray's).
     pub uv: [f64; 2],
 }
 
@@ -118,6 +120,16 @@ impl Shape {
             Shape::Triangle(s) => s.intersect(ray, t_min, t_max),
             Shape::Cuboid(s) => s.intersect(ray, t_min, t_max),
             Shape::Mesh(_) | Shape::Instance(_) => None,
+        }
+    }
+
+    /// The texture coordinates of `hit`, one of this shape's.
+    #[inline]
+    #[must_use]
+    pub fn uv(&self, hit: &ShapeHit) -> [f64; 2] {
+        match self {
+            Shape::Sphere(_) => sphere::sphere_uv(hit.normal),
+            _ => hit.uv,
         }
     }
 

@@ -55,6 +55,6 @@ impl Object {
         };
         let front_face = normal.dot(ray.dir) < 0.0;
         let prim = if self.shape.is_planar() { PrimKey::object(index as u32) } else { PrimKey::NONE };
-        Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: hit.uv, front_face, object: index, prim }
+        Hit { t: hit.t, point: ray.at(hit.t), normal, shading_normal: normal, uv: self.shape.uv(&hit), front_face, object: index, prim }
     }
 }

@@ -26,7 +26,8 @@ pub struct Sphere {
 }
 
 impl Sphere {
-    /// Nearest hit in `(t_min, t_max)`.
+    /// Nearest hit in `(t_min, t_max)`, its normal of unit length (its
+    /// texture coordinates [`sphere_uv`] of it).
     ///
     /// Solves `|o + t·d − c|² = r²` in the form of *Ray Tracing Gems* ch. 7,
     /// which keeps full precision when the sphere is small or far away.
@@ -59,7 +60,8 @@ impl Sphere {
             return None;
         };
         let n = (ray.at(t) - self.center) / self.radius;
-        Some(ShapeHit { t, normal: n, uv: sphere_uv(n) })
+        // The texture coordinates are the shape's to work out (`Shape::uv`).
+        Some(ShapeHit { t, normal: n, uv: [0.0; 2] })
     }
 }
 
