@@ -61,11 +61,25 @@ impl Prim {
     }
 }
 
+/// Where a triangle lies in the aggregate's leaf blocks, for
+/// [`Accel::corners`]: its block and lane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Slot(u32);
+
+impl Slot {
+    #[inline(always)]
+    fn new(block: u32, lane: usize) -> Self {
+        Slot(block << 2 | lane as u32)
+    }
+}
+
+const _: () = assert!(tri4::LANES == 4);
+
 /// The nearest hit of a closest-hit query.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Found {
-    /// A mesh triangle and the exact test's hit.
-    Triangle(u32, TriangleHit),
+    /// A mesh triangle, the exact test's hit, and where its corners lie.
+    Triangle(u32, TriangleHit, Slot),
     /// An object and the distance its test gave.
     Object(u32, f64),
 }
@@ -75,7 +89,7 @@ impl Found {
     #[must_use]
     pub fn t(&self) -> f64 {
         match self {
-            Found::Triangle(_, h) => h.t,
+            Found::Triangle(_, h, _) => h.t,
             Found::Object(_, t) => *t,
         }
     }
@@ -391,6 +405,15 @@ impl Accel {
         self
     }
 
+    /// The corners of the triangle at `at` (a [`Found::Triangle`]'s), read
+    /// from the leaf block its test has just brought into cache: exactly
+    /// the mesh's, without its index and vertex arrays.
+    #[inline]
+    #[must_use]
+    pub fn corners(&self, at: Slot) -> [crate::math::Vec3; 3] {
+        self.tris[(at.0 >> 2) as usize].corners((at.0 & 3) as usize)
+    }
+
     /// The nearest hit with `t_min < t < t_max`. `object(i, t_max)` tests
     /// object `i` and returns its hit distance below `t_max`; it is called
     /// only with a bound below every hit found so far, so its last answer
@@ -453,7 +476,7 @@ impl Accel {
             Best::None => None,
             Best::Exact(f) => Some(f),
             Best::Sure(b, l) => match self.tris[b as usize].exact(l, tri, near.t_min, t_max) {
-                Some(h) => Some(Found::Triangle(self.tris[b as usize].id(l), h)),
+                Some(h) => Some(Found::Triangle(self.tris[b as usize].id(l), h, Slot::new(b, l))),
                 None => match retrace().best {
                     Best::Exact(f) => Some(f),
                     _ => None,
@@ -679,7 +702,7 @@ impl Nearest {
                 if let Some(h) = b.exact(l, r, self.t_min, self.best_t) {
                     self.best_t = h.t;
                     self.prune = self.prune.min(reach(h.t));
-                    self.best = Best::Exact(Found::Triangle(b.id(l), h));
+                    self.best = Best::Exact(Found::Triangle(b.id(l), h, Slot::new(block, l)));
                 }
             }
             if !b.more() {
@@ -813,7 +836,8 @@ mod tests {
                 assert_eq!(got.is_some(), brute.1.is_some(), "ray {i} ({build:?}): {got:?}, brute force {brute:?}");
                 if let Some(f) = got {
                     assert_eq!(f.t(), brute.0, "ray {i} ({build:?}): {got:?}, brute force {brute:?}");
-                    if let Found::Triangle(t, h) = f {
+                    if let Found::Triangle(t, h, at) = f {
+                        assert_eq!(accel.corners(at), m.corners(t), "ray {i}: triangle {t}'s corners");
                         let [a, b, c] = m.corners(t);
                         assert_eq!(frame.intersect(a, b, c, 0.0, t_max), Some(h), "ray {i}: triangle {t}'s own hit");
                     }
@@ -863,7 +887,7 @@ mod tests {
         // Every third ray leaves the primitive it would hit first.
         for (i, r) in rays.iter_mut().enumerate().filter(|(i, _)| i % 3 == 1) {
             let prim = match accel0.closest(r, 0.0, 9.0, |o, t| shape(o, r, t)) {
-                Some(Found::Triangle(t, _)) => Prim::Triangle(t),
+                Some(Found::Triangle(t, ..)) => Prim::Triangle(t),
                 Some(Found::Object(o, _)) => Prim::Object(o),
                 None => Prim::Triangle(i as u32),
             };

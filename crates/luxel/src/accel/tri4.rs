@@ -139,6 +139,13 @@ impl Tri4 {
         Vec3::new(self.corners[0][j].into(), self.corners[1][j].into(), self.corners[2][j].into())
     }
 
+    /// Lane `l`'s corners, in `f64` (the mesh's, exactly).
+    #[inline]
+    #[must_use]
+    pub fn corners(&self, l: usize) -> [Vec3; 3] {
+        [self.corner(0, l), self.corner(1, l), self.corner(2, l)]
+    }
+
     /// The exact, watertight test of lane `l` against `r` in `(t_min, t_max)`.
     #[inline]
     #[must_use]

@@ -5,7 +5,7 @@
 
 use crate::accel::{Accel, Found};
 use crate::geometry::{Aabb, Meshes, TriangleHit, TriangleMesh};
-use crate::math::Ray;
+use crate::math::{Ray, Vec3};
 
 /// One moving mesh part: its triangles, in object space, and their engine.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,12 +45,13 @@ impl Instance {
         self.accel.bounds()
     }
 
-    /// The nearest triangle an object-space ray meets in `(t_min, t_max)`.
+    /// The nearest triangle an object-space ray meets in `(t_min, t_max)`,
+    /// and its corners.
     #[inline]
     #[must_use]
-    pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(u32, TriangleHit)> {
+    pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(u32, TriangleHit, [Vec3; 3])> {
         match self.accel.closest(ray, t_min, t_max, |_, _| None)? {
-            Found::Triangle(t, h) => Some((t, h)),
+            Found::Triangle(t, h, at) => Some((t, h, self.accel.corners(at))),
             Found::Object(..) => None,
         }
     }

@@ -45,7 +45,7 @@ fn leave_surface(p: Vec3, normal: Vec3, l: Vec3) -> Vec3 {
 #[derive(Clone, Copy, Debug, Default)]
 struct Nearest {
     object: Option<crate::geometry::ShapeHit>,
-    instance: Option<(crate::geometry::Keyframe, u32, crate::geometry::TriangleHit)>,
+    instance: Option<(crate::geometry::Keyframe, u32, crate::geometry::TriangleHit, [Vec3; 3])>,
 }
 
 /// What [`Scene::intersect_stream`] and [`Scene::occluded_stream`] work
@@ -316,8 +316,8 @@ impl Scene {
         let o = &self.objects[i as usize];
         if let (Shape::Instance(r), Some(m)) = (&o.shape, &o.motion) {
             let place = m.at(ray.time);
-            let (tri, h) = self.instances[r.index as usize].closest(&place.ray_to_object(ray), t_min, t_max)?;
-            best.instance = Some((place, tri, h));
+            let (tri, h, corners) = self.instances[r.index as usize].closest(&place.ray_to_object(ray), t_min, t_max)?;
+            best.instance = Some((place, tri, h, corners));
             return Some(h.t);
         }
         let h = o.shape_hit(ray, t_min, t_max)?;
@@ -329,18 +329,19 @@ impl Scene {
     #[inline]
     fn hit_of(&self, ray: &Ray, found: Found, best: Nearest) -> Option<Hit> {
         match found {
-            Found::Triangle(t, h) => Some(self.triangle_hit(&self.meshes, None, self.meshes.owner(t) as usize, ray, t, h)),
+            Found::Triangle(t, h, at) => Some(self.triangle_hit(&self.meshes, None, self.meshes.owner(t) as usize, ray, (t, h, self.accel.corners(at)))),
             Found::Object(i, _) => match &self.objects[i as usize].shape {
-                Shape::Instance(r) => best.instance.map(|(place, tri, h)| self.triangle_hit(self.instances[r.index as usize].meshes(), Some(&place), i as usize, ray, tri, h)),
+                Shape::Instance(r) => best.instance.map(|(place, tri, h, corners)| self.triangle_hit(self.instances[r.index as usize].meshes(), Some(&place), i as usize, ray, (tri, h, corners))),
                 _ => best.object.map(|h| self.objects[i as usize].hit(ray, h, i as usize)),
             },
         }
     }
 
-    /// The full hit record for triangle `t` of `meshes`, part of `object`
-    /// (placed by `place` for a moving mesh, whose triangles are in its own space).
-    fn triangle_hit(&self, meshes: &Meshes, place: Option<&crate::geometry::Keyframe>, object: usize, ray: &Ray, t: u32, h: crate::geometry::TriangleHit) -> Hit {
-        let [a, b, c] = meshes.corners(t);
+    /// The full hit record for triangle `t` of `meshes` (hit `h`, corners
+    /// `[a, b, c]`, as the ray engine gives them), part of `object` (placed
+    /// by `place` for a moving mesh, whose triangles are in its own space).
+    /// A flat mesh without texture coordinates reads none of `meshes`'s arrays.
+    fn triangle_hit(&self, meshes: &Meshes, place: Option<&crate::geometry::Keyframe>, object: usize, ray: &Ray, (t, h, [a, b, c]): (u32, crate::geometry::TriangleHit, [Vec3; 3])) -> Hit {
         let to_world = |n: Vec3| place.map_or(n, |p| p.normal_to_world(n));
         let point = match place {
             None => a * h.bary[0] + b * h.bary[1] + c * h.bary[2],
