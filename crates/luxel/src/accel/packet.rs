@@ -243,6 +243,7 @@ impl Accel {
                 } else {
                     let n = &self.nodes[node as usize];
                     let (masks, _) = lanes.enter(n, rays_in & open, lo, &hi);
+                    self.prefetch_children(n, (0..WIDTH).fold(0u32, |acc, k| acc | u32::from(masks[k] & open != 0) << k));
                     for k in 0..WIDTH {
                         // The rays that enter child `k` and have found nothing yet.
                         let mut m = masks[k] & open;
@@ -309,6 +310,7 @@ impl Accel {
                 // Each child's rays and nearest entry over the packet.
                 let (rays_k, enter) = lanes.enter(n, rays_in, lo, &prune);
                 let hit = (0..WIDTH).fold(0u32, |acc, k| acc | u32::from(rays_k[k] != 0) << k);
+                self.prefetch_children(n, hit);
                 // Leaves now, nearest first; interior children deferred far to near.
                 let mut order = [(0u32, 0f32); WIDTH];
                 let count = sorted::<BoxRay>(hit, &enter, &mut order);
