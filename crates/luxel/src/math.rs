@@ -67,20 +67,19 @@ impl PrimKey {
     /// The top bit, set for objects.
     const OBJECT: u32 = 1 << 31;
 
-    /// Triangle `t` of the scene's meshes.
+    /// Triangle `t` of the scene's meshes ([`PrimKey::NONE`] past 2³¹ − 1
+    /// triangles, where a ray then skips nothing).
     #[inline]
     #[must_use]
     pub const fn triangle(t: u32) -> Self {
-        debug_assert!(t < Self::OBJECT);
-        PrimKey(t)
+        if t < Self::OBJECT { PrimKey(t) } else { Self::NONE }
     }
 
-    /// Object `i` of the scene.
+    /// Object `i` of the scene ([`PrimKey::NONE`] past 2³¹ − 2 objects).
     #[inline]
     #[must_use]
     pub const fn object(i: u32) -> Self {
-        debug_assert!(i < Self::OBJECT - 1);
-        PrimKey(i | Self::OBJECT)
+        if i < Self::OBJECT - 1 { PrimKey(i | Self::OBJECT) } else { Self::NONE }
     }
 
     /// Bit `l` set where triangle `first + l` (`l` below `lanes`) is this one.
@@ -200,6 +199,20 @@ pub fn surface_epsilon(p: Vec3) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn prim_keys_name_one_primitive_each_and_none_past_their_range() {
+        assert_eq!(PrimKey::triangle(5).lanes(4, 4), 0b10);
+        assert_eq!(PrimKey::triangle(3).lanes(4, 4), 0);
+        assert_eq!(PrimKey::triangle(8).lanes(4, 4), 0);
+        // An object's key names no triangle, whatever its index.
+        assert_eq!(PrimKey::object(5).lanes(4, 4), 0);
+        assert_eq!(PrimKey::object(5).lanes(PrimKey::OBJECT | 4, 4), 0);
+        assert_ne!(PrimKey::object(5), PrimKey::triangle(5));
+        assert_eq!(PrimKey::triangle(1 << 31), PrimKey::NONE);
+        assert_eq!(PrimKey::object(u32::MAX >> 1), PrimKey::NONE);
+        assert_eq!(PrimKey::NONE.lanes(u32::MAX - 3, 4), 0);
+    }
+
     #[test]
     fn ln_lanes_is_ln() {
         let mut worst = 0.0f64;
