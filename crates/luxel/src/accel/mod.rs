@@ -621,14 +621,10 @@ impl Accel {
         loop {
             let b = &self.tris[at];
             let v = tri4::test::<G>(b, r, lo, hi);
-            let (mut sure, mut doubt) = (v.sure, v.doubt);
-            if sure | doubt != 0 {
-                let own = b.lanes_of(r.from());
-                (sure, doubt) = (sure & !own, doubt & !own);
+            if v.sure != 0 {
+                return Some(Prim::Triangle(b.id(v.sure.trailing_zeros() as usize)));
             }
-            if sure != 0 {
-                return Some(Prim::Triangle(b.id(sure.trailing_zeros() as usize)));
-            }
+            let mut doubt = v.doubt;
             while doubt != 0 {
                 let l = doubt.trailing_zeros() as usize;
                 doubt &= doubt - 1;
@@ -683,10 +679,6 @@ impl Nearest {
             let b = &accel.tris[block as usize];
             let v = tri4::test::<G>(b, r, self.lo, self.prune);
             let (mut sure, mut doubt) = if exact { (0, v.sure | v.doubt) } else { (v.sure, v.doubt) };
-            if sure | doubt != 0 {
-                let own = b.lanes_of(r.from());
-                (sure, doubt) = (sure & !own, doubt & !own);
-            }
             while sure != 0 {
                 let l = sure.trailing_zeros() as usize;
                 sure &= sure - 1;

@@ -150,7 +150,8 @@ impl Tri4 {
     #[inline]
     #[must_use]
     pub fn exact(&self, l: usize, r: &TriRay, t_min: f64, t_max: f64) -> Option<TriangleHit> {
-        RayFrame::new(r.ray).intersect(self.corner(0, l), self.corner(1, l), self.corner(2, l), t_min, t_max)
+        let [a, b, c] = self.corners(l);
+        RayFrame::new(r.ray).intersect(a, b, c, t_min, t_max)
     }
 }
 
@@ -311,7 +312,9 @@ pub struct Verdict {
     pub t_hi: [f32; LANES],
 }
 
-/// Classifies the four triangles of `b` against `r` within `(t_min, t_max)`.
+/// Classifies the four triangles of `b` against `r` within `(t_min, t_max)`,
+/// but for the one `r` leaves ([`TriRay::from`]), which is neither a sure
+/// hit nor in doubt.
 #[inline(always)]
 #[must_use]
 pub fn test<G: Gather>(b: &Tri4, r: &TriRay, t_min: f32, t_max: f32) -> Verdict {
@@ -364,6 +367,12 @@ pub fn test<G: Gather>(b: &Tri4, r: &TriRay, t_min: f32, t_max: f32) -> Verdict 
         doubt |= u32::from(used && !is_sure && (maybe || det_lo <= 0.0)) << l;
         t[l] = w / det;
         t_hi[l] = (w + m_t) / det_lo * (1.0 + 2.0 * f32::EPSILON);
+    }
+    // The primitive the ray leaves is neither (a ray leaving a plane
+    // cannot meet it again).
+    if sure | doubt != 0 {
+        let own = b.lanes_of(r.from());
+        (sure, doubt) = (sure & !own, doubt & !own);
     }
     Verdict { sure, doubt, t, t_hi }
 }
